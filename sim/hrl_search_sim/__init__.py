@@ -1,0 +1,1 @@
+"""PyBullet burning-building world of hrl_search."""

@@ -1,0 +1,363 @@
+"""
+Building model: blocks, partitions, doors and the move rules of the paper's Fig. 3.
+
+A building is read from the YAML file format of ``design.md``; sim, leader and
+members all read the same file. Every error names the file, the line and the
+problem, and nothing is half-built: :func:`parse_building` either returns a
+complete, checked :class:`Building` or raises :class:`BuildingError`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+import enum
+import functools
+from importlib import resources
+from pathlib import Path
+import re
+
+import yaml
+
+BlockId = tuple[int, int]
+"""A block as ``(partition, block)``, both 1-based, as in the building file."""
+
+ROBOT_NAME = re.compile(r'[A-Za-z][A-Za-z0-9_]*\Z')
+CELL = re.compile(r'(\d+)\.(\d+)\Z')
+DEFAULT_FIRE_SPREAD_PER_STEP = 0.01
+
+
+class BuildingError(ValueError):
+    """A building file that cannot be used; the message names the line and the reason."""
+
+
+class Move(enum.IntEnum):
+    """
+    The member's five actions, eq. (5), numbered 1-5 as in the paper's results.
+
+    Member case D of Table 9 ("action no. 2 moves to partition 2" from block 7)
+    and case A ("move right ... to block 2" from block 1) fix Right = 2.
+    """
+
+    LEFT = 1
+    RIGHT = 2
+    STRAIGHT = 3
+    BACK = 4
+    STAY = 5
+
+
+@dataclass(frozen=True)
+class Robot:
+    """One member robot of the building file."""
+
+    name: str
+    """Robot name, also its ROS namespace, e.g. ``member_1``."""
+    start: BlockId
+    """Block the robot starts in."""
+
+
+@dataclass(frozen=True)
+class Building:
+    """
+    A checked building: the grid, doors, initial fire, survivors and robots.
+
+    Blocks are numbered 1..``blocks_per_partition`` in every partition, and
+    partitions 1..``n_partitions``; ``cells`` maps each block to its grid
+    ``(row, column)``, row 0 at the top (Straight moves to a smaller row).
+    """
+
+    name: str
+    cells: dict[BlockId, tuple[int, int]]
+    doors: frozenset[frozenset[BlockId]]
+    hazards: tuple[BlockId, ...]
+    survivors: tuple[BlockId, ...]
+    robots: tuple[Robot, ...]
+    fire_spread_per_step: float
+    n_partitions: int
+    blocks_per_partition: int
+
+    @property
+    def blocks(self) -> list[BlockId]:
+        """Every block, sorted by partition then block number."""
+        return sorted(self.cells)
+
+    @property
+    def robot_names(self) -> list[str]:
+        """Robot names in file order."""
+        return [robot.name for robot in self.robots]
+
+    def robot(self, name: str) -> Robot:
+        """
+        Return the robot called ``name``.
+
+        :raises KeyError: if no robot has that name.
+        """
+        for robot in self.robots:
+            if robot.name == name:
+                return robot
+        raise KeyError(f'building {self.name!r} has no robot {name!r}; '
+                       f'robots: {", ".join(self.robot_names)}')
+
+    @functools.cached_property
+    def _block_at(self) -> dict[tuple[int, int], BlockId]:
+        return {cell: block for block, cell in self.cells.items()}
+
+    def _cell_owner(self, row: int, col: int) -> BlockId | None:
+        return self._block_at.get((row, col))
+
+    def connected(self, a: BlockId, b: BlockId) -> bool:
+        """Return True when a robot may pass between the two blocks (same partition or a door)."""
+        return a[0] == b[0] or frozenset((a, b)) in self.doors
+
+    def move(self, position: BlockId, action: Move | int) -> BlockId:
+        """
+        Apply one move rule of Fig. 3 and return the block the robot ends in.
+
+        Left/Right move one column, Straight one row up, Back one row down,
+        within a partition or through a door. Where the cell straight up or
+        down holds no block the robot may enter, the move goes to that row's
+        block of the same partition nearest in column (so Back from 1.5 and 1.6
+        reaches 1.7; ties go to the smaller column). A move into a wall or off
+        the grid leaves the robot where it is.
+
+        :param position: current block ``(partition, block)``.
+        :param action: one of :class:`Move` (1-5).
+        :return: the block after the move.
+        :raises KeyError: if ``position`` is not a block of this building.
+        """
+        action = Move(action)
+        row, col = self.cells[position]
+        if action is Move.STAY:
+            return position
+        if action in (Move.LEFT, Move.RIGHT):
+            target = self._cell_owner(row, col + (1 if action is Move.RIGHT else -1))
+            return target if target is not None and self.connected(position, target) else position
+        new_row = row - 1 if action is Move.STRAIGHT else row + 1
+        target = self._cell_owner(new_row, col)
+        if target is not None and self.connected(position, target):
+            return target
+        same_row = [(abs(c - col), c, block) for block, (r, c) in self.cells.items()
+                    if r == new_row and block[0] == position[0]]
+        return min(same_row)[2] if same_row else position
+
+    def neighbours(self, position: BlockId) -> list[BlockId]:
+        """
+        Return the blocks a fire (or a robot) can reach from ``position`` in one move.
+
+        :param position: a block of this building.
+        :return: distinct blocks reachable by Left/Right/Straight/Back, sorted.
+        """
+        reached = {self.move(position, action) for action in Move if action is not Move.STAY}
+        reached.discard(position)
+        return sorted(reached)
+
+
+def default_building_path() -> Path:
+    """Return the path of the embedded default building, the paper's Fig. 3 (``paper.yaml``)."""
+    return embedded_building_path('paper')
+
+
+def embedded_building_path(name: str) -> Path:
+    """
+    Return the path of an embedded building by name (``paper``, ``large``).
+
+    :raises FileNotFoundError: if no embedded building has that name.
+    """
+    path = Path(str(resources.files('hrl_search_core') / 'buildings' / f'{name}.yaml'))
+    if not path.is_file():
+        raise FileNotFoundError(f'no embedded building {name!r} (looked for {path})')
+    return path
+
+
+def load_building(path: str | Path | None = None) -> Building:
+    """
+    Read and check a building file; ``None`` or ``''`` loads the embedded default.
+
+    :raises BuildingError: naming the file, line and reason, if the file is malformed.
+    :raises FileNotFoundError: if the file does not exist.
+    """
+    path = Path(path) if path else default_building_path()
+    return parse_building(path.read_text(encoding='utf-8'), source=str(path))
+
+
+def parse_building(text: str, source: str = '<string>') -> Building:
+    """
+    Parse and check the text of a building file.
+
+    :param text: YAML text in the format of ``design.md``.
+    :param source: file name used in error messages.
+    :return: the checked building.
+    :raises BuildingError: ``'<source>:<line>: <reason>'`` for the first problem found.
+    """
+    return _Parser(text, source).parse()
+
+
+class _Parser:
+    """Checks a building file node by node, keeping line numbers for the messages."""
+
+    KEYS = {'name', 'grid', 'doors', 'hazards', 'survivors', 'robots', 'fire_spread_per_step'}
+    REQUIRED = ('name', 'grid', 'robots')
+
+    def __init__(self, text: str, source: str) -> None:
+        self._text = text
+        self._source = source
+
+    def fail(self, line: int, reason: str) -> BuildingError:
+        return BuildingError(f'{self._source}:{line}: {reason}')
+
+    @staticmethod
+    def line(node: yaml.Node) -> int:
+        return node.start_mark.line + 1
+
+    def parse(self) -> Building:
+        try:
+            root = yaml.compose(self._text)
+        except yaml.YAMLError as exc:
+            mark = getattr(exc, 'problem_mark', None)
+            line = mark.line + 1 if mark is not None else 1
+            raise self.fail(line, f'not valid YAML: {getattr(exc, "problem", exc)}') from None
+        if not isinstance(root, yaml.MappingNode):
+            raise self.fail(1 if root is None else self.line(root),
+                            'a building file must be a YAML mapping with keys '
+                            + ', '.join(sorted(self.KEYS)))
+        fields: dict[str, yaml.Node] = {}
+        for key_node, value_node in root.value:
+            key = key_node.value
+            if key not in self.KEYS:
+                raise self.fail(self.line(key_node), f'unknown key {key!r}; expected one of '
+                                f'{", ".join(sorted(self.KEYS))}')
+            if key in fields:
+                raise self.fail(self.line(key_node), f'key {key!r} given twice')
+            fields[key] = value_node
+        for key in self.REQUIRED:
+            if key not in fields:
+                raise self.fail(self.line(root), f'missing required key {key!r}')
+
+        name = self.scalar(fields['name'], 'name')
+        cells, n_partitions, per_partition = self.grid(fields['grid'])
+        doors = frozenset(
+            self.door(node, cells) for node in self.sequence(fields.get('doors'), 'doors'))
+        hazards = tuple(self.block(node, cells, 'hazard')
+                        for node in self.sequence(fields.get('hazards'), 'hazards'))
+        survivors = tuple(self.block(node, cells, 'survivor')
+                          for node in self.sequence(fields.get('survivors'), 'survivors'))
+        robots = self.robots(fields['robots'], cells)
+        spread = DEFAULT_FIRE_SPREAD_PER_STEP
+        if 'fire_spread_per_step' in fields:
+            spread = self.probability(fields['fire_spread_per_step'], 'fire_spread_per_step')
+        return Building(name=name, cells=cells, doors=doors, hazards=hazards,
+                        survivors=survivors, robots=robots, fire_spread_per_step=spread,
+                        n_partitions=n_partitions, blocks_per_partition=per_partition)
+
+    def scalar(self, node: yaml.Node, what: str) -> str:
+        if not isinstance(node, yaml.ScalarNode) or node.value == '':
+            raise self.fail(self.line(node), f'{what} must be a non-empty text')
+        return str(node.value)
+
+    def sequence(self, node: yaml.Node | None, what: str) -> list[yaml.Node]:
+        if node is None or (isinstance(node, yaml.ScalarNode) and node.tag.endswith(':null')):
+            return []
+        if not isinstance(node, yaml.SequenceNode):
+            raise self.fail(self.line(node), f'{what} must be a list')
+        return list(node.value)
+
+    def integer(self, node: yaml.Node, what: str) -> int:
+        if not isinstance(node, yaml.ScalarNode) or not re.fullmatch(r'\d+', node.value):
+            got = f', got {node.value!r}' if isinstance(node, yaml.ScalarNode) else ''
+            raise self.fail(self.line(node), f'{what} must be a positive integer{got}')
+        return int(node.value)
+
+    def probability(self, node: yaml.Node, what: str) -> float:
+        try:
+            value = float(self.scalar(node, what))
+        except ValueError:
+            raise self.fail(self.line(node), f'{what} must be a number in [0, 1]') from None
+        if not 0.0 <= value <= 1.0:
+            raise self.fail(self.line(node), f'{what} must be in [0, 1], got {value}')
+        return value
+
+    def grid(self, node: yaml.Node) -> tuple[dict[BlockId, tuple[int, int]], int, int]:
+        if not isinstance(node, yaml.ScalarNode) or node.tag.endswith(':null'):
+            raise self.fail(self.line(node), 'grid must be a literal block (grid: |) of rows')
+        # A literal block's text starts on the line after the '|'.
+        first_line = self.line(node) + (1 if node.style in ('|', '>') else 0)
+        cells: dict[BlockId, tuple[int, int]] = {}
+        rows = node.value.split('\n')
+        for row, text in enumerate(rows):
+            for col, token in enumerate(text.split()):
+                if token == '.':
+                    continue
+                match = CELL.fullmatch(token)
+                if match is None:
+                    raise self.fail(first_line + row, f'grid cell {token!r} is neither P.B '
+                                    '(partition.block) nor "."')
+                block = (int(match[1]), int(match[2]))
+                if block[0] < 1 or block[1] < 1:
+                    raise self.fail(first_line + row,
+                                    f'grid cell {token!r}: partitions and blocks are 1-based')
+                if block in cells:
+                    raise self.fail(first_line + row, f'block {token} appears twice in the grid')
+                cells[block] = (row, col)
+        if not cells:
+            raise self.fail(self.line(node), 'grid has no blocks')
+        partitions = sorted({p for p, _ in cells})
+        if partitions != list(range(1, len(partitions) + 1)):
+            raise self.fail(self.line(node), f'partitions must be numbered 1..r without gaps, '
+                            f'got {partitions}')
+        counts = {p: sorted(b for q, b in cells if q == p) for p in partitions}
+        size = len(counts[1])
+        for p, numbers in counts.items():
+            if numbers != list(range(1, len(numbers) + 1)):
+                raise self.fail(self.line(node), f'blocks of partition {p} must be numbered '
+                                f'1..x without gaps, got {numbers}')
+            if len(numbers) != size:
+                raise self.fail(self.line(node), f'partition {p} has {len(numbers)} blocks and '
+                                f'partition 1 has {size}; every partition needs the same number '
+                                '(the member MDP keeps one status per block, Bc in eq. 4)')
+        return cells, len(partitions), size
+
+    def block(self, node: yaml.Node, cells: dict[BlockId, tuple[int, int]], what: str) -> BlockId:
+        items = self.sequence(node, what)
+        if len(items) != 2:
+            raise self.fail(self.line(node), f'{what} must be [partition, block]')
+        block = (self.integer(items[0], f'{what} partition'),
+                 self.integer(items[1], f'{what} block'))
+        if block not in cells:
+            raise self.fail(self.line(node), f'{what} [{block[0]}, {block[1]}] is not a block '
+                            'of the grid')
+        return block
+
+    def door(self, node: yaml.Node, cells: dict[BlockId, tuple[int, int]]) -> frozenset[BlockId]:
+        ends = self.sequence(node, 'door')
+        if len(ends) != 2:
+            raise self.fail(self.line(node),
+                            'a door must be [[partition, block], [partition, block]]')
+        a, b = (self.block(end, cells, 'door end') for end in ends)
+        if a[0] == b[0]:
+            raise self.fail(self.line(node), f'door {list(a)}-{list(b)} joins a partition to '
+                            'itself; doors join two partitions')
+        (ra, ca), (rb, cb) = cells[a], cells[b]
+        if abs(ra - rb) + abs(ca - cb) != 1:
+            raise self.fail(self.line(node), f'door {list(a)}-{list(b)} joins blocks that are '
+                            'not side by side in the grid')
+        return frozenset((a, b))
+
+    def robots(self, node: yaml.Node, cells: dict[BlockId, tuple[int, int]]) -> tuple[Robot, ...]:
+        robots: list[Robot] = []
+        for item in self.sequence(node, 'robots'):
+            if not isinstance(item, yaml.MappingNode):
+                raise self.fail(self.line(item), 'a robot must be {name: ..., start: [p, b]}')
+            fields = {key.value: value for key, value in item.value}
+            unknown = set(fields) - {'name', 'start'}
+            if unknown or 'name' not in fields or 'start' not in fields:
+                raise self.fail(self.line(item),
+                                'a robot must have exactly the keys name and start')
+            name = self.scalar(fields['name'], 'robot name')
+            if not ROBOT_NAME.match(name):
+                raise self.fail(self.line(fields['name']), f'robot name {name!r} is not a valid '
+                                'ROS name (letter, then letters, digits or _)')
+            if any(robot.name == name for robot in robots):
+                raise self.fail(self.line(fields['name']), f'two robots are named {name!r}')
+            robots.append(Robot(name, self.block(fields['start'], cells, 'robot start')))
+        if not robots:
+            raise self.fail(self.line(node), 'robots must list at least one robot')
+        return tuple(robots)

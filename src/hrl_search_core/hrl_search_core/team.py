@@ -1,0 +1,231 @@
+"""
+The leader's bookkeeping of its team: who is working, who is on standby, and why.
+
+Pure and clock-free: every method takes the current sim time in seconds, so the failure
+decision follows ``/clock`` and is testable without ROS. The leader node feeds it the
+heartbeats and block reports it receives and publishes what it returns.
+
+Failure rules (design.md, paper section 1 "Error Detection"): a robot is failed
+(``a_i = 0``) and put on standby (``sb_i = 0``) when its heartbeats stop for the timeout,
+when it reports a fault, or when it reports low or empty fuel. It is working again when a
+healthy heartbeat arrives after the failure.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+import enum
+import math
+
+from hrl_search_core.building import BlockId, Building
+
+
+class Health(enum.IntEnum):
+    """A member's self-reported health (Heartbeat.HEALTH_*)."""
+
+    UNKNOWN = 0
+    OK = 1
+    LOW_FUEL = 2
+    FAULT = 3
+
+
+class RobotMode(enum.IntEnum):
+    """The leader's view of a robot (RobotState.STATE_*)."""
+
+    UNKNOWN = 0
+    WORKING = 1
+    STANDBY = 2
+
+
+class Reason(enum.IntEnum):
+    """Why an order was given (Assignment.REASON_*)."""
+
+    UNKNOWN = 0
+    INITIAL = 1
+    POLICY = 2
+    HEARTBEAT_LOST = 3
+    FAULT = 4
+    LOW_FUEL = 5
+    RECOVERED = 6
+    REASSIGNED = 7
+
+
+class BlockStatus(enum.IntEnum):
+    """Status of a block or partition, as in the paper (Bc, B)."""
+
+    UNKNOWN = 0
+    FRIENDLY = 1
+    HAZARDOUS = 2
+
+
+@dataclass(frozen=True)
+class TeamConfig:
+    """Tunables of the leader's failure detection."""
+
+    heartbeat_timeout_s: float = 2.0
+    """A robot not heard for this long (sim time) is failed [s]."""
+    min_confidence: float = 0.5
+    """Block reports below this classifier confidence are ignored [0, 1]."""
+
+    def __post_init__(self) -> None:
+        if not self.heartbeat_timeout_s > 0.0:
+            raise ValueError(f'heartbeat_timeout_s must be > 0, got {self.heartbeat_timeout_s}')
+        if not 0.0 <= self.min_confidence <= 1.0:
+            raise ValueError(f'min_confidence must be in [0, 1], got {self.min_confidence}')
+
+
+@dataclass
+class RobotRecord:
+    """What the leader knows of one robot."""
+
+    name: str
+    mode: RobotMode = RobotMode.UNKNOWN
+    partition: int = 0
+    """Assigned partition (the paper's c_i), 1-based; 0 = none yet."""
+    block: BlockId | None = None
+    """Last reported block."""
+    energy: float = math.nan
+    last_heard_s: float | None = None
+    reason: str = 'never heard'
+    failed: bool = False
+    """The paper's a_i = 0."""
+
+
+@dataclass(frozen=True)
+class Order:
+    """An order for one robot, to publish as an Assignment."""
+
+    robot: str
+    partition: int
+    standby: bool
+    reason: Reason
+    detail: str
+
+
+@dataclass
+class Team:
+    """
+    The leader's picture of the team and the search: the paper's {A, B, C, G, Sb}.
+
+    ``partition_status`` is B (index 0 = partition 1) and ``goal_achieved`` is G. A partition
+    is hazardous as soon as one of its blocks is reported hazardous, friendly once a block is
+    reported friendly and none hazardous. The leader does not know where survivors are: the
+    building file gives only how many there are (q); each distinct block where a survivor is
+    seen achieves the next goal.
+    """
+
+    building: Building
+    config: TeamConfig = field(default_factory=TeamConfig)
+    robots: dict[str, RobotRecord] = field(init=False)
+    block_status: dict[BlockId, BlockStatus] = field(init=False)
+    survivors_seen: list[BlockId] = field(init=False)
+    """Blocks where a survivor was reported, in order of report."""
+
+    def __post_init__(self) -> None:
+        self.robots = {robot.name: RobotRecord(robot.name, partition=robot.start[0])
+                       for robot in self.building.robots}
+        self.block_status = {block: BlockStatus.UNKNOWN for block in self.building.blocks}
+        self.survivors_seen = []
+
+    @property
+    def goal_achieved(self) -> list[bool]:
+        """Goal status (G): the first ``len(survivors_seen)`` goals are achieved."""
+        found = len(self.survivors_seen)
+        return [index < found for index in range(len(self.building.survivors))]
+
+    @property
+    def partition_status(self) -> list[BlockStatus]:
+        """Status of each partition (B), index 0 = partition 1."""
+        statuses = []
+        for partition in range(1, self.building.n_partitions + 1):
+            seen = {status for (p, _), status in self.block_status.items() if p == partition}
+            if BlockStatus.HAZARDOUS in seen:
+                statuses.append(BlockStatus.HAZARDOUS)
+            elif BlockStatus.FRIENDLY in seen:
+                statuses.append(BlockStatus.FRIENDLY)
+            else:
+                statuses.append(BlockStatus.UNKNOWN)
+        return statuses
+
+    def heartbeat(self, name: str, now_s: float, health: Health, energy: float,
+                  position: BlockId | None) -> Order | None:
+        """
+        Record a heartbeat; return an order if it changes the robot's standing.
+
+        :param name: robot name (must be one of the building's robots).
+        :param now_s: sim time the heartbeat was received [s].
+        :param health: the robot's reported health.
+        :param energy: remaining charge [0, 1], NaN if unknown.
+        :param position: reported block, or None if unknown.
+        :return: a standby order (fault, low fuel) or a recovery order, else None.
+        :raises KeyError: for a robot the building does not name.
+        """
+        robot = self.robots[name]
+        robot.last_heard_s = now_s
+        robot.energy = energy
+        robot.block = position
+        if health in (Health.FAULT, Health.LOW_FUEL):
+            reason = Reason.FAULT if health is Health.FAULT else Reason.LOW_FUEL
+            detail = 'reported a fault' if health is Health.FAULT else 'reported low fuel'
+            return self._fail(robot, reason, detail)
+        if robot.failed or robot.mode is RobotMode.UNKNOWN:
+            was_unknown = robot.mode is RobotMode.UNKNOWN
+            robot.failed = False
+            robot.mode = RobotMode.WORKING
+            robot.reason = 'heard' if was_unknown else 'heard again'
+            return Order(name, robot.partition, False,
+                         Reason.INITIAL if was_unknown else Reason.RECOVERED, robot.reason)
+        return None
+
+    def check_timeouts(self, now_s: float) -> list[Order]:
+        """
+        Fail every working robot not heard for the heartbeat timeout.
+
+        :param now_s: current sim time [s].
+        :return: one standby order per newly failed robot.
+        """
+        orders = []
+        for robot in self.robots.values():
+            if robot.failed or robot.last_heard_s is None:
+                continue
+            silent = now_s - robot.last_heard_s
+            if silent >= self.config.heartbeat_timeout_s:
+                orders.append(self._fail(robot, Reason.HEARTBEAT_LOST,
+                                         f'no heartbeat for {silent:.1f} s'))
+        return [order for order in orders if order is not None]
+
+    def _fail(self, robot: RobotRecord, reason: Reason, detail: str) -> Order | None:
+        if robot.failed:
+            return None
+        robot.failed = True
+        robot.mode = RobotMode.STANDBY
+        robot.reason = detail
+        return Order(robot.name, robot.partition, True, reason, detail)
+
+    def block_report(self, block: BlockId, status: BlockStatus, confidence: float,
+                     survivor_seen: bool) -> bool:
+        """
+        Fold one member's block report into B and G; return True if either changed.
+
+        A survivor seen in a block not reported before achieves the next goal.
+        Reports below ``min_confidence`` are ignored.
+
+        :raises KeyError: if the block is not in the building.
+        """
+        if block not in self.block_status:
+            raise KeyError(f'block {block} is not in building {self.building.name!r}')
+        if confidence < self.config.min_confidence or status is BlockStatus.UNKNOWN:
+            return False
+        changed = self.block_status[block] is not status
+        self.block_status[block] = status
+        if (survivor_seen and block not in self.survivors_seen
+                and len(self.survivors_seen) < len(self.building.survivors)):
+            self.survivors_seen.append(block)
+            changed = True
+        return changed
+
+    def assign(self, name: str, partition: int) -> None:
+        """Record that ``name`` now searches ``partition`` (1-based)."""
+        if not 1 <= partition <= self.building.n_partitions:
+            raise ValueError(f'partition {partition} is not in 1..{self.building.n_partitions}')
+        self.robots[name].partition = partition

@@ -1,0 +1,76 @@
+"""The leader's bookkeeping: failure by timeout, fault and low fuel; recovery; B and G."""
+
+import math
+
+from hrl_search_core.building import load_building
+from hrl_search_core.team import BlockStatus, Health, Reason, RobotMode, Team, TeamConfig
+import pytest
+
+BUILDING = load_building()
+
+
+def heard_team(now_s: float = 0.0) -> Team:
+    team = Team(BUILDING, TeamConfig(heartbeat_timeout_s=2.0))
+    for robot in BUILDING.robots:
+        order = team.heartbeat(robot.name, now_s, Health.OK, 1.0, robot.start)
+        assert order is not None and order.reason is Reason.INITIAL and not order.standby
+    return team
+
+
+def test_robots_start_in_their_start_partitions() -> None:
+    team = Team(BUILDING)
+    assert [r.partition for r in team.robots.values()] == [1, 1, 2]
+    assert all(r.mode is RobotMode.UNKNOWN for r in team.robots.values())
+
+
+def test_silence_for_the_timeout_fails_a_robot_once() -> None:
+    team = heard_team()
+    team.heartbeat('member_1', 1.0, Health.OK, 1.0, (1, 1))
+    team.heartbeat('member_3', 1.0, Health.OK, 1.0, (2, 1))
+    assert team.check_timeouts(1.9) == []
+    orders = team.check_timeouts(2.0)
+    assert [(o.robot, o.standby, o.reason) for o in orders] == [
+        ('member_2', True, Reason.HEARTBEAT_LOST)]
+    assert orders[0].detail == 'no heartbeat for 2.0 s'
+    assert team.robots['member_2'].failed and team.robots['member_2'].mode is RobotMode.STANDBY
+    assert team.check_timeouts(2.5) == []
+
+
+def test_a_failed_robot_heard_again_recovers() -> None:
+    team = heard_team()
+    team.check_timeouts(5.0)
+    order = team.heartbeat('member_2', 5.5, Health.OK, 0.5, (1, 3))
+    assert order is not None and order.reason is Reason.RECOVERED and not order.standby
+    assert not team.robots['member_2'].failed
+
+
+@pytest.mark.parametrize('health, reason', [(Health.FAULT, Reason.FAULT),
+                                            (Health.LOW_FUEL, Reason.LOW_FUEL)])
+def test_fault_or_low_fuel_puts_a_robot_on_standby(health: Health, reason: Reason) -> None:
+    team = heard_team()
+    order = team.heartbeat('member_1', 0.5, health, 0.05, (1, 1))
+    assert order is not None and order.standby and order.reason is reason
+    assert team.heartbeat('member_1', 1.0, health, 0.05, (1, 1)) is None
+
+
+def test_block_reports_set_partition_status_and_goals() -> None:
+    team = heard_team()
+    assert team.partition_status == [BlockStatus.UNKNOWN] * 2
+    assert team.block_report((2, 2), BlockStatus.FRIENDLY, 0.9, False)
+    assert team.partition_status == [BlockStatus.UNKNOWN, BlockStatus.FRIENDLY]
+    assert team.block_report((1, 3), BlockStatus.HAZARDOUS, 0.9, False)
+    assert team.block_report((1, 4), BlockStatus.FRIENDLY, 0.9, False)
+    assert team.partition_status == [BlockStatus.HAZARDOUS, BlockStatus.FRIENDLY]
+    assert not team.block_report((1, 5), BlockStatus.HAZARDOUS, 0.2, False)  # low confidence
+    assert team.goal_achieved == [False, False]
+    assert team.block_report((2, 4), BlockStatus.FRIENDLY, 0.9, True)
+    assert not team.block_report((2, 4), BlockStatus.FRIENDLY, 0.9, True)  # same survivor
+    assert team.goal_achieved == [True, False]
+
+
+def test_unknown_block_and_bad_config_are_refused() -> None:
+    with pytest.raises(KeyError):
+        heard_team().block_report((3, 1), BlockStatus.FRIENDLY, 1.0, False)
+    with pytest.raises(ValueError, match='heartbeat_timeout_s'):
+        TeamConfig(heartbeat_timeout_s=0.0)
+    assert math.isnan(Team(BUILDING).robots['member_1'].energy)

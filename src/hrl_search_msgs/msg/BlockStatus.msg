@@ -1,0 +1,15 @@
+# A member's classification of the block it is in, from its camera.
+# Published by each member on <robot>/block_status once per classified frame.
+
+# Block status, as in the paper (Bc, B): unknown, friendly or hazardous
+uint8 STATUS_UNKNOWN=0
+uint8 STATUS_FRIENDLY=1
+uint8 STATUS_HAZARDOUS=2
+
+std_msgs/Header header      # stamp: sim time of the camera frame that was classified
+string robot_name           # reporting robot, e.g. "member_1"
+uint16 partition            # partition of the block, 1-based
+uint16 block                # block within the partition, 1-based
+uint8 status 0              # one of STATUS_* above
+float32 confidence          # classifier confidence in status [0, 1]
+bool survivor_seen          # true if a survivor (goal) is seen in this block

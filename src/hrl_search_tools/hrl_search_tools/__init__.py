@@ -1,0 +1,1 @@
+"""hrl_search_tools package of hrl_search."""

@@ -1,0 +1,27 @@
+from setuptools import find_packages, setup
+
+PACKAGE = 'hrl_search_tools'
+
+setup(
+    name=PACKAGE,
+    version='0.1.0',
+    packages=find_packages(exclude=['test']),
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + PACKAGE]),
+        ('share/' + PACKAGE, ['package.xml']),
+    ],
+    install_requires=['setuptools'],
+    zip_safe=True,
+    maintainer='hrl_search maintainers',
+    maintainer_email='maintainers@hrl-search.org',
+    description=(
+        'Command-line tools of hrl_search built on plain rclpy: a topic echo that finds'
+        ' the topic type from the graph, and the mission runner behind scripts/demo.sh.'),
+    license='Apache-2.0',
+    entry_points={
+        'console_scripts': [
+            'echo = hrl_search_tools.echo:main',
+            'mission = hrl_search_tools.mission:main',
+        ],
+    },
+)

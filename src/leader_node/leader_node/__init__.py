@@ -1,0 +1,1 @@
+"""leader_node package of hrl_search."""

@@ -1,0 +1,1 @@
+"""member_node package of hrl_search."""

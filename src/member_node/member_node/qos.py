@@ -1,0 +1,32 @@
+"""QoS profiles of the member node, each a named decision."""
+
+from rclpy.duration import Duration
+from rclpy.qos import (
+    DurabilityPolicy, HistoryPolicy, qos_profile_sensor_data, QoSProfile, ReliabilityPolicy)
+
+# Camera frames: best effort, latest only; a stale frame is useless.
+CAMERA = qos_profile_sensor_data
+
+# The leader's orders: reliable and transient local, so a member that starts or restarts
+# late still gets its current order (must match the leader's publisher).
+ASSIGNMENT = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                        reliability=ReliabilityPolicy.RELIABLE,
+                        durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+# Moves and block reports are events the receiver must not miss.
+EVENTS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=20,
+                    reliability=ReliabilityPolicy.RELIABLE,
+                    durability=DurabilityPolicy.VOLATILE)
+
+
+def heartbeat_qos(period_s: float) -> QoSProfile:
+    """
+    Return the heartbeat publisher QoS, offering a deadline of one heartbeat period.
+
+    DDS matches a publisher only if its offered deadline is no longer than the subscriber's
+    requested one (the leader requests its heartbeat timeout), so offer the shortest.
+    """
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=5,
+                      reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.VOLATILE,
+                      deadline=Duration(seconds=period_s))
