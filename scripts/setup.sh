@@ -11,7 +11,7 @@
 # 3. The CMake path fix of shared/ros-on-pypi.md (wheel build paths in the *.cmake exports).
 # 4. colcon build of every package into ros_ws/install.
 # Each step is skipped when a stamp says its inputs have not changed, so a second run takes
-# a few seconds. --force redoes every step.
+# a few seconds and prints nothing. --force redoes every step; --quiet prints only errors.
 set -euo pipefail
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -28,7 +28,8 @@ for arg in "$@"; do
   esac
 done
 
-say() { ((QUIET)) || echo "[setup] $*"; }
+DID_WORK=0
+say() { DID_WORK=1; ((QUIET)) || echo "[setup] $*"; }
 die() { echo "[setup] error: $*" >&2; exit 1; }
 
 ros_mode() {
@@ -157,7 +158,8 @@ main() {
   install_python_packages
   fix_wheel_cmake_paths
   build_workspace
-  say "ready: ros_ws/install ($(ros_mode) ROS 2 Jazzy)"
+  ((DID_WORK)) && say "ready: ros_ws/install ($(ros_mode) ROS 2 Jazzy)"
+  return 0
 }
 
 main

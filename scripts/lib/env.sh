@@ -4,7 +4,7 @@
 
 HRL_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 export HRL_ROOT
-"$HRL_ROOT/scripts/setup.sh" --quiet
+"$HRL_ROOT/scripts/setup.sh" >&2
 
 set +u
 if [[ -f /opt/ros/jazzy/setup.bash && ( -d /opt/ros/jazzy || "${ROS_DISTRO:-}" == jazzy ) ]]; then

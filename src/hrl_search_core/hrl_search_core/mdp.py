@@ -29,12 +29,12 @@ class FactoredMDP(Protocol):
 
     @property
     def n_states(self) -> int:
-        """Number of states S."""
+        """Return the number of states S."""
         ...
 
     @property
     def n_actions(self) -> int:
-        """Number of actions A."""
+        """Return the number of actions A."""
         ...
 
     def q_backup(self, values: NDArray[np.float64], gamma: float) -> NDArray[np.float64]:
