@@ -9,6 +9,7 @@ find_package(std_msgs REQUIRED)
 set(msg_files
   "msg/Assignment.msg"
   "msg/BlockStatus.msg"
+  "msg/GroundTruth.msg"
   "msg/Heartbeat.msg"
   "msg/MoveCommand.msg"
   "msg/RobotState.msg"

@@ -224,8 +224,54 @@ class Team:
             changed = True
         return changed
 
+    def working_in(self, partition: int) -> list[str]:
+        """Return the working robots assigned to ``partition``, in building order."""
+        return [r.name for r in self.robots.values()
+                if not r.failed and r.mode is RobotMode.WORKING and r.partition == partition]
+
+    def cover_orphans(self) -> list[Order]:
+        """
+        Give each partition without a working robot one from a partition that has two.
+
+        While goals remain, every partition should have a searcher: when a failure (or a
+        standby order) leaves a partition with none, the first working robot of the partition
+        with the most working robots (at least two) is reassigned to it. The leader applies
+        this after its policy's action, so a failed robot's partition is always taken over
+        when the team can spare a robot.
+
+        :return: the reassignment orders, already recorded.
+        """
+        if all(self.goal_achieved):
+            return []
+        orders = []
+        for orphan in range(1, self.building.n_partitions + 1):
+            if self.working_in(orphan) or any(
+                    r.partition == orphan and r.mode is RobotMode.UNKNOWN
+                    for r in self.robots.values()):
+                continue  # searched, or its robot has not been heard from yet
+            donors = sorted(range(1, self.building.n_partitions + 1),
+                            key=lambda p: -len(self.working_in(p)))
+            if not donors or len(self.working_in(donors[0])) < 2:
+                continue
+            robot = self.working_in(donors[0])[0]
+            self.assign(robot, orphan)
+            orders.append(Order(robot, orphan, False, Reason.REASSIGNED,
+                                f'partition {orphan} has no working robot left'))
+        return orders
+
     def assign(self, name: str, partition: int) -> None:
-        """Record that ``name`` now searches ``partition`` (1-based)."""
+        """Record that ``name`` now searches ``partition`` (1-based), active."""
         if not 1 <= partition <= self.building.n_partitions:
             raise ValueError(f'partition {partition} is not in 1..{self.building.n_partitions}')
-        self.robots[name].partition = partition
+        robot = self.robots[name]
+        robot.partition = partition
+        if not robot.failed and robot.mode is RobotMode.STANDBY:
+            robot.mode = RobotMode.WORKING
+            robot.reason = 'active again'
+
+    def stand_by(self, name: str, detail: str) -> Order:
+        """Put a working robot on standby by order (``sb_i = 0``, ``a_i`` stays 1)."""
+        robot = self.robots[name]
+        robot.mode = RobotMode.STANDBY
+        robot.reason = detail
+        return Order(name, robot.partition, True, Reason.POLICY, detail)

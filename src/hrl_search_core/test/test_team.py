@@ -74,3 +74,38 @@ def test_unknown_block_and_bad_config_are_refused() -> None:
     with pytest.raises(ValueError, match='heartbeat_timeout_s'):
         TeamConfig(heartbeat_timeout_s=0.0)
     assert math.isnan(Team(BUILDING).robots['member_1'].energy)
+
+
+def test_a_failed_robots_partition_is_taken_over_when_a_robot_can_be_spared() -> None:
+    team = heard_team()
+    assert team.cover_orphans() == []
+    team.heartbeat('member_1', 1.0, Health.OK, 1.0, (1, 1))
+    team.heartbeat('member_2', 1.0, Health.OK, 1.0, (1, 3))
+    [lost] = team.check_timeouts(2.5)
+    assert lost.robot == 'member_3'
+    [order] = team.cover_orphans()
+    assert (order.robot, order.partition, order.standby, order.reason) == (
+        'member_1', 2, False, Reason.REASSIGNED)
+    assert team.robots['member_1'].partition == 2
+    assert team.cover_orphans() == []
+
+
+def test_no_takeover_without_a_spare_robot_or_once_goals_are_met() -> None:
+    team = heard_team()
+    team.heartbeat('member_3', 1.0, Health.OK, 1.0, (2, 1))
+    team.check_timeouts(2.5)  # both robots of partition 1 fail
+    assert team.cover_orphans() == []
+    done = heard_team()
+    done.block_report((2, 4), BlockStatus.FRIENDLY, 0.9, True)
+    done.block_report((1, 6), BlockStatus.FRIENDLY, 0.9, True)
+    done.heartbeat('member_1', 1.0, Health.OK, 1.0, (1, 1))
+    done.heartbeat('member_2', 1.0, Health.OK, 1.0, (1, 3))
+    done.check_timeouts(2.5)
+    assert done.cover_orphans() == []
+
+
+def test_a_partition_whose_robot_is_not_heard_yet_is_no_orphan() -> None:
+    team = Team(BUILDING)
+    team.heartbeat('member_1', 0.0, Health.OK, 1.0, (1, 1))
+    team.heartbeat('member_2', 0.0, Health.OK, 1.0, (1, 3))
+    assert team.cover_orphans() == []

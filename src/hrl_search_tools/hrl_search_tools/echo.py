@@ -95,13 +95,14 @@ class TopicEcho(Node):
         """Wait up to ``timeout_s`` for a publisher of the topic; return its type name."""
         topic = self.resolve_topic_name(self._topic)
         deadline = time.monotonic() + timeout_s
-        while True:
+        while rclpy.ok(context=self.context):
             for name, types in self.get_topic_names_and_types():
                 if name == topic and types:
                     return str(types[0])
             if time.monotonic() >= deadline:
                 return None
             time.sleep(TOPIC_WAIT_POLL_S)
+        return None
 
     def matching_qos(self) -> QoSProfile:
         """Return a QoS that every current publisher of the topic can talk to."""
@@ -155,11 +156,13 @@ def main(args: list[str] | None = None) -> int:
         type_name = options.message_type or node.resolve_type(
             options.timeout if options.timeout is not None else float('inf'))
         if type_name is None:
-            print(f'echo: no publisher of {options.topic} within {options.timeout} s',
-                  file=sys.stderr)
-            return 1
+            if rclpy.ok(context=node.context):
+                print(f'echo: no publisher of {options.topic} within {options.timeout} s',
+                      file=sys.stderr)
+                return 1
+            return 0
         node.subscribe(message_class(type_name))
-        while not node.done:
+        while not node.done and rclpy.ok(context=node.context):
             rclpy.spin_once(node, timeout_sec=0.1)
             if (options.timeout is not None and not node.received
                     and time.monotonic() - start > options.timeout):

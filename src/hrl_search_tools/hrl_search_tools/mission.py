@@ -1,37 +1,51 @@
 """
 The mission runner behind ``scripts/demo.sh``: start the team, watch it, stop it, report.
 
-Starts the leader and one member per robot of the building as separate processes (the
-installed executables, exactly what ``ros2 run`` would exec), watches ``/leader/team_state``
-until the timeout, stops every process it started (also on Ctrl-C) and prints a summary,
-then one JSON object as the last line.
+Solves (once, then cached) the policies every node will load, starts the sim, the leader
+and one member per robot of the building as separate processes (the installed
+executables, exactly what ``ros2 run`` would exec), watches the mission until every
+survivor is found, every robot is lost, or the timeout, stops every process it started
+(also on Ctrl-C) and prints a summary, then one JSON object as the last line. ``--kill
+ROBOT@SECONDS`` SIGKILLs a member's process at that sim time, to show the leader noticing.
 """
 
 from __future__ import annotations
 
 import argparse
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 import json
 import os
 from pathlib import Path
 import signal
 import subprocess
 import sys
+import threading
 import time
-from typing import Any
 
 from ament_index_python.packages import get_package_prefix
-from hrl_search_core.building import Building, default_building_path, load_building
-from hrl_search_msgs.msg import TeamState
+from hrl_search_core.building import Building, BuildingError, default_building_path
+from hrl_search_core.building import load_building
+from hrl_search_core.leader_mdp import LeaderMDP
+from hrl_search_core.member_mdp import MemberMDP
+from hrl_search_core.policy_cache import default_cache_dir, leader_q, member_values
+from hrl_search_msgs.msg import Assignment, BlockStatus, GroundTruth
+from hrl_search_sim.map_picture import draw_map
+from hrl_search_tools.mission_log import MissionLog, Truth
 import rclpy
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
-STOP_GRACE_S = 10.0
+REPORTS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+STOP_GRACE_S = 15.0
+PROGRESS_WIDTH = 30
+REASONS = {value: name[len('REASON_'):].lower() for name, value in vars(Assignment).items()
+           if name.startswith('REASON_') and isinstance(value, int)}
 
 
 def executable(package: str, name: str) -> str:
@@ -72,62 +86,161 @@ class TeamProcess:
         return self.process.returncode
 
 
-@dataclass
-class Observer:
-    """What the runner has seen of the team."""
-
-    team_state: TeamState | None = None
-    team_states: int = 0
-    heard: set[str] = field(default_factory=set)
-
-    def on_team_state(self, message: TeamState) -> None:
-        """Keep the latest team state and who has been heard."""
-        self.team_state = message
-        self.team_states += 1
-        self.heard.update(r.robot_name for r in message.robots if r.last_heard.sec or
-                          r.last_heard.nanosec)
-
-
-def team_processes(building: Building, building_file: str, log_dir: Path) -> list[TeamProcess]:
-    """Return the leader and member processes for the building."""
-    params = ['-p', f'building_file:={building_file}']
-    processes = [TeamProcess('leader', [executable('leader_node', 'leader'), '--ros-args',
-                                        *params], log_dir / 'leader.log')]
-    for name in building.robot_names:
-        processes.append(TeamProcess(
-            name, [executable('member_node', 'member'), '--ros-args', '-r', f'__ns:=/{name}',
-                   *params], log_dir / f'{name}.log'))
-    return processes
+def kill_spec(text: str) -> tuple[str, float]:
+    """Parse ``ROBOT@SECONDS`` for ``--kill``."""
+    robot, _, seconds = text.partition('@')
+    try:
+        return robot, float(seconds)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f'--kill takes ROBOT@SECONDS, got {text!r}') from None
 
 
 def parse_args(argv: list[str]) -> argparse.Namespace:
     """Parse the demo's command line."""
     parser = argparse.ArgumentParser(
-        prog='demo.sh', description='Run the hrl_search team on a building and report.')
+        prog='demo.sh', description='Run the hrl_search team on a building and report: sim, '
+        'leader and one member per robot, each its own process.')
     parser.add_argument('--building', default='', metavar='FILE',
                         help='building YAML (default: the embedded paper building)')
-    parser.add_argument('--timeout', type=float, default=10.0, metavar='S',
-                        help='stop after S seconds of wall time (default 10)')
-    parser.add_argument('--log-dir', default='', metavar='DIR',
-                        help='where node logs go (default: a new folder under runs/)')
+    parser.add_argument('--seed', type=int, default=0, metavar='N',
+                        help='seed of the world (layout, fire, destruction) and of exploration')
+    parser.add_argument('--timeout', type=float, default=180.0, metavar='S',
+                        help='give up after S seconds of wall time (default 180)')
+    parser.add_argument('--kill', type=kill_spec, action='append', default=[],
+                        metavar='ROBOT@SECONDS',
+                        help='SIGKILL that member process at that sim time (repeatable)')
+    parser.add_argument('--real-time-factor', type=float, default=2.0, metavar='X',
+                        help='sim seconds per wall second (default 2)')
+    parser.add_argument('--run-dir', default='', metavar='DIR',
+                        help='where node logs and the map go (default: runs/<time>-seed<N>)')
+    parser.add_argument('--cache-dir', default='', metavar='DIR',
+                        help='policy and Q-table cache (default: $XDG_CACHE_HOME/hrl_search)')
     return parser.parse_args(argv)
 
 
-def run(options: argparse.Namespace) -> dict[str, Any]:
-    """Run one mission and return its summary."""
+def announce_solve(what: str, expected_s: float, work: threading.Thread) -> None:
+    """
+    Run ``work``; if it takes more than a second, show its progress on stderr.
+
+    The bar is scaled to the expected time (the solvers report no progress); on a
+    terminal it is redrawn in place, elsewhere only the start and the end are written.
+    """
+    start = time.monotonic()
+    work.start()
+    work.join(1.0)
+    if work.is_alive() and not sys.stderr.isatty():
+        sys.stderr.write(f'{what}, about {expected_s:.0f} s...\n')
+    while work.is_alive():
+        work.join(0.5)
+        if sys.stderr.isatty():
+            elapsed = time.monotonic() - start
+            bar = '#' * int(min(elapsed / expected_s, 0.99) * PROGRESS_WIDTH)
+            sys.stderr.write(f'\r{what} [{bar:<{PROGRESS_WIDTH}}] {elapsed:4.0f} s')
+            sys.stderr.flush()
+    if time.monotonic() - start > 1.0:
+        sys.stderr.write(f'\r{what} [{"#" * PROGRESS_WIDTH}] done in '
+                         f'{time.monotonic() - start:.0f} s, cached\n')
+
+
+def prepare_policies(building: Building, cache_dir: Path) -> None:
+    """Solve the member and leader models once (cached) before the nodes load them."""
+    member = MemberMDP(building)
+    work = threading.Thread(target=member_values, args=(member,),
+                            kwargs={'cache_dir': cache_dir})
+    announce_solve(f'one-time solve of the member MDP ({member.n_states:,} states)', 60.0, work)
+    leader = LeaderMDP.for_building(building)
+    work = threading.Thread(target=leader_q, args=(leader, 'q_learning'),
+                            kwargs={'cache_dir': cache_dir})
+    announce_solve(f'one-time eq. (8) training of the leader policy ({leader.n_states:,} '
+                   'states)', 10.0, work)
+
+
+def team_processes(building: Building, options: argparse.Namespace, building_file: str,
+                   cache_dir: Path, run_dir: Path) -> list[TeamProcess]:
+    """Return the sim, leader and member processes for the building."""
+    common = ['-p', f'building_file:={building_file}']
+    timed = [*common, '-p', 'use_sim_time:=true']
+    processes = [
+        TeamProcess('sim', [executable('hrl_search_sim', 'sim'), '--ros-args', *common,
+                            '-p', f'seed:={options.seed}',
+                            '-p', f'real_time_factor:={options.real_time_factor}'],
+                    run_dir / 'sim.log'),
+        TeamProcess('leader', [executable('leader_node', 'leader'), '--ros-args', *timed,
+                               '-p', f'cache_dir:={cache_dir}'], run_dir / 'leader.log')]
+    qtables = cache_dir / 'qtables' / building.name
+    for name in building.robot_names:
+        processes.append(TeamProcess(
+            name, [executable('member_node', 'member'), '--ros-args', '-r', f'__ns:=/{name}',
+                   *timed, '-p', f'seed:={options.seed}', '-p', f'cache_dir:={cache_dir}',
+                   '-p', f'qtable_dir:={qtables}'], run_dir / f'{name}.log'))
+    return processes
+
+
+def truth_of(message: GroundTruth, sim_time_s: float) -> Truth:
+    """Return the pure Truth of a GroundTruth message."""
+    blocks = list(zip(message.block_partition, message.block_number))
+    return Truth(
+        sim_time_s=sim_time_s, step=message.step,
+        block_status=dict(zip(blocks, message.block_status)),
+        survivors=frozenset(b for b, s in zip(blocks, message.survivor_present) if s),
+        positions={n: (p, b) for n, p, b in zip(message.robot_names, message.robot_partition,
+                                                message.robot_block)},
+        alive=dict(zip(message.robot_names, message.robot_alive)),
+        moves=dict(zip(message.robot_names, (int(m) for m in message.robot_moves))))
+
+
+class MissionObserver(Node):
+    """Listen to the mission (ground truth, reports, orders) and fill a MissionLog."""
+
+    def __init__(self, building: Building, context: Context) -> None:
+        super().__init__('mission', context=context,
+                         parameter_overrides=[Parameter('use_sim_time', value=True)])
+        self.log = MissionLog(building)
+        self.create_subscription(GroundTruth, '/sim/ground_truth', self._on_truth, LATCHED)
+        for name in building.robot_names:
+            self.create_subscription(BlockStatus, f'/{name}/block_status', self._on_report,
+                                     REPORTS)
+            self.create_subscription(Assignment, f'/{name}/assignment', self._on_order, LATCHED)
+
+    def sim_time_s(self) -> float:
+        """Return the current sim time [s]."""
+        return self.get_clock().now().nanoseconds * 1e-9
+
+    def _on_truth(self, message: GroundTruth) -> None:
+        stamp = message.header.stamp
+        self.log.on_truth(truth_of(message, stamp.sec + stamp.nanosec * 1e-9))
+
+    def _on_report(self, message: BlockStatus) -> None:
+        self.log.on_report((message.partition, message.block), message.status,
+                           message.survivor_seen)
+
+    def _on_order(self, message: Assignment) -> None:
+        if message.mode == Assignment.MODE_STANDBY:
+            stamp = message.header.stamp
+            self.log.on_standby(message.robot_name, stamp.sec + stamp.nanosec * 1e-9,
+                                f'{REASONS.get(message.reason, "unknown")}: {message.detail}')
+
+
+def run(options: argparse.Namespace) -> tuple[dict[str, object], str]:
+    """Run one mission; return its summary and a human-readable report."""
     building_file = str(Path(options.building).resolve() if options.building
                         else default_building_path())
     building = load_building(building_file)
-    log_dir = Path(options.log_dir or Path('runs') / time.strftime('%Y%m%d-%H%M%S'))
-    log_dir.mkdir(parents=True, exist_ok=True)
-    processes = team_processes(building, building_file, log_dir)
+    for robot, _ in options.kill:
+        building.robot(robot)
+    cache_dir = Path(options.cache_dir) if options.cache_dir else default_cache_dir()
+    run_dir = Path(options.run_dir or Path('runs') /
+                   f'{time.strftime("%Y%m%d-%H%M%S")}-seed{options.seed}')
+    run_dir.mkdir(parents=True, exist_ok=True)
+    prepare_policies(building, cache_dir)
+    processes = team_processes(building, options, building_file, cache_dir, run_dir)
+    members = {p.name: p for p in processes if p.name in building.robot_names}
+    kills = sorted((seconds, robot) for robot, seconds in options.kill)
     context = Context()
     rclpy.init(context=context)
-    observer = Observer()
-    node = Node('mission', context=context)
-    node.create_subscription(TeamState, '/leader/team_state', observer.on_team_state, LATCHED)
+    observer = MissionObserver(building, context)
     executor = SingleThreadedExecutor(context=context)
-    executor.add_node(node)
+    executor.add_node(observer)
     start = time.monotonic()
     exit_reason = 'timeout'
     try:
@@ -135,32 +248,44 @@ def run(options: argparse.Namespace) -> dict[str, Any]:
             process.start()
         while time.monotonic() - start < options.timeout:
             executor.spin_once(timeout_sec=0.1)
-            if observer.heard >= set(building.robot_names):
-                exit_reason = 'all robots heard'
+            while kills and observer.sim_time_s() >= kills[0][0]:
+                _, robot = kills.pop(0)
+                members[robot].signal(signal.SIGKILL)
+                observer.log.killed.add(robot)
+            reason = observer.log.exit_reason()
+            if reason is not None:
+                exit_reason = reason
                 break
     except KeyboardInterrupt:
         exit_reason = 'interrupted'
     finally:
-        codes = {process.name: process.stop() for process in processes}
-        node.destroy_node()
+        for process in processes:
+            process.stop()
+        observer.destroy_node()
         rclpy.try_shutdown(context=context)
-    return {
-        'robots': building.robot_names,
-        'robots_heard': sorted(observer.heard),
-        'team_states': observer.team_states,
-        'exit_codes': codes,
-        'wall_time_s': round(time.monotonic() - start, 2),
-        'exit_reason': exit_reason,
-        'log_dir': str(log_dir),
-    }
+    log = observer.log
+    truth = log.truth
+    map_png = draw_map(building, truth.block_status if truth else {}, log.believed, log.tracks,
+                       {b: b in log.found for b in building.survivors}, run_dir / 'map.png')
+    summary = log.summary(exit_reason, time.monotonic() - start, str(map_png))
+    report = (f'{summary["exit_reason"]}: {summary["survivors_found"]} of '
+              f'{summary["survivors_total"]} survivors found in {summary["sim_time_s"]} s sim '
+              f'({summary["wall_time_s"]} s wall); robots lost: '
+              f'{", ".join(log.robots_lost) or "none"}; standby orders: '
+              f'{len(log.standby_events)}; {log.frames_classified} frames classified, '
+              f'accuracy {summary["classification_accuracy"]}; map {map_png}; '
+              f'node logs in {run_dir}')
+    return summary, report
 
 
 def main(args: list[str] | None = None) -> int:
-    """Run the demo; return 0 if every robot was heard by the leader."""
+    """Run the demo; return 0 when every survivor was found."""
     options = parse_args(sys.argv[1:] if args is None else args)
-    summary = run(options)
-    print(f'heard {len(summary["robots_heard"])} of {len(summary["robots"])} robots '
-          f'through the leader in {summary["wall_time_s"]} s ({summary["exit_reason"]}); '
-          f'logs in {summary["log_dir"]}')
+    try:
+        summary, report = run(options)
+    except (BuildingError, FileNotFoundError, KeyError) as error:
+        print(f'demo: {error}', file=sys.stderr)
+        return 2
+    print(report)
     print(json.dumps(summary))
-    return 0 if summary['robots_heard'] == sorted(summary['robots']) else 1
+    return 0 if summary['exit_reason'] == 'all survivors found' else 1

@@ -1,10 +1,16 @@
-"""Leader robot node: ROS glue around hrl_search_core.team (and the leader policy)."""
+"""Leader robot node: ROS glue around hrl_search_core.team and leader_policy."""
 
 from __future__ import annotations
 
 from functools import partial
+from pathlib import Path
+import sys
 
 from hrl_search_core.building import Building, load_building
+from hrl_search_core.leader_mdp import LeaderMDP
+from hrl_search_core.leader_policy import LeaderPolicy
+from hrl_search_core.node_help import node_help, wants_help
+from hrl_search_core.policy_cache import default_cache_dir, LEADER_POLICIES, leader_q
 from hrl_search_core.team import Order, Team, TeamConfig
 from hrl_search_msgs.msg import Assignment, BlockStatus, Heartbeat, TeamState
 from leader_node.conversions import (
@@ -20,7 +26,7 @@ from rclpy.publisher import Publisher
 WARN_THROTTLE_S = 5.0
 
 
-def _seconds(low: float, high: float, description: str, read_only: bool = False
+def _seconds(low: float, high: float, description: str, read_only: bool = True
              ) -> ParameterDescriptor:
     return ParameterDescriptor(
         description=description, read_only=read_only,
@@ -28,7 +34,14 @@ def _seconds(low: float, high: float, description: str, read_only: bool = False
 
 
 class LeaderNode(Node):
-    """Track the members' heartbeats and reports, order standby and reassignments."""
+    """
+    Track the members' heartbeats and reports, order standby and reassignments.
+
+    Every ``heartbeat_period`` the leader fails silent members (``a_i = 0``, standby) and
+    gives a partition left without a working robot to one from a partition that has two.
+    Every ``decision_period`` it takes the action its leader policy picks on its MDP state
+    ``{A, B, C, G, Sb}`` (eq. 1-3). Orders go out on ``/<robot>/assignment``, latched.
+    """
 
     def __init__(self) -> None:
         super().__init__('leader')
@@ -47,8 +60,24 @@ class LeaderNode(Node):
         state_period = self.declare_parameter(
             'team_state_period', 1.0, _seconds(
                 0.05, 60.0, 'Period of /leader/team_state [s, sim time]')).value
+        decision_period = self.declare_parameter(
+            'decision_period', 1.0, _seconds(
+                0.05, 600.0, "Period of the leader policy's decisions [s, sim time]")).value
+        policy_kind = self.declare_parameter(
+            'policy', 'q_learning', ParameterDescriptor(
+                description='Leader policy: q_learning (eq. 8 trained on the leader MDP, '
+                            'from its solution) or mdp (value iteration)', read_only=True,
+                additional_constraints=f'one of {", ".join(LEADER_POLICIES)}')).value
+        cache_dir = self.declare_parameter(
+            'cache_dir', '', ParameterDescriptor(
+                description='Folder of cached policies; empty = $XDG_CACHE_HOME/hrl_search',
+                read_only=True)).value
         self._building: Building = load_building(building_file)
         self._team = Team(self._building, TeamConfig(heartbeat_timeout_s=timeout))
+        mdp = LeaderMDP.for_building(self._building)
+        q, computed = leader_q(mdp, policy_kind,
+                               cache_dir=Path(cache_dir) if cache_dir else default_cache_dir())
+        self._policy = LeaderPolicy(mdp, q)
         self._last_action = 0
         self.dropped_messages = 0
 
@@ -65,10 +94,13 @@ class LeaderNode(Node):
                                      partial(self._on_block_status, name), REPORTS)
         self._check_timer = self.create_timer(check_period, self._on_check)
         self._state_timer = self.create_timer(state_period, self._publish_team_state)
+        self._decision_timer = self.create_timer(decision_period, self._on_decide)
         self.get_logger().info(
             f'leading {len(self._building.robots)} robots in building '
             f'{self._building.name!r} ({self._building.n_partitions} partitions, '
-            f'{len(self._building.survivors)} goals); heartbeat timeout {timeout} s')
+            f'{len(self._building.survivors)} goals); heartbeat timeout {timeout} s; '
+            f'{policy_kind} policy over {mdp.n_states:,} states'
+            f'{" (computed now, cached)" if computed else " (from cache)"}')
 
     @property
     def team(self) -> Team:
@@ -92,7 +124,7 @@ class LeaderNode(Node):
             return
         order = self._team.heartbeat(robot, self._now_s(), health, energy, position)
         if order is not None:
-            self._send([order])
+            self._send([order] + self._team.cover_orphans())
 
     def _on_block_status(self, robot: str, message: BlockStatus) -> None:
         try:
@@ -104,7 +136,15 @@ class LeaderNode(Node):
             self._publish_team_state()
 
     def _on_check(self) -> None:
-        self._send(self._team.check_timeouts(self._now_s()))
+        orders = self._team.check_timeouts(self._now_s())
+        self._send(orders + self._team.cover_orphans())
+
+    def _on_decide(self) -> None:
+        if all(robot.last_heard_s is None for robot in self._team.robots.values()):
+            return  # nobody to lead yet
+        action, orders = self._policy.decide(self._team)
+        self._last_action = action + 1
+        self._send(orders + self._team.cover_orphans())
 
     def _on_deadline_missed(self, info: QoSRequestedDeadlineMissedInfo) -> None:
         self.get_logger().debug(f'heartbeat deadline missed ({info.total_count} in all)')
@@ -112,9 +152,12 @@ class LeaderNode(Node):
     def _send(self, orders: list[Order]) -> None:
         stamp = self.get_clock().now().to_msg()
         for order in orders:
-            level = self.get_logger().warning if order.standby else self.get_logger().info
-            mode = 'standby' if order.standby else f'partition {order.partition}'
-            level(f'{order.robot}: {mode} ({order.reason.name.lower()}: {order.detail})')
+            if order.standby:
+                self.get_logger().warning(f'{order.robot}: standby '
+                                          f'({order.reason.name.lower()}: {order.detail})')
+            else:
+                self.get_logger().info(f'{order.robot}: partition {order.partition} '
+                                       f'({order.reason.name.lower()}: {order.detail})')
             self._assignment_pubs[order.robot].publish(order_to_msg(order, stamp))
         if orders:
             self._publish_team_state()
@@ -126,7 +169,11 @@ class LeaderNode(Node):
 
 def main(args: list[str] | None = None) -> None:
     """Run the leader node until Ctrl-C or shutdown."""
-    rclpy.init(args=args)
+    argv = sys.argv if args is None else args
+    if wants_help(argv):
+        print(node_help('leader_node', 'leader', LeaderNode.__doc__ or '', 'leader.yaml'))
+        return
+    rclpy.init(args=argv)
     node = LeaderNode()
     try:
         rclpy.spin(node)

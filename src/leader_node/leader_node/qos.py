@@ -9,10 +9,11 @@ LATCHED = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                      reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
-# Block reports are events: keep a few in case several arrive between callbacks.
-REPORTS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=20,
+# Block reports: the members keep their last 100 for late joiners (transient local); ask
+# for them, so a leader that starts or restarts late still learns what was seen.
+REPORTS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
                      reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.VOLATILE)
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 def heartbeat_qos(timeout_s: float) -> QoSProfile:

@@ -7,13 +7,20 @@ from rclpy.qos import (
 # Camera frames: best effort, latest only; a stale frame is useless.
 CAMERA = qos_profile_sensor_data
 
-# The leader's orders: reliable and transient local, so a member that starts or restarts
-# late still gets its current order (must match the leader's publisher).
-ASSIGNMENT = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
-                        reliability=ReliabilityPolicy.RELIABLE,
-                        durability=DurabilityPolicy.TRANSIENT_LOCAL)
+# The leader's orders and team state, and the sim's battery reports: reliable and transient
+# local, so a member that starts or restarts late still gets the current value (they must
+# match the publishers' profiles).
+LATCHED = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                     reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
-# Moves and block reports are events the receiver must not miss.
+# Block reports: events the leader must not miss, kept for a leader or tool that joins
+# late (a robot may see a survivor once, seconds after start, before discovery completes).
+REPORTS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
+                     reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+# Moves are commands the sim must not miss.
 EVENTS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=20,
                     reliability=ReliabilityPolicy.RELIABLE,
                     durability=DurabilityPolicy.VOLATILE)

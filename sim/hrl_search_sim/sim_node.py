@@ -1,0 +1,219 @@
+"""Sim node: ROS glue around hrl_search_sim.world, and the owner of /clock."""
+
+from __future__ import annotations
+
+from functools import partial
+import sys
+
+from builtin_interfaces.msg import Time
+from hrl_search_core.building import Building, load_building, Move
+from hrl_search_core.node_help import node_help, wants_help
+from hrl_search_msgs.msg import GroundTruth, MoveCommand
+from hrl_search_msgs.srv import InjectFault
+from hrl_search_sim.conversions import (
+    battery_to_msg, image_to_msg, seconds_to_time, truth_to_msg)
+from hrl_search_sim.world import BurningBuildingWorld, SensorFault, WorldParams
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+import rclpy
+from rclpy.clock import Clock, ClockType
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.publisher import Publisher
+from rclpy.qos import (
+    DurabilityPolicy, HistoryPolicy, qos_profile_sensor_data, QoSProfile, ReliabilityPolicy)
+from rosgraph_msgs.msg import Clock as ClockMsg
+from sensor_msgs.msg import BatteryState, Image
+
+WARN_THROTTLE_S = 5.0
+
+# Ground truth is for evaluation tools that may start late: latch the latest.
+LATCHED = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                     reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+# Moves are commands the sim must not miss.
+COMMANDS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=20,
+                      reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.VOLATILE)
+# /clock as rclpy's time source subscribes to it (reliable, depth 1 would also do).
+CLOCK = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                   reliability=ReliabilityPolicy.RELIABLE,
+                   durability=DurabilityPolicy.VOLATILE)
+
+
+def _float(low: float, high: float, description: str) -> ParameterDescriptor:
+    return ParameterDescriptor(
+        description=description, read_only=True,
+        floating_point_range=[FloatingPointRange(from_value=low, to_value=high)])
+
+
+def _int(low: int, high: int, description: str) -> ParameterDescriptor:
+    return ParameterDescriptor(description=description, read_only=True,
+                               integer_range=[IntegerRange(from_value=low, to_value=high)])
+
+
+class SimNode(Node):
+    """Run the burning building: /clock, cameras, batteries, moves, fire, faults, truth."""
+
+    def __init__(self) -> None:
+        super().__init__('sim')
+        declare = self.declare_parameter
+        building_file = declare('building_file', '', ParameterDescriptor(
+            description='Building YAML shared by sim, leader and members; '
+                        'empty = the embedded paper building', read_only=True)).value
+        params = WorldParams(
+            camera_width=declare('camera_width', 160, _int(8, 4096, 'Camera width [px]')).value,
+            camera_height=declare('camera_height', 120,
+                                  _int(8, 4096, 'Camera height [px]')).value,
+            destroy_probability=declare('destroy_probability', 0.02, _float(
+                0.0, 1.0, 'Chance per world step that a robot in a burning block is '
+                'destroyed [0, 1]')).value,
+            energy_per_move=declare('energy_per_move', 0.01, _float(
+                0.0, 1.0, 'Battery spent per move [fraction of full]')).value,
+            energy_per_stay=declare('energy_per_stay', 0.002, _float(
+                0.0, 1.0, 'Battery spent per Stay [fraction of full]')).value,
+            distractor_density=declare('distractor_density', 0.4, _float(
+                0.0, 1.0, 'Chance a friendly block holds each kind of distractor [0, 1]')).value,
+            seed=declare('seed', 0, _int(0, 2**31 - 1, 'Seed of layout, fire and faults')).value)
+        self._real_time_factor = declare('real_time_factor', 2.0, _float(
+            0.05, 100.0, 'Sim seconds per wall second (lower it on a slow machine) [1]')).value
+        self._tick_s = declare('tick_period', 0.02, _float(
+            0.001, 1.0, 'Wall time between /clock ticks [s]')).value
+        self._camera_period_s = declare('camera_period', 0.5, _float(
+            0.01, 60.0, 'Sim time between two frames of each camera [s]')).value
+        self._step_period_s = declare('world_step_period', 1.0, _float(
+            0.01, 600.0, 'Sim time between world steps (fire spread, destruction) [s]')).value
+        self._battery_period_s = declare('battery_period', 1.0, _float(
+            0.01, 600.0, 'Sim time between battery reports [s]')).value
+
+        self._building: Building = load_building(building_file)
+        self._world = BurningBuildingWorld(self._building, params)
+        self._names = self._building.robot_names
+        self._sim_time_s = 0.0
+        self._next_frame_s = self._next_step_s = self._next_battery_s = 0.0
+        self._moves = dict.fromkeys(self._names, 0)
+        self._hung: set[str] = set()
+        self._truth_dirty = True
+        self.dropped_messages = 0
+
+        self._clock_pub = self.create_publisher(ClockMsg, '/clock', CLOCK)
+        self._truth_pub = self.create_publisher(GroundTruth, '/sim/ground_truth', LATCHED)
+        self._image_pubs: dict[str, Publisher] = {}
+        self._battery_pubs: dict[str, Publisher] = {}
+        for name in self._names:
+            self._image_pubs[name] = self.create_publisher(
+                Image, f'/{name}/camera/image_raw', qos_profile_sensor_data)
+            self._battery_pubs[name] = self.create_publisher(
+                BatteryState, f'/{name}/battery', LATCHED)
+            self.create_subscription(MoveCommand, f'/{name}/cmd_move',
+                                     partial(self._on_move, name), COMMANDS)
+        self._fault_srv = self.create_service(InjectFault, '/sim/inject_fault', self._on_fault)
+        # The sim makes sim time, so its own timer runs on the steady wall clock.
+        self._tick_timer = self.create_timer(
+            self._tick_s, self._on_tick, clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self.get_logger().info(
+            f'world {self._building.name!r}: {len(self._building.blocks)} blocks, '
+            f'{len(self._names)} robots, {self._world.body_count} bodies, seed {params.seed}; '
+            f'{self._real_time_factor}x real time, frames every {self._camera_period_s} s')
+
+    def _stamp(self) -> Time:
+        return seconds_to_time(self._sim_time_s)
+
+    def _on_tick(self) -> None:
+        self._sim_time_s += self._tick_s * self._real_time_factor
+        stamp = self._stamp()
+        self._clock_pub.publish(ClockMsg(clock=stamp))
+        if self._sim_time_s >= self._next_step_s:
+            self._next_step_s += self._step_period_s
+            self._world_step()
+        if self._sim_time_s >= self._next_frame_s:
+            self._next_frame_s += self._camera_period_s
+            self._publish_frames()
+        if self._sim_time_s >= self._next_battery_s:
+            self._next_battery_s += self._battery_period_s
+            self._publish_batteries()
+        if self._truth_dirty:
+            self._truth_pub.publish(truth_to_msg(self._world.ground_truth(), self._moves, stamp))
+            self._truth_dirty = False
+
+    def _world_step(self) -> None:
+        result = self._world.step()
+        for block in result.ignited:
+            self.get_logger().info(f'fire spreads to block {block[0]}.{block[1]}')
+        for name in result.destroyed:
+            self.get_logger().warning(f'{name} destroyed by fire')
+            self._battery_pubs[name].publish(
+                battery_to_msg(self._world.robot_state(name), self._stamp(), name))
+        self._truth_dirty = True
+
+    def _publish_frames(self) -> None:
+        stamp = self._stamp()
+        for name in self._names:
+            if self._world.robot_state(name).alive and name not in self._hung:
+                self._image_pubs[name].publish(
+                    image_to_msg(self._world.render(name), stamp, f'{name}/camera'))
+
+    def _publish_batteries(self) -> None:
+        stamp = self._stamp()
+        for name in self._names:
+            self._battery_pubs[name].publish(
+                battery_to_msg(self._world.robot_state(name), stamp, name))
+
+    def _on_move(self, robot: str, message: MoveCommand) -> None:
+        if message.robot_name != robot or not Move.LEFT <= message.action <= Move.STAY:
+            self.dropped_messages += 1
+            self.get_logger().warning(
+                f'dropped a malformed move on /{robot}/cmd_move (robot_name '
+                f'{message.robot_name!r}, action {message.action}); '
+                f'{self.dropped_messages} dropped so far', throttle_duration_sec=WARN_THROTTLE_S)
+            return
+        if robot in self._hung:
+            return
+        self._world.move(robot, Move(message.action))
+        self._moves[robot] += 1
+        self._truth_dirty = True
+
+    def _on_fault(self, request: InjectFault.Request,
+                  response: InjectFault.Response) -> InjectFault.Response:
+        robot, fault = request.robot_name, request.fault
+        if robot not in self._moves:
+            response.success, response.message = False, f'no robot {robot!r}'
+            return response
+        if fault == InjectFault.Request.FAULT_DESTROY:
+            self._world.destroy(robot)
+        elif fault == InjectFault.Request.FAULT_FREEZE:
+            self._world.freeze(robot)
+            self._hung.add(robot)
+        elif fault == InjectFault.Request.FAULT_DRAIN_BATTERY:
+            self._world.drain_battery(robot)
+        elif fault == InjectFault.Request.FAULT_SENSOR:
+            self._world.sensor_fault(robot, SensorFault.NOISE)
+        else:
+            response.success, response.message = False, f'unknown fault {fault}'
+            return response
+        self._publish_batteries()
+        self._truth_dirty = True
+        response.success, response.message = True, f'fault {fault} injected into {robot}'
+        self.get_logger().warning(response.message)
+        return response
+
+    def destroy_node(self) -> None:
+        """Close the PyBullet client with the node."""
+        self._world.close()
+        super().destroy_node()
+
+
+def main(args: list[str] | None = None) -> None:
+    """Run the sim node until Ctrl-C or shutdown."""
+    argv = sys.argv if args is None else args
+    if wants_help(argv):
+        print(node_help('hrl_search_sim', 'sim', SimNode.__doc__ or '', 'sim.yaml'))
+        return
+    rclpy.init(args=argv)
+    node = SimNode()
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()

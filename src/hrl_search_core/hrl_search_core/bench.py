@@ -1,0 +1,207 @@
+"""
+Solver and learner benchmarks: ``python -m hrl_search_core.bench solver``.
+
+Prints one JSON object per line: per model and size ``model``, ``states``,
+``actions``, ``transitions`` (nonzero successor entries (s, a, s') the model
+implies; our solvers store none of them, only ``factor_entries`` table
+entries), ``solver_s``, ``sweeps``, ``peak_mb``; for the leader at the paper's
+size also ``pymdptoolbox_s``, ``ratio`` (theirs over ours) and
+``policies_agree``; then Q-learning throughput lines. Each case runs in its own
+subprocess so ``peak_mb`` (its ``ru_maxrss``) is that case's alone.
+pymdptoolbox and scipy are benchmark-only dependencies
+(``ros_ws/requirements-bench.txt``), imported only inside the benchmark case.
+"""
+
+from __future__ import annotations
+
+import inspect
+import json
+import resource
+import subprocess
+import sys
+import time
+from typing import Any
+
+from hrl_search_core.solvers import DEFAULT_GAMMA, value_iteration
+import numpy as np
+
+
+LEADER_SIZES = [(3, 2, 2), (4, 2, 2), (3, 3, 2), (3, 3, 3), (4, 3, 2), (4, 3, 3)]
+"""(p agents, r partitions, q goals) of the leader runs; (3, 2, 2) is the paper's."""
+CASE_TIMEOUT_S = 600
+
+
+def _peak_mb() -> float:
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+def _leader_case(p: int, r: int, q: int, with_toolbox: bool) -> dict[str, Any]:
+    from hrl_search_core.leader_mdp import LeaderMDP
+
+    mdp = LeaderMDP(p, r, q)
+    start = time.perf_counter()
+    sol = value_iteration(mdp, DEFAULT_GAMMA, tol=1e-6, with_q=False)
+    solver_s = time.perf_counter() - start
+    row: dict[str, Any] = {
+        'model': 'leader', 'size': {'agents': p, 'partitions': r, 'goals': q},
+        'states': mdp.n_states, 'actions': mdp.n_actions,
+        'transitions': mdp.n_transitions(), 'factor_entries': mdp.n_factor_entries,
+        'solver_s': round(solver_s, 4), 'sweeps': sol.sweeps, 'converged': sol.converged}
+    if with_toolbox:
+        row.update(_toolbox(mdp, sol.policy, solver_s))
+    row['peak_mb'] = round(_peak_mb(), 1)
+    return row
+
+
+def _toolbox(mdp: Any, policy: np.ndarray, solver_s: float) -> dict[str, Any]:
+    import mdptoolbox.mdp
+    import scipy.sparse
+
+    n = mdp.n_states
+    matrices = []
+    for action in range(mdp.n_actions):
+        src, dst, prob = mdp.transition_entries(action)
+        matrices.append(scipy.sparse.csr_matrix((prob, (src, dst)), shape=(n, n)))
+    reward = mdp.q_backup(np.zeros(n), 0.0)
+    # pymdptoolbox stops when span(V_k+1 - V_k) < epsilon (1 - gamma) / gamma; this
+    # epsilon makes that threshold our tol, 1e-6.
+    epsilon = 1e-6 * DEFAULT_GAMMA / (1.0 - DEFAULT_GAMMA)
+    options: dict[str, Any] = {'epsilon': epsilon, 'max_iter': 100_000}
+    if 'skip_check' in inspect.signature(mdptoolbox.mdp.ValueIteration.__init__).parameters:
+        options['skip_check'] = True
+    else:
+        # 4.0-b3 on PyPI has no skip_check (newer sources do); its input check densifies
+        # the sparse matrices (minutes and 8 GB here), so it is skipped the same way.
+        setattr(getattr(mdptoolbox.mdp, '_util'), 'check', lambda *args: None)
+    vi = mdptoolbox.mdp.ValueIteration(matrices, reward, DEFAULT_GAMMA, **options)
+    start = time.perf_counter()
+    vi.run()
+    theirs_s = time.perf_counter() - start
+    theirs = np.asarray(vi.policy, dtype=np.int64)
+    q_ours = mdp.q_backup(np.asarray(vi.V, dtype=np.float64), DEFAULT_GAMMA)
+    rows = np.flatnonzero(theirs != policy)
+    gap = np.abs(q_ours[rows, policy[rows]] - q_ours[rows, theirs[rows]])
+    return {'pymdptoolbox_s': round(theirs_s, 4), 'pymdptoolbox_sweeps': int(vi.iter),
+            'ratio': round(theirs_s / solver_s, 2),
+            'policies_agree': bool(np.array_equal(theirs, policy)),
+            'policy_mismatches': int((theirs != policy).sum()),
+            'mismatch_max_q_gap': float(gap.max()) if gap.size else 0.0,
+            'policies_agree_up_to_ties': bool(gap.size == 0 or gap.max() < 1e-9)}
+
+
+def _member_case() -> dict[str, Any]:
+    from hrl_search_core.building import load_building
+    from hrl_search_core.member_mdp import MemberMDP
+
+    mdp: Any = MemberMDP(load_building())
+    start = time.perf_counter()
+    sol = value_iteration(mdp, DEFAULT_GAMMA, tol=1e-6, with_q=False)
+    solver_s = time.perf_counter() - start
+    transitions = mdp.n_transitions() if hasattr(mdp, 'n_transitions') else None
+    return {'model': 'member', 'size': {'building': 'paper-fig3'}, 'states': mdp.n_states,
+            'actions': mdp.n_actions, 'transitions': transitions,
+            'solver_s': round(solver_s, 4), 'sweeps': sol.sweeps,
+            'converged': sol.converged, 'peak_mb': round(_peak_mb(), 1)}
+
+
+def _learner_case() -> list[dict[str, Any]]:
+    from hrl_search_core.leader_mdp import LeaderMDP
+    from hrl_search_core.learners import EpsilonSchedule, LearnerConfig, QLearner, train_batch
+
+    mdp = LeaderMDP(3, 2, 2)
+    rows = []
+    for rule in ('eq7', 'eq8'):
+        config = LearnerConfig(rule=rule, epsilon=EpsilonSchedule(1.0, 0.1, 20))
+        values = np.zeros(mdp.n_states)
+        n_envs, n_steps = 100_000, 50
+        start = time.perf_counter()
+        result = train_batch(mdp, config, n_envs=n_envs, n_steps=n_steps,
+                             rng=np.random.default_rng(0), values=values)
+        elapsed = time.perf_counter() - start
+        rows.append({'model': 'leader', 'learner': f'batch_{rule}', 'states': mdp.n_states,
+                     'actions': mdp.n_actions, 'n_envs': n_envs,
+                     'updates': result.updates,
+                     'updates_per_s': round(result.updates / elapsed),
+                     'peak_mb': round(_peak_mb(), 1)})
+    learner = QLearner(mdp.n_states, mdp.n_actions)
+    rng = np.random.default_rng(0)
+    n = 200_000
+    s_arr = rng.integers(0, mdp.n_states, n)
+    a_arr = rng.integers(0, mdp.n_actions, n)
+    s_list, a_list = s_arr.tolist(), a_arr.tolist()
+    start = time.perf_counter()
+    for k in range(n - 1):
+        learner.update(s_list[k], a_list[k], 1.0, s_list[k + 1])
+    update_us = (time.perf_counter() - start) / (n - 1) * 1e6
+    start = time.perf_counter()
+    for k in range(n):
+        learner.act(s_list[k], rng)
+    act_us = (time.perf_counter() - start) / n * 1e6
+    rows.append({'model': 'leader', 'learner': 'per_step_eq7', 'states': mdp.n_states,
+                 'actions': mdp.n_actions, 'us_per_update': round(update_us, 2),
+                 'us_per_act': round(act_us, 2), 'peak_mb': round(_peak_mb(), 1)})
+    return rows
+
+
+def _run_case(args: list[str]) -> None:
+    kind = args[0]
+    if kind == 'leader':
+        p, r, q, toolbox = (int(x) for x in args[1:5])
+        print(json.dumps(_leader_case(p, r, q, bool(toolbox))))
+    elif kind == 'member':
+        print(json.dumps(_member_case()))
+    elif kind == 'learner':
+        for row in _learner_case():
+            print(json.dumps(row))
+    else:
+        raise SystemExit(f'unknown case {kind!r}')
+
+
+def _subprocess(args: list[str]) -> None:
+    cmd = [sys.executable, '-m', 'hrl_search_core.bench', '_case', *args]
+    try:
+        done = subprocess.run(cmd, capture_output=True, text=True, timeout=CASE_TIMEOUT_S,
+                              check=False)
+    except subprocess.TimeoutExpired:
+        print(json.dumps({'case': args, 'error': f'timeout after {CASE_TIMEOUT_S} s'}),
+              flush=True)
+        return
+    if done.returncode != 0:
+        tail = done.stderr.strip().splitlines()[-1:] or ['']
+        print(json.dumps({'case': args, 'error': f'exit {done.returncode}: {tail[0]}'}),
+              flush=True)
+        return
+    sys.stdout.write(done.stdout)
+    sys.stdout.flush()
+
+
+def main(argv: list[str] | None = None) -> int:
+    """
+    Run a benchmark and print JSON lines.
+
+    ``solver`` runs the leader sizes (the paper's with pymdptoolbox), the member
+    MDP of the paper's building and the Q-learning throughput cases; ``solver
+    --quick`` runs only the paper-size leader and the learners.
+
+    :param argv: command-line arguments.
+    :return: exit status.
+    """
+    args = sys.argv[1:] if argv is None else argv
+    if args and args[0] == '_case':
+        _run_case(args[1:])
+        return 0
+    if not args or args[0] != 'solver':
+        print('usage: python -m hrl_search_core.bench solver [--quick]', file=sys.stderr)
+        return 2
+    quick = '--quick' in args[1:]
+    sizes = LEADER_SIZES[:1] if quick else LEADER_SIZES
+    for p, r, q in sizes:
+        _subprocess(['leader', str(p), str(r), str(q), str(int((p, r, q) == (3, 2, 2)))])
+    if not quick:
+        _subprocess(['member'])
+    _subprocess(['learner'])
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,83 @@
+"""
+The leader's decisions: its MDP state from the team, and the action its policy picks.
+
+The leader node calls :meth:`LeaderPolicy.decide` every decision period. The state
+``{A, B, C, G, Sb}`` is read off :class:`~hrl_search_core.team.Team`; the action is the
+best one by the policy's Q-table among those that can be carried out (a failed robot
+cannot be assigned, a robot already in a partition is not assigned to it again, and one
+on standby is not put on standby again), so the policy never stalls on an impossible
+order; NOOP is always possible.
+"""
+
+from __future__ import annotations
+
+from hrl_search_core.leader_mdp import LeaderMDP, LeaderState
+from hrl_search_core.team import Order, Reason, RobotMode, Team
+import numpy as np
+from numpy.typing import NDArray
+
+
+class LeaderPolicy:
+    """
+    A greedy policy over a leader Q-table.
+
+    :param mdp: the leader MDP of the building (p robots, r partitions, q goals).
+    :param q: Q, shape (S, A), e.g. from :func:`hrl_search_core.policy_cache.leader_q`.
+    :raises ValueError: if ``q`` does not fit the model.
+    """
+
+    def __init__(self, mdp: LeaderMDP, q: NDArray[np.float64]) -> None:
+        """Keep the model and its table."""
+        if q.shape != (mdp.n_states, mdp.n_actions):
+            raise ValueError(f'Q has shape {q.shape}, the model needs '
+                             f'{(mdp.n_states, mdp.n_actions)}')
+        self.mdp = mdp
+        self.q = q
+
+    def state(self, team: Team) -> LeaderState:
+        """
+        Return the leader MDP state of the team.
+
+        A robot not heard from yet counts as working (the leader has no reason to think
+        otherwise); ``sb_i = 0`` for a robot on standby, for a failure or by order.
+        """
+        robots = list(team.robots.values())
+        return LeaderState(
+            working=tuple(0 if r.failed else 1 for r in robots),
+            partition_status=tuple(int(s) for s in team.partition_status),
+            assigned=tuple(r.partition for r in robots),
+            goals=tuple(int(g) for g in team.goal_achieved),
+            standby=tuple(0 if r.mode is RobotMode.STANDBY else 1 for r in robots))
+
+    def possible(self, team: Team) -> NDArray[np.bool_]:
+        """Return which actions can be carried out now, shape (A,)."""
+        p, r = self.mdp.n_agents, self.mdp.n_partitions
+        mask = np.zeros(self.mdp.n_actions, dtype=bool)
+        mask[self.mdp.noop] = True
+        for i, robot in enumerate(team.robots.values()):
+            if robot.failed or robot.mode is RobotMode.UNKNOWN:
+                continue
+            for j in range(1, r + 1):
+                mask[i * r + j - 1] = robot.partition != j or robot.mode is RobotMode.STANDBY
+            mask[p * r + i] = robot.mode is RobotMode.WORKING
+        return mask
+
+    def decide(self, team: Team) -> tuple[int, list[Order]]:
+        """
+        Pick the best possible action for the team's state and carry it out on ``team``.
+
+        :return: (the action, 0-based; the orders it gives, none for NOOP).
+        """
+        values = np.where(self.possible(team), self.q[self.mdp.encode(self.state(team))],
+                          -np.inf)
+        action = int(values.argmax())
+        p, r = self.mdp.n_agents, self.mdp.n_partitions
+        names = list(team.robots)
+        detail = f'policy action {self.mdp.action_name(action)}'
+        if action < p * r:
+            name, partition = names[action // r], action % r + 1
+            team.assign(name, partition)
+            return action, [Order(name, partition, False, Reason.POLICY, detail)]
+        if action < p * r + p:
+            return action, [team.stand_by(names[action - p * r], detail)]
+        return action, []

@@ -1,0 +1,146 @@
+"""
+Solve a model once, keep the answer on disk: the policies the nodes start from.
+
+A member starts its Q-table from the member MDP's value-iteration solution (about a minute
+for the paper's building); the leader starts from the leader MDP's solution or a Q-table
+trained on it. Each is cached under a key made from the building, the model parameters and
+the solver settings, so only the first run on a machine pays, and a change of any of them
+solves again. Files are written atomically: a crash leaves the old file or none.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+import hashlib
+import os
+from pathlib import Path
+import tempfile
+
+from hrl_search_core.building import Building
+from hrl_search_core.leader_mdp import LeaderMDP
+from hrl_search_core.learners import EpsilonSchedule, LearnerConfig, train_batch
+from hrl_search_core.member_mdp import MemberMDP
+from hrl_search_core.solvers import DEFAULT_GAMMA, value_iteration
+import numpy as np
+from numpy.typing import NDArray
+
+LEADER_POLICIES = ('q_learning', 'mdp')
+"""Leader policy kinds: eq. (8) Q-learning trained on the leader MDP, or its VI solution."""
+LEADER_TRAINING_STEPS = 4_000
+"""Batch steps of the leader's eq. (8) training (times ``LEADER_TRAINING_ENVS`` updates)."""
+LEADER_TRAINING_ENVS = 4_096
+LEADER_LEARNING_RATE = 0.02
+"""
+Learning rate of the leader's training.
+
+Eq. (8) bootstraps on the MDP's V, so its fixed point is the MDP's Q; a constant rate
+leaves noise of order alpha in Q that breaks near-ties at random. At 0.1 the greedy
+policy matches the MDP's in 62% of the paper-size states, at 0.02 (16 million updates,
+about 3 s) in 74%; the rest are mostly exact or near ties.
+"""
+
+
+def default_cache_dir() -> Path:
+    """Return ``$XDG_CACHE_HOME/hrl_search`` (default ``~/.cache/hrl_search``)."""
+    base = os.environ.get('XDG_CACHE_HOME') or str(Path.home() / '.cache')
+    return Path(base) / 'hrl_search'
+
+
+def building_key(building: Building) -> tuple[object, ...]:
+    """Return what of a building shapes its models (not its name, nor where fire is)."""
+    return (sorted(building.cells.items()), sorted(tuple(sorted(d)) for d in building.doors),
+            building.survivors, len(building.robots))
+
+
+def _key(*parts: object) -> str:
+    return hashlib.sha256(repr(parts).encode()).hexdigest()[:16]
+
+
+def cached_array(path: Path | None, compute: Callable[[], NDArray[np.float64]],
+                 shape: tuple[int, ...]) -> tuple[NDArray[np.float64], bool]:
+    """
+    Return the array stored at ``path``, or compute, store and return it.
+
+    :param path: cache file (``.npy``); None computes without caching.
+    :param compute: makes the array when the cache has none of the right shape.
+    :param shape: the shape a cached array must have to be used.
+    :return: (the array, True if it was computed now).
+    """
+    if path is not None and path.is_file():
+        try:
+            array = np.load(path, allow_pickle=False)
+        except (OSError, ValueError):
+            array = None
+        if array is not None and array.shape == shape:
+            return array, False
+    array = compute()
+    if path is not None:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with tempfile.NamedTemporaryFile(dir=path.parent, suffix='.npy', delete=False) as tmp:
+            np.save(tmp, array)
+            tmp.flush()
+            os.fsync(tmp.fileno())
+        os.replace(tmp.name, path)
+    return array, True
+
+
+def member_values(mdp: MemberMDP, gamma: float = DEFAULT_GAMMA, tol: float = 1e-6,
+                  cache_dir: Path | None = None) -> tuple[NDArray[np.float64], bool]:
+    """
+    Return the value-iteration values V of a member MDP, cached by model and solver settings.
+
+    :param mdp: the model.
+    :param gamma: discount factor.
+    :param tol: value-iteration tolerance.
+    :param cache_dir: cache folder; None solves without caching.
+    :return: (V, shape (S,); True if it was solved now).
+    :raises RuntimeError: if value iteration does not converge.
+    """
+    def solve() -> NDArray[np.float64]:
+        solution = value_iteration(mdp, gamma, tol, 100_000, with_q=False)
+        if not solution.converged:
+            raise RuntimeError('member value iteration did not converge')
+        return solution.values
+
+    key = _key(building_key(mdp.building), mdp.params, gamma, tol)
+    path = None if cache_dir is None else Path(cache_dir) / f'member-{key}.npy'
+    return cached_array(path, solve, (mdp.n_states,))
+
+
+def leader_q(mdp: LeaderMDP, kind: str, gamma: float = DEFAULT_GAMMA, seed: int = 0,
+             cache_dir: Path | None = None) -> tuple[NDArray[np.float64], bool]:
+    """
+    Return the leader's Q-table of the given kind, cached by model, kind and settings.
+
+    ``'mdp'`` is Q of the value-iteration solution; ``'q_learning'`` starts from it ("we
+    have only taken references from the MDP policy") and trains with eq. (8), bootstrapping
+    on the solution's V, on the model's own sampled transitions.
+
+    :param mdp: the leader model.
+    :param kind: one of :data:`LEADER_POLICIES`.
+    :param gamma: discount factor.
+    :param seed: seed of the training.
+    :param cache_dir: cache folder; None computes without caching.
+    :return: (Q, shape (S, A); True if it was computed now).
+    :raises ValueError: for an unknown kind.
+    """
+    if kind not in LEADER_POLICIES:
+        raise ValueError(f'leader policy must be one of {LEADER_POLICIES}, got {kind!r}')
+
+    def compute() -> NDArray[np.float64]:
+        solution = value_iteration(mdp, gamma, 1e-6)
+        assert solution.q is not None
+        if kind == 'mdp':
+            return np.ascontiguousarray(solution.q)
+        config = LearnerConfig(alpha=LEADER_LEARNING_RATE, gamma=gamma, rule='eq8',
+                               epsilon=EpsilonSchedule(start=0.2, end=0.05,
+                                                       decay_steps=LEADER_TRAINING_STEPS))
+        result = train_batch(mdp, config, n_envs=LEADER_TRAINING_ENVS,
+                             n_steps=LEADER_TRAINING_STEPS, rng=np.random.default_rng(seed),
+                             q_init=solution.q, values=solution.values)
+        return result.q
+
+    key = _key(mdp.n_agents, mdp.n_partitions, mdp.n_goals, mdp.params, kind, gamma, seed,
+               LEADER_TRAINING_STEPS, LEADER_TRAINING_ENVS, LEADER_LEARNING_RATE)
+    path = None if cache_dir is None else Path(cache_dir) / f'leader-{kind}-{key}.npy'
+    return cached_array(path, compute, (mdp.n_states, mdp.n_actions))

@@ -1,0 +1,261 @@
+"""
+Dynamic-programming solvers for any :class:`~hrl_search_core.mdp.FactoredMDP`.
+
+Both solvers only call the model's backup, so they never see a transition
+matrix: the model computes ``Q = R + gamma * E[V(s')]`` from its own factored
+structure. A model that also offers ``greedy_backup(values, gamma) -> (V, policy)``
+(the leader and member MDPs do) is swept without storing Q, which keeps memory at
+a few vectors of length S for the large sizes; one that offers
+``value_backup(values, gamma) -> V`` (the leader MDP does) is swept without
+computing the policy either, which is then found once from the final values.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+import logging
+from typing import Any
+
+from hrl_search_core.mdp import FactoredMDP
+import numpy as np
+from numpy.typing import NDArray
+
+
+_LOG = logging.getLogger(__name__)
+
+DEFAULT_GAMMA = 0.9
+"""Discount factor used by the tables and benchmarks; the paper gives none."""
+
+
+@dataclass(frozen=True)
+class Solution:
+    """The result of a solver."""
+
+    values: NDArray[np.float64]
+    """V, shape (S,): the last value iterate."""
+    q: NDArray[np.float64] | None
+    """Q = R + gamma E[V(s')], shape (S, A), from the final values; None if not asked for."""
+    policy: NDArray[np.int64]
+    """Greedy action per state, shape (S,), lowest index on ties."""
+    sweeps: int
+    """Number of full Bellman backups performed."""
+    converged: bool
+    """True if the stopping test passed before the iteration cap."""
+
+
+def _greedy(mdp: FactoredMDP, values: NDArray[np.float64], gamma: float
+            ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+    fast: Any = getattr(mdp, 'greedy_backup', None)
+    if fast is not None:
+        new, policy = fast(values, gamma)
+        return np.asarray(new, dtype=np.float64), np.asarray(policy, dtype=np.int64)
+    q = mdp.q_backup(values, gamma)
+    return q.max(axis=1), q.argmax(axis=1).astype(np.int64)
+
+
+def _value_backup(mdp: FactoredMDP, values: NDArray[np.float64], gamma: float
+                  ) -> NDArray[np.float64]:
+    fast: Any = getattr(mdp, 'value_backup', None)
+    if fast is not None:
+        return np.asarray(fast(values, gamma), dtype=np.float64)
+    return _greedy(mdp, values, gamma)[0]
+
+
+def _check(mdp: FactoredMDP, gamma: float, tol: float, max_iter: int) -> None:
+    if not 0.0 <= gamma < 1.0:
+        raise ValueError(f'gamma must be in [0, 1), got {gamma}')
+    if tol <= 0.0:
+        raise ValueError(f'tol must be > 0, got {tol}')
+    if max_iter < 1:
+        raise ValueError(f'max_iter must be >= 1, got {max_iter}')
+    if mdp.n_states < 1 or mdp.n_actions < 1:
+        raise ValueError('the MDP has no states or no actions')
+
+
+def value_iteration(
+    mdp: FactoredMDP,
+    gamma: float,
+    tol: float = 1e-6,
+    max_iter: int = 100_000,
+    values: NDArray[np.float64] | None = None,
+    with_q: bool = True,
+) -> Solution:
+    """
+    Solve an MDP by value iteration, ``V_{k+1}(s) = max_a Q_k(s, a)``.
+
+    :param mdp: the model.
+    :param gamma: discount factor in [0, 1).
+    :param tol: stop when ``max_s |V_{k+1}(s) - V_k(s)| < tol``.
+    :param max_iter: cap on the number of sweeps.
+    :param values: initial V, shape (S,); zeros if None.
+    :param with_q: also return Q of the final values, shape (S, A) (one more backup).
+    :return: the solution; ``policy`` is greedy with respect to the returned values.
+    :raises ValueError: if gamma, tol or max_iter is out of range, or ``values`` has the
+        wrong shape.
+    """
+    _check(mdp, gamma, tol, max_iter)
+    v = np.zeros(mdp.n_states) if values is None else np.array(values, dtype=np.float64)
+    if v.shape != (mdp.n_states,):
+        raise ValueError(f'values has shape {v.shape}, expected ({mdp.n_states},)')
+    converged = False
+    sweeps = 0
+    diff = np.empty_like(v)
+    while sweeps < max_iter:
+        new = _value_backup(mdp, v, gamma)
+        sweeps += 1
+        np.subtract(new, v, out=diff)
+        delta = float(np.abs(diff, out=diff).max())
+        v = new
+        if delta < tol:
+            converged = True
+            break
+    if not converged:
+        _LOG.warning('value iteration stopped at max_iter=%d before reaching tol=%g',
+                     max_iter, tol)
+    q: NDArray[np.float64] | None = None
+    if with_q:
+        q = mdp.q_backup(v, gamma)
+        policy = q.argmax(axis=1).astype(np.int64)
+    else:
+        _, policy = _greedy(mdp, v, gamma)
+    return Solution(values=v, q=q, policy=policy, sweeps=sweeps, converged=converged)
+
+
+def policy_iteration(
+    mdp: FactoredMDP,
+    gamma: float,
+    tol: float = 1e-6,
+    max_iter: int = 1_000,
+    eval_sweeps: int = 50,
+    with_q: bool = True,
+) -> Solution:
+    """
+    Solve an MDP by modified policy iteration (iterative policy evaluation).
+
+    Each round evaluates the current policy with at most ``eval_sweeps`` backups
+    ``V(s) <- Q(s, pi(s))`` (stopping early once they move less than ``tol``),
+    then improves it greedily, keeping the current action on ties so the
+    policy cannot cycle between equal actions. It stops when the policy is
+    stable and the Bellman residual ``max_s |max_a Q(s, a) - V(s)|`` is below
+    ``tol``.
+
+    :param mdp: the model.
+    :param gamma: discount factor in [0, 1).
+    :param tol: residual tolerance.
+    :param max_iter: cap on improvement rounds.
+    :param eval_sweeps: cap on evaluation backups per round (>= 1).
+    :param with_q: return Q of the final values, shape (S, A).
+    :return: the solution; ``sweeps`` counts every backup, evaluation ones included.
+    :raises ValueError: if an argument is out of range.
+    """
+    _check(mdp, gamma, tol, max_iter)
+    if eval_sweeps < 1:
+        raise ValueError(f'eval_sweeps must be >= 1, got {eval_sweeps}')
+    states = np.arange(mdp.n_states)
+    v = np.zeros(mdp.n_states)
+    q = mdp.q_backup(v, gamma)
+    policy = q.argmax(axis=1).astype(np.int64)
+    sweeps = 1
+    converged = False
+    for _ in range(max_iter):
+        for _ in range(eval_sweeps):
+            new = mdp.q_backup(v, gamma)[states, policy]
+            sweeps += 1
+            delta = float(np.max(np.abs(new - v)))
+            v = new
+            if delta < tol:
+                break
+        q = mdp.q_backup(v, gamma)
+        sweeps += 1
+        best = q.max(axis=1)
+        keep = q[states, policy] >= best
+        improved = np.where(keep, policy, q.argmax(axis=1)).astype(np.int64)
+        residual = float(np.max(np.abs(best - v)))
+        stable = bool(np.array_equal(improved, policy))
+        policy = improved
+        if stable and residual < tol:
+            converged = True
+            v = best
+            break
+    if not converged:
+        _LOG.warning('policy iteration stopped at max_iter=%d before reaching tol=%g',
+                     max_iter, tol)
+    return Solution(values=v, q=q if with_q else None, policy=policy, sweeps=sweeps,
+                    converged=converged)
+
+
+class TabularMDP:
+    """
+    A small MDP given by dense arrays, for tests and examples (never for the paper's sizes).
+
+    ## Description
+    Any finite MDP with ``transition[s, a, s']`` and ``reward[s, a]`` arrays.
+
+    ## Action Space
+    ``0 .. A - 1``.
+
+    ## Observation Space
+    ``0 .. S - 1``.
+
+    ## Rewards
+    ``reward[s, a]``, the expected reward of taking a in s.
+
+    ## Starting State
+    Chosen by the caller.
+
+    ## Termination
+    None; make a state absorbing with zero reward to end an episode.
+    """
+
+    def __init__(self, transition: NDArray[np.float64], reward: NDArray[np.float64]) -> None:
+        """
+        Check and keep the arrays.
+
+        :param transition: P[s, a, s'], shape (S, A, S); each P[s, a, :] sums to 1.
+        :param reward: R[s, a], shape (S, A).
+        :raises ValueError: if shapes disagree, P has negative entries or rows not summing to 1.
+        """
+        p = np.asarray(transition, dtype=np.float64)
+        r = np.asarray(reward, dtype=np.float64)
+        if p.ndim != 3 or p.shape[0] != p.shape[2] or r.shape != p.shape[:2]:
+            raise ValueError(f'transition shape {p.shape} and reward shape {r.shape} disagree')
+        if (p < 0).any() or not np.allclose(p.sum(axis=-1), 1.0):
+            raise ValueError('transition rows must be probability vectors')
+        self.transition, self.reward = p, r
+
+    @property
+    def n_states(self) -> int:
+        """Return the number of states S."""
+        return int(self.transition.shape[0])
+
+    @property
+    def n_actions(self) -> int:
+        """Return the number of actions A."""
+        return int(self.transition.shape[1])
+
+    def q_backup(self, values: NDArray[np.float64], gamma: float) -> NDArray[np.float64]:
+        """
+        Return ``Q[s, a] = R[s, a] + gamma sum_s' P[s, a, s'] V(s')``.
+
+        :param values: V, shape (S,).
+        :param gamma: discount factor.
+        :return: Q, shape (S, A).
+        """
+        return self.reward + gamma * (self.transition @ np.asarray(values))
+
+    def sample_step(self, states: NDArray[np.int64], actions: NDArray[np.int64],
+                    rng: np.random.Generator) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
+        """
+        Sample one transition per pair by inverse-CDF over P[s, a, :].
+
+        :param states: shape (N,).
+        :param actions: shape (N,).
+        :param rng: source of randomness.
+        :return: (next states, shape (N,); rewards R[s, a], shape (N,)).
+        """
+        states = np.asarray(states, dtype=np.int64)
+        actions = np.asarray(actions, dtype=np.int64)
+        cdf = np.cumsum(self.transition[states, actions], axis=1)
+        u = rng.random(len(states))[:, None]
+        nxt = np.minimum((cdf < u).sum(axis=1), self.n_states - 1).astype(np.int64)
+        return nxt, self.reward[states, actions]

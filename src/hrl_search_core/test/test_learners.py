@@ -1,0 +1,74 @@
+"""Tests of eq. (7), eq. (8), the per-step learner and the batch trainer."""
+
+from hrl_search_core.leader_mdp import LeaderMDP
+from hrl_search_core.learners import (EpsilonSchedule, LearnerConfig, q_learning_update,
+                                      QLearner, train_batch, value_update)
+from hrl_search_core.solvers import value_iteration
+import numpy as np
+import pytest
+
+
+def test_eq7_by_hand():
+    q = np.array([[1.0, 2.0], [3.0, 5.0]])
+    q_learning_update(q, 0, 1, 1.5, 1, False, 0.5, 0.9)
+    # 2 + 0.5 * (1.5 + 0.9 * 5 - 2) = 4
+    assert q[0, 1] == pytest.approx(4.0)
+    q_learning_update(q, 1, 0, 1.0, 0, True, 0.5, 0.9)
+    assert q[1, 0] == pytest.approx(3.0 + 0.5 * (1.0 - 3.0))
+
+
+def test_eq8_by_hand():
+    q = np.array([[1.0, 2.0], [3.0, 5.0]])
+    values = np.array([0.0, 10.0])
+    value_update(q, 0, 0, 1.0, 1, False, 0.25, 0.5, values)
+    # 1 + 0.25 * (1 + 0.5 * 10 - 1) = 2.25 (V(s') = 10, not max Q = 5)
+    assert q[0, 0] == pytest.approx(2.25)
+
+
+def test_per_step_learner_matches_update_function():
+    learner = QLearner(2, 2, LearnerConfig(alpha=0.5, gamma=0.9),
+                       q_init=np.array([[1.0, 2.0], [3.0, 5.0]]))
+    td = learner.update(0, 1, 1.5, 1)
+    assert td == pytest.approx(4.0) and learner.q[0, 1] == pytest.approx(4.0)
+    assert learner.steps == 1
+
+
+def test_eq8_needs_values():
+    with pytest.raises(ValueError, match='values'):
+        QLearner(2, 2, LearnerConfig(rule='eq8'))
+
+
+def test_epsilon_schedule():
+    sched = EpsilonSchedule(1.0, 0.1, 10)
+    assert sched.value(0) == 1.0 and sched.value(5) == pytest.approx(0.55)
+    assert sched.value(100) == 0.1
+
+
+def test_act_greedy_when_epsilon_zero():
+    learner = QLearner(1, 3, LearnerConfig(epsilon=EpsilonSchedule(0.0, 0.0, 0)),
+                       q_init=np.array([[0.0, 2.0, 1.0]]))
+    rng = np.random.default_rng(0)
+    assert {learner.act(0, rng) for _ in range(20)} == {1}
+
+
+def test_batch_deterministic_for_seed():
+    mdp = LeaderMDP(2, 2, 1)
+    cfg = LearnerConfig(epsilon=EpsilonSchedule(1.0, 0.1, 20))
+    runs = [train_batch(mdp, cfg, n_envs=500, n_steps=40, rng=np.random.default_rng(7)).q
+            for _ in range(2)]
+    np.testing.assert_array_equal(runs[0], runs[1])
+    other = train_batch(mdp, cfg, n_envs=500, n_steps=40, rng=np.random.default_rng(8)).q
+    assert not np.array_equal(runs[0], other)
+
+
+def test_batch_eq8_learns_mdp_policy():
+    mdp = LeaderMDP(1, 2, 1)
+    sol = value_iteration(mdp, 0.9)
+    assert sol.q is not None
+    cfg = LearnerConfig(alpha=0.02, rule='eq8', epsilon=EpsilonSchedule(1.0, 1.0, 0))
+    # Episodes of one step from uniform states: every (s, a) is updated ~1400 times.
+    res = train_batch(mdp, cfg, n_envs=2000, n_steps=400, rng=np.random.default_rng(0),
+                      values=sol.values, episode_length=1)
+    assert res.updates == 800_000
+    # A constant alpha leaves noise of a few percent of |Q| around the fixed point.
+    assert np.abs(res.q - sol.q).max() < 0.05 * np.abs(sol.q).max()

@@ -1,0 +1,44 @@
+"""Pin the agreement of our policies with the paper's Tables 4-5 (docs/paper_tables.md)."""
+
+import json
+import subprocess
+import sys
+
+from hrl_search_core import paper_tables
+import pytest
+
+
+@pytest.fixture(scope='module')
+def leader():
+    return paper_tables.leader_cases()
+
+
+def test_leader_agreement_pinned(leader):
+    summary = paper_tables.summarise(leader, [])
+    assert summary['leader_cases'] == 9
+    assert summary['leader_agree_mdp'] == 3
+    assert summary['leader_agree_q'] == 0
+    assert [c.case for c in leader if c.agree_mdp] == ['E', 'F', 'H']
+
+
+def test_paper_q_actions_match_table5(leader):
+    # The bullet lists and Table 5 tell one story: its next (C, Sb) is the bullet's action.
+    for case in leader:
+        assert case.paper_q_action.split(':')[0] == str(
+            paper_tables.LEADER_PAPER_Q_ACTION[case.case])
+
+
+def test_member_cases_counted():
+    member = paper_tables.member_results()
+    summary = paper_tables.summarise([], member)
+    assert summary['member_cases'] in (0, 6)
+
+
+def test_cli_last_line_is_json():
+    done = subprocess.run([sys.executable, '-m', 'hrl_search_core.paper_tables'],
+                          capture_output=True, text=True, check=True, timeout=120)
+    summary = json.loads(done.stdout.strip().splitlines()[-1])
+    for key in ('leader_cases', 'leader_agree_mdp', 'leader_agree_q', 'member_cases',
+                'member_agree_mdp', 'member_agree_q'):
+        assert key in summary
+    assert summary['leader_agree_mdp'] == 3

@@ -1,0 +1,19 @@
+# Parameters of the member node, with their defaults. Start it in the robot's namespace:
+#   scripts/run_node.sh member_node member --ros-args -r __ns:=/member_1 \
+#       --params-file src/member_node/config/member.yaml
+/**:
+  ros__parameters:
+    use_sim_time: true        # follow the sim's /clock
+    building_file: ""         # building YAML shared by sim, leader and members; "" = embedded paper building (read-only)
+    heartbeat_period: 0.5     # heartbeat period [s, sim time] (read-only)
+    learning_rule: eq8        # eq8 (the paper's update, bootstraps on the MDP's V(s')) or eq7 (Q-learning) (read-only)
+    learning_rate: 0.1        # alpha of eq. (7)/(8) (read-only)
+    discount: 0.9             # gamma (read-only)
+    epsilon: 0.05             # exploration probability per move (read-only)
+    low_fuel_threshold: 0.1   # charge at or below which the robot reports low fuel [0, 1] (read-only)
+    camera_timeout: 5.0       # no camera frame for this long is a fault [s, sim time] (read-only)
+    min_confidence: 0.5       # frames classified below this confidence are not acted on [0, 1] (read-only)
+    cache_dir: ""             # folder of the cached member MDP solution; "" = $XDG_CACHE_HOME/hrl_search (read-only)
+    qtable_dir: ""            # folder of <robot>.npz; "" = <cache_dir>/qtables/<building name> (read-only)
+    qtable_save_period: 30.0  # save the Q-table this often, and on shutdown [s, sim time] (read-only)
+    seed: 0                   # seed of exploration (read-only)

@@ -1,0 +1,206 @@
+"""
+System tests of the live team: real sim, leader and member processes over DDS.
+
+They check the mechanisms behind the issue's targets on short runs: frames flow and are
+classified correctly; heartbeats reach the leader; a SIGKILLed member is put on standby
+within the heartbeat timeout plus one heartbeat period (sim time) and its partition is given
+to another robot; a restarted member reloads its Q-table.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+from pathlib import Path
+import signal
+import subprocess
+import time
+
+from harness import executable, Processes
+from hrl_search_core.building import load_building
+from hrl_search_core.member_mdp import MemberMDP
+from hrl_search_core.policy_cache import member_values
+from hrl_search_core.qtable_io import load_qtable, save_qtable
+from hrl_search_msgs.msg import Assignment, BlockStatus, GroundTruth, RobotState, TeamState
+import pytest
+import rclpy
+from rclpy.context import Context
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+
+pytestmark = pytest.mark.system
+
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+REPORTS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+BUILDING = load_building()
+HEARTBEAT_TIMEOUT_S = 2.0
+HEARTBEAT_PERIOD_S = 0.5
+CLOCK_SKEW_S = 0.2  # the probe's /clock may trail the sim's by a tick or two
+
+
+@pytest.fixture(scope='session')
+def cache_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """Solve the member MDP once for the session (about a minute), as demo.sh does."""
+    path = tmp_path_factory.mktemp('cache')
+    member_values(MemberMDP(BUILDING), cache_dir=path)
+    return path
+
+
+class Probe(Node):
+    """A test node on sim time that records what the team publishes."""
+
+    def __init__(self, context: Context) -> None:
+        super().__init__('probe', context=context,
+                         parameter_overrides=[Parameter('use_sim_time', value=True)])
+        self.reports: list[tuple[BlockStatus, GroundTruth | None]] = []
+        self.truth: GroundTruth | None = None
+        self.team: TeamState | None = None
+        self.orders: list[Assignment] = []
+        self.create_subscription(GroundTruth, '/sim/ground_truth', self._on_truth, LATCHED)
+        self.create_subscription(TeamState, '/leader/team_state', self._on_team, LATCHED)
+        for name in BUILDING.robot_names:
+            self.create_subscription(BlockStatus, f'/{name}/block_status', self._on_report,
+                                     REPORTS)
+            self.create_subscription(Assignment, f'/{name}/assignment', self.orders.append,
+                                     LATCHED)
+
+    def _on_truth(self, message: GroundTruth) -> None:
+        self.truth = message
+
+    def _on_team(self, message: TeamState) -> None:
+        self.team = message
+
+    def _on_report(self, message: BlockStatus) -> None:
+        self.reports.append((message, self.truth))
+
+    def sim_time_s(self) -> float:
+        """Return the probe's sim time [s]."""
+        return self.get_clock().now().nanoseconds * 1e-9
+
+    def working(self) -> set[str]:
+        """Return the robots the leader's last team state calls working."""
+        if self.team is None:
+            return set()
+        return {r.robot_name for r in self.team.robots if r.state == RobotState.STATE_WORKING}
+
+
+@pytest.fixture
+def probe(ros_domain: int) -> Iterator[tuple[Probe, Callable[[Callable[[], bool], float], bool]]]:
+    """Yield a probe and ``wait_for(condition, timeout_s)`` spinning it until true."""
+    context = Context()
+    rclpy.init(context=context)
+    node = Probe(context)
+    executor = SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+
+    def wait_for(condition: Callable[[], bool], timeout_s: float) -> bool:
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.05)
+            if condition():
+                return True
+        return condition()
+
+    try:
+        yield node, wait_for
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown(context=context)
+
+
+def start_team(processes: Processes, cache: Path, qtables: Path, members: list[str],
+               camera_period_s: float = 0.5) -> dict[str, subprocess.Popen[bytes]]:
+    """Start the sim, the leader and the named members."""
+    started = {
+        'sim': processes.start('sim', [
+            executable('hrl_search_sim', 'sim'), '--ros-args', '-p', 'seed:=3',
+            '-p', f'camera_period:={camera_period_s}']),
+        'leader': processes.start('leader', [
+            executable('leader_node', 'leader'), '--ros-args', '-p', 'use_sim_time:=true'])}
+    for name in members:
+        started[name] = start_member(processes, name, cache, qtables)
+    return started
+
+
+def start_member(processes: Processes, name: str, cache: Path, qtables: Path,
+                 log: str | None = None) -> subprocess.Popen[bytes]:
+    """Start one member in its namespace."""
+    return processes.start(log or name, [
+        executable('member_node', 'member'), '--ros-args', '-r', f'__ns:=/{name}',
+        '-p', 'use_sim_time:=true', '-p', f'cache_dir:={cache}', '-p', f'qtable_dir:={qtables}'])
+
+
+def truth_status(truth: GroundTruth, partition: int, block: int) -> int:
+    """Return the true status of a block in a GroundTruth message."""
+    for p, b, status in zip(truth.block_partition, truth.block_number, truth.block_status):
+        if (p, b) == (partition, block):
+            return int(status)
+    raise KeyError((partition, block))
+
+
+def test_frames_are_classified_and_heartbeats_reach_the_leader(
+        processes: Processes, probe: tuple[Probe, Callable[..., bool]], cache_dir: Path,
+        tmp_path: Path) -> None:
+    node, wait_for = probe
+    started = start_team(processes, cache_dir, tmp_path, ['member_1'])
+    assert wait_for(lambda: 'member_1' in node.working(), 90.0), processes.log(started['leader'])
+    assert wait_for(lambda: len(node.reports) >= 6, 60.0), processes.log(started['member_1'])
+    scored = [(r, t) for r, t in node.reports if t is not None]
+    correct = sum(r.status == truth_status(t, r.partition, r.block) for r, t in scored)
+    assert len(scored) >= 5 and correct >= len(scored) - 1, [
+        (r.partition, r.block, r.status) for r, _ in scored]
+    robot = next(r for r in node.team.robots if r.robot_name == 'member_1')
+    assert robot.last_heard.sec > 0 or robot.last_heard.nanosec > 0
+
+
+def test_a_killed_member_is_put_on_standby_in_time_and_replaced(
+        processes: Processes, probe: tuple[Probe, Callable[..., bool]], cache_dir: Path,
+        tmp_path: Path) -> None:
+    node, wait_for = probe
+    # Slow cameras (a move per 2 s) keep member_3 from finding its partition's survivor before
+    # it is killed, so the leader must give partition 2 to another robot.
+    started = start_team(processes, cache_dir, tmp_path, BUILDING.robot_names,
+                         camera_period_s=2.0)
+    assert wait_for(lambda: node.working() == set(BUILDING.robot_names), 120.0), (
+        processes.log(started['leader']))
+    team_stamp = node.team.header.stamp.sec + node.team.header.stamp.nanosec * 1e-9
+    assert wait_for(lambda: node.sim_time_s() >= team_stamp, 10.0)  # the probe's clock runs
+    killed_at = node.sim_time_s()
+    started['member_3'].send_signal(signal.SIGKILL)
+
+    def standby() -> Assignment | None:
+        return next((o for o in node.orders if o.robot_name == 'member_3'
+                     and o.mode == Assignment.MODE_STANDBY), None)
+
+    assert wait_for(lambda: standby() is not None, 30.0), processes.log(started['leader'])
+    order = standby()
+    flagged_at = order.header.stamp.sec + order.header.stamp.nanosec * 1e-9
+    assert order.reason == Assignment.REASON_HEARTBEAT_LOST
+    assert 0.0 < flagged_at - killed_at <= HEARTBEAT_TIMEOUT_S + HEARTBEAT_PERIOD_S + CLOCK_SKEW_S
+    assert wait_for(lambda: any(o.reason == Assignment.REASON_REASSIGNED and o.partition == 2
+                                for o in node.orders), 10.0), processes.log(started['leader'])
+
+
+def test_a_restarted_member_reloads_its_qtable(
+        processes: Processes, cache_dir: Path, tmp_path: Path) -> None:
+    first = start_member(processes, 'member_1', cache_dir, tmp_path, 'first')
+    table = tmp_path / 'member_1.npz'
+    deadline = time.monotonic() + 90.0
+    while 'ready in block' not in processes.log(first) and time.monotonic() < deadline:
+        time.sleep(0.5)
+    assert processes.stop(first, timeout_s=60.0) == 0, processes.log(first)
+    saved = load_qtable(table, 'member')
+    # Mark a state no mission reaches; the restarted member must carry it through.
+    saved.q[0, 0] = 12345.0
+    save_qtable(table, saved.q, 'member', saved.sizes, saved.params)
+
+    second = start_member(processes, 'member_1', cache_dir, tmp_path, 'second')
+    deadline = time.monotonic() + 90.0
+    while 'ready in block' not in processes.log(second) and time.monotonic() < deadline:
+        time.sleep(0.5)
+    assert f'reloaded Q-table {table}' in processes.log(second)
+    assert processes.stop(second, timeout_s=60.0) == 0, processes.log(second)
+    assert load_qtable(table, 'member').q[0, 0] == 12345.0
