@@ -18,7 +18,7 @@ import time
 from harness import executable, Processes
 from hrl_search_core.building import load_building
 from hrl_search_core.member_mdp import MemberMDP
-from hrl_search_core.policy_cache import member_values
+from hrl_search_core.policy_cache import default_cache_dir, member_values
 from hrl_search_core.qtable_io import load_qtable, save_qtable
 from hrl_search_msgs.msg import Assignment, BlockStatus, GroundTruth, RobotState, TeamState
 import pytest
@@ -42,9 +42,9 @@ CLOCK_SKEW_S = 0.2  # the probe's /clock may trail the sim's by a tick or two
 
 
 @pytest.fixture(scope='session')
-def cache_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
+def cache_dir() -> Path:
     """Solve the member MDP once for the session (about a minute), as demo.sh does."""
-    path = tmp_path_factory.mktemp('cache')
+    path = default_cache_dir()  # the session's own folder, see the root conftest.py
     member_values(MemberMDP(BUILDING), cache_dir=path)
     return path
 
@@ -111,13 +111,12 @@ def probe(ros_domain: int) -> Iterator[tuple[Probe, Callable[[Callable[[], bool]
         rclpy.try_shutdown(context=context)
 
 
-def start_team(processes: Processes, cache: Path, qtables: Path, members: list[str],
-               camera_period_s: float = 0.5) -> dict[str, subprocess.Popen[bytes]]:
+def start_team(processes: Processes, cache: Path, qtables: Path,
+               members: list[str]) -> dict[str, subprocess.Popen[bytes]]:
     """Start the sim, the leader and the named members."""
     started = {
         'sim': processes.start('sim', [
-            executable('hrl_search_sim', 'sim'), '--ros-args', '-p', 'seed:=3',
-            '-p', f'camera_period:={camera_period_s}']),
+            executable('hrl_search_sim', 'sim'), '--ros-args', '-p', 'seed:=3']),
         'leader': processes.start('leader', [
             executable('leader_node', 'leader'), '--ros-args', '-p', 'use_sim_time:=true'])}
     for name in members:
@@ -160,10 +159,9 @@ def test_a_killed_member_is_put_on_standby_in_time_and_replaced(
         processes: Processes, probe: tuple[Probe, Callable[..., bool]], cache_dir: Path,
         tmp_path: Path) -> None:
     node, wait_for = probe
-    # Slow cameras (a move per 2 s) keep member_3 from finding its partition's survivor before
-    # it is killed, so the leader must give partition 2 to another robot.
-    started = start_team(processes, cache_dir, tmp_path, BUILDING.robot_names,
-                         camera_period_s=2.0)
+    # A move takes 8 s of sim time, so member_3 cannot reach its partition's survivor (two
+    # moves away) before it is killed: the leader must give partition 2 to another robot.
+    started = start_team(processes, cache_dir, tmp_path, BUILDING.robot_names)
     assert wait_for(lambda: node.working() == set(BUILDING.robot_names), 120.0), (
         processes.log(started['leader']))
     team_stamp = node.team.header.stamp.sec + node.team.header.stamp.nanosec * 1e-9

@@ -16,3 +16,5 @@
     tick_period: 0.02           # wall time between /clock ticks [s]
     world_step_period: 1.0      # sim time between world steps (fire spread, destruction) [s]
     battery_period: 1.0         # sim time between battery reports [s]
+    reply_timeout: 5.0          # sim time to wait for a member's answer to a frame before the next one [s]
+    move_duration: 8.0          # sim time a robot takes to drive into the next block (no frames on the way) [s]

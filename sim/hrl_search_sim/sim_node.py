@@ -84,6 +84,12 @@ class SimNode(Node):
             0.01, 600.0, 'Sim time between world steps (fire spread, destruction) [s]')).value
         self._battery_period_s = declare('battery_period', 1.0, _float(
             0.01, 600.0, 'Sim time between battery reports [s]')).value
+        self._move_duration_s = declare('move_duration', 8.0, _float(
+            0.0, 600.0, 'Sim time a robot takes to drive into the next block; its camera '
+            'sends no frames on the way [s]')).value
+        self._reply_timeout_s = declare('reply_timeout', 5.0, _float(
+            0.1, 600.0, 'Sim time to wait for the answer to a frame before the next frame '
+            '(a member answers every frame; this covers lost messages) [s]')).value
 
         self._building: Building = load_building(building_file)
         self._world = BurningBuildingWorld(self._building, params)
@@ -92,6 +98,10 @@ class SimNode(Node):
         self._next_frame_s = self._next_step_s = self._next_battery_s = 0.0
         self._moves = dict.fromkeys(self._names, 0)
         self._hung: set[str] = set()
+        self._in_transit: dict[str, tuple[float, Move]] = {}
+        """Robot -> (sim time it arrives, the move it is making)."""
+        self._awaiting: dict[str, float] = {}
+        """Robot -> sim time of its last frame, until its member answers it."""
         self._truth_dirty = True
         self.dropped_messages = 0
 
@@ -122,6 +132,7 @@ class SimNode(Node):
         self._sim_time_s += self._tick_s * self._real_time_factor
         stamp = self._stamp()
         self._clock_pub.publish(ClockMsg(clock=stamp))
+        self._arrive()
         if self._sim_time_s >= self._next_step_s:
             self._next_step_s += self._step_period_s
             self._world_step()
@@ -145,10 +156,22 @@ class SimNode(Node):
                 battery_to_msg(self._world.robot_state(name), self._stamp(), name))
         self._truth_dirty = True
 
+    def _arrive(self) -> None:
+        for name, (arrival_s, move) in list(self._in_transit.items()):
+            if self._sim_time_s >= arrival_s:
+                del self._in_transit[name]
+                self._world.move(name, move)
+                self._truth_dirty = True
+
     def _publish_frames(self) -> None:
         stamp = self._stamp()
         for name in self._names:
-            if self._world.robot_state(name).alive and name not in self._hung:
+            sent = self._awaiting.get(name)
+            if sent is not None and self._sim_time_s - sent < self._reply_timeout_s:
+                continue  # a frame a robot answers after its next one would be ambiguous
+            if (self._world.robot_state(name).alive and name not in self._hung
+                    and name not in self._in_transit):
+                self._awaiting[name] = self._sim_time_s
                 self._image_pubs[name].publish(
                     image_to_msg(self._world.render(name), stamp, f'{name}/camera'))
 
@@ -166,11 +189,16 @@ class SimNode(Node):
                 f'{message.robot_name!r}, action {message.action}); '
                 f'{self.dropped_messages} dropped so far', throttle_duration_sec=WARN_THROTTLE_S)
             return
-        if robot in self._hung:
-            return
-        self._world.move(robot, Move(message.action))
+        if robot in self._hung or robot in self._in_transit:
+            return  # a hung robot executes nothing; one on its way finishes its move first
+        self._awaiting.pop(robot, None)
         self._moves[robot] += 1
-        self._truth_dirty = True
+        move = Move(message.action)
+        if move is Move.STAY or self._move_duration_s == 0.0:
+            self._world.move(robot, move)
+            self._truth_dirty = True
+        else:
+            self._in_transit[robot] = (self._sim_time_s + self._move_duration_s, move)
 
     def _on_fault(self, request: InjectFault.Request,
                   response: InjectFault.Response) -> InjectFault.Response:

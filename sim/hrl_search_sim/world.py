@@ -364,15 +364,6 @@ class BurningBuildingWorld:
             lightSpecularCoeff=0.0, flags=p.ER_NO_SEGMENTATION_MASK)
         return np.asarray(rgba, dtype=np.uint8).reshape(shape[0], shape[1], 4)[:, :, :3].copy()
 
-    def render_camera(self, robot_name: str) -> NDArray[np.uint8]:
-        """
-        Render one robot's camera; the name house style rule 14 uses for :meth:`render`.
-
-        :param robot_name: a robot of the building.
-        :return: RGB image, shape (camera_height, camera_width, 3), dtype uint8.
-        """
-        return self.render(robot_name)
-
     def move(self, robot_name: str, action: Move | int) -> BlockId:
         """
         Execute one move command of a robot.

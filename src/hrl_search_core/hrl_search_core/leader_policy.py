@@ -6,7 +6,10 @@ The leader node calls :meth:`LeaderPolicy.decide` every decision period. The sta
 best one by the policy's Q-table among those that can be carried out (a failed robot
 cannot be assigned, a robot already in a partition is not assigned to it again, and one
 on standby is not put on standby again), so the policy never stalls on an impossible
-order; NOOP is always possible.
+order; NOOP is always possible. While goals remain, an action that would take the last
+working robot out of a partition is not possible either: the leader's other rule
+(:meth:`Team.cover_orphans`) would send a robot back, and the two would undo each other
+every decision.
 """
 
 from __future__ import annotations
@@ -54,12 +57,15 @@ class LeaderPolicy:
         p, r = self.mdp.n_agents, self.mdp.n_partitions
         mask = np.zeros(self.mdp.n_actions, dtype=bool)
         mask[self.mdp.noop] = True
+        searching = not all(team.goal_achieved)
         for i, robot in enumerate(team.robots.values()):
             if robot.failed or robot.mode is RobotMode.UNKNOWN:
                 continue
+            working = robot.mode is RobotMode.WORKING
+            needed = searching and working and team.working_in(robot.partition) == [robot.name]
             for j in range(1, r + 1):
-                mask[i * r + j - 1] = robot.partition != j or robot.mode is RobotMode.STANDBY
-            mask[p * r + i] = robot.mode is RobotMode.WORKING
+                mask[i * r + j - 1] = (not working or robot.partition != j) and not needed
+            mask[p * r + i] = working and not needed
         return mask
 
     def decide(self, team: Team) -> tuple[int, list[Order]]:

@@ -38,7 +38,7 @@ class HealthConfig:
     """Charge at or below which the robot reports low fuel [0, 1]."""
     bad_frames_for_fault: int = 5
     """Unusable frames in a row that make a sensor fault."""
-    camera_timeout_s: float = 5.0
+    camera_timeout_s: float = 15.0
     """No frame for this long is a fault [s, sim time]."""
     min_frame_quality: float = 0.5
     """Frames below this quality (classifier's frame_quality) are unusable [0, 1]."""

@@ -227,19 +227,30 @@ def _case_fields(case: MemberCase) -> dict[str, Any]:
 
 
 NOTES: dict[str, str] = {
-    'A': 'Block 1 is friendly (Bc 1111211) and the fault is already there, so eq. (6) '
-         'rewards every friendly block alike; ours stays. Neither block 7 (Table 8) nor '
-         'block 2 (Table 9, "for a non-hazardous block") is better under eq. (6).',
-    'B': 'Leaving hazardous block 3: Right (to 4) and Straight (to 1) tie; ours takes '
-         'Right, as the bullet list. Then nothing is gained by going on to 7.',
-    'C': 'A companion shares partition 1, but every way out passes a hazardous block '
-         '(5 or 6) with a fault-free robot: ours stays, as the bullet list.',
-    'D': 'Faulted, in hazardous block 7, companion in partition 1: crossing to 2.7 earns '
-         'r2 for good; ours crosses, as the bullet list and Table 9 (Bc 0000001).',
-    'E': 'Block 7 is unknown (Bc 1121220), not friendly as the prose says; exploring it '
-         'means crossing hazardous 5 or 6 fault-free.',
-    'F': 'The only friendly block, 2.6, is two moves away through hazardous 2.5 '
-         '(Straight from 2.7 reaches 2.5 in Fig. 3, not 2.6 as the bullet says); ours '
-         'crosses to 1.7 instead, as the prose of Fig. 13 for the MDP.',
+    'A': 'Faulted, every block known (Bc 1111211), energy at 0: no action changes eq. (6), '
+         'all five tie exactly and ties go to Stay; ours stays (MDP and Q). Neither block 7 '
+         '(Table 8) nor block 2 (Table 9, "for a non-hazardous block", but block 1 is '
+         'friendly) is better under eq. (6).',
+    'B': 'Faulted, in hazardous block 3, every block known: Right (to 4) and Straight (to 1) '
+         'tie; ours takes Right, as the bullet list and Table 9. Going on to 7 gains nothing '
+         '(prose: "it does not matter to which block agent moves"), so ours rests in 1.4.',
+    'C': 'Fault-free, every block known, a companion in partition 1: block 7 gains nothing '
+         'and every way to it passes hazardous 5 or 6; crossing the door would earn r2 but '
+         'reset Bc (r1 falls from 12 to 1 x alpha_1). Ours stays, as the bullet list; its '
+         'Q-learning takes Right into the wall, an exact tie with Stay.',
+    'D': 'Faulted, in hazardous 1.7, companion in partition 1: ours goes Straight to '
+         'friendly 1.6 and stays, as Table 8. Crossing to 2.7 (bullet list, Table 9) '
+         'earns r2 = 100 a step but resets Bc: r1 falls from 12 to 1 x alpha_1 = 200 until '
+         'partition 2 is explored again (Q 17618 against 25000). Our Q-learning goes '
+         'Straight too.',
+    'E': 'Fault-free, block 7 unknown (Bc 1121220; the prose calls it friendly): knowing it '
+         'adds alpha_1, and beta_1 x alpha_1 for ps, every step after, worth one step in '
+         'hazardous 6 (the way by 3 and 5 passes two); ours goes 1.2, 1.4, 1.6 to 1.7, '
+         'as Table 8. Its first step, Right to 1.2, is that of the bullet and Table 9.',
+    'F': 'Fault-free in hazardous 2.7, only 2.6 friendly: Straight reaches hazardous 2.5 '
+         '(Fig. 3; the bullet says 2.6), then Right reaches 2.6, where ours stays: the block '
+         'of the bullet, Table 9 and the prose of Table 8, but Table 8 puts it in partition 1. '
+         'Crossing to 1.7 (Fig. 13) would reset Bc (r1 from 12 to 1 x alpha_1). Q: the same '
+         'Straight, to 2.5.',
 }
 """Per case, why ours agrees or differs (see docs/paper_tables.md)."""

@@ -1,4 +1,4 @@
-"""Pin the agreement of our policies with the paper's Tables 4-5 (docs/paper_tables.md)."""
+"""Pin the agreement of our policies with the paper's Tables 4-5 and 8-9 (docs/paper_tables.md)."""
 
 import json
 import subprocess
@@ -28,10 +28,20 @@ def test_paper_q_actions_match_table5(leader):
             paper_tables.LEADER_PAPER_Q_ACTION[case.case])
 
 
-def test_member_cases_counted():
-    member = paper_tables.member_results()
+@pytest.fixture(scope='module')
+def member():
+    # Solves the member MDP once per test session (50-90 s cold, cached in
+    # $XDG_CACHE_HOME, see conftest.py), then Q-learning from it with seed 0.
+    return paper_tables.member_results()
+
+
+def test_member_agreement_pinned(member):
     summary = paper_tables.summarise([], member)
-    assert summary['member_cases'] in (0, 6)
+    assert summary['member_cases'] == 6
+    assert summary['member_agree_mdp'] == 2
+    assert summary['member_agree_q'] == 3
+    assert [c.case for c in member if c.agree_mdp] == ['D', 'E']
+    assert [c.case for c in member if c.agree_q] == ['B', 'C', 'E']
 
 
 def test_cli_last_line_is_json():
@@ -42,3 +52,4 @@ def test_cli_last_line_is_json():
                 'member_agree_mdp', 'member_agree_q'):
         assert key in summary
     assert summary['leader_agree_mdp'] == 3
+    assert (summary['member_agree_mdp'], summary['member_agree_q']) == (2, 3)

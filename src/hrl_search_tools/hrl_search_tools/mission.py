@@ -215,10 +215,13 @@ class MissionObserver(Node):
                            message.survivor_seen)
 
     def _on_order(self, message: Assignment) -> None:
+        stamp = message.header.stamp
+        sim_time_s = stamp.sec + stamp.nanosec * 1e-9
+        reason = f'{REASONS.get(message.reason, "unknown")}: {message.detail}'
         if message.mode == Assignment.MODE_STANDBY:
-            stamp = message.header.stamp
-            self.log.on_standby(message.robot_name, stamp.sec + stamp.nanosec * 1e-9,
-                                f'{REASONS.get(message.reason, "unknown")}: {message.detail}')
+            self.log.on_standby(message.robot_name, sim_time_s, reason)
+        elif message.reason != Assignment.REASON_INITIAL:
+            self.log.on_reassignment(message.robot_name, sim_time_s, message.partition, reason)
 
 
 def run(options: argparse.Namespace) -> tuple[dict[str, object], str]:

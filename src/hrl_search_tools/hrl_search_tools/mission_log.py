@@ -32,8 +32,8 @@ class Truth:
 
 
 @dataclass(frozen=True)
-class StandbyEvent:
-    """A standby order of the leader."""
+class OrderEvent:
+    """An order of the leader, as the demo reports it."""
 
     robot: str
     sim_time_s: float
@@ -53,7 +53,9 @@ class MissionLog:
     """Survivor blocks where a member reported a survivor the truth confirms."""
     frames_classified: int = 0
     frames_correct: int = 0
-    standby_events: list[StandbyEvent] = field(default_factory=list)
+    standby_events: list[OrderEvent] = field(default_factory=list)
+    reassignments: list[OrderEvent] = field(default_factory=list)
+    """Orders that moved a robot to another partition: (robot, sim time, partition and why)."""
     killed: set[str] = field(default_factory=set)
 
     pending: list[tuple[BlockId, int, bool]] = field(default_factory=list)
@@ -84,7 +86,13 @@ class MissionLog:
 
     def on_standby(self, robot: str, sim_time_s: float, reason: str) -> None:
         """Record a standby order."""
-        self.standby_events.append(StandbyEvent(robot, round(sim_time_s, 2), reason))
+        self.standby_events.append(OrderEvent(robot, round(sim_time_s, 2), reason))
+
+    def on_reassignment(self, robot: str, sim_time_s: float, partition: int,
+                        reason: str) -> None:
+        """Record an order that sends a robot to a partition."""
+        self.reassignments.append(
+            OrderEvent(robot, round(sim_time_s, 2), f'partition {partition}: {reason}'))
 
     @property
     def robots_lost(self) -> list[str]:
@@ -116,6 +124,7 @@ class MissionLog:
             'wall_time_s': round(wall_time_s, 2),
             'robots_lost': self.robots_lost,
             'standby_events': [vars(event) for event in self.standby_events],
+            'reassignments': [vars(event) for event in self.reassignments],
             'frames_classified': self.frames_classified,
             'classification_accuracy': (round(self.frames_correct / self.frames_classified, 4)
                                         if self.frames_classified else None),

@@ -11,7 +11,7 @@
     discount: 0.9             # gamma (read-only)
     epsilon: 0.05             # exploration probability per move (read-only)
     low_fuel_threshold: 0.1   # charge at or below which the robot reports low fuel [0, 1] (read-only)
-    camera_timeout: 5.0       # no camera frame for this long is a fault [s, sim time] (read-only)
+    camera_timeout: 15.0      # no camera frame for this long is a fault [s, sim time] (read-only)
     min_confidence: 0.5       # frames classified below this confidence are not acted on [0, 1] (read-only)
     cache_dir: ""             # folder of the cached member MDP solution; "" = $XDG_CACHE_HOME/hrl_search (read-only)
     qtable_dir: ""            # folder of <robot>.npz; "" = <cache_dir>/qtables/<building name> (read-only)

@@ -6,7 +6,8 @@ from pathlib import Path
 import sys
 import threading
 
-from hrl_search_core.building import load_building
+from builtin_interfaces.msg import Time
+from hrl_search_core.building import load_building, Move
 from hrl_search_core.learners import EpsilonSchedule, LearnerConfig, QLearner
 from hrl_search_core.member_agent import MemberAgent, MemberObservation
 from hrl_search_core.member_health import HealthConfig, HealthMonitor
@@ -74,7 +75,7 @@ class MemberNode(Node):
         health = HealthConfig(
             low_fuel_threshold=declare('low_fuel_threshold', 0.1, _float(
                 0.0, 1.0, 'Charge at or below which the robot reports low fuel [0, 1]')).value,
-            camera_timeout_s=declare('camera_timeout', 5.0, _float(
+            camera_timeout_s=declare('camera_timeout', 15.0, _float(
                 0.1, 600.0, 'No camera frame for this long is a fault [s, sim time]')).value)
         self._min_confidence = declare('min_confidence', 0.5, _float(
             0.0, 1.0, 'Frames classified below this confidence are not acted on [0, 1]')).value
@@ -150,15 +151,17 @@ class MemberNode(Node):
     def _on_image(self, message: Image) -> None:
         if self._destroyed:
             return
+        stamp = message.header.stamp
         try:
             result = classify(image_to_rgb(message))
         except ValueError as error:
             self._drop('a camera frame', error)
+            self._send_move(Move.STAY, stamp)
             return
         usable = self._health.frame(self._now_s(), result.quality)
         if not usable or result.confidence < self._min_confidence:
+            self._send_move(Move.STAY, stamp)
             return
-        stamp = message.header.stamp
         self._status_pub.publish(
             block_status_msg(self._name, self._agent.position, result, stamp))
         state = self._agent.observe(MemberObservation(
@@ -170,16 +173,23 @@ class MemberNode(Node):
                                  state)
         self._previous = None
         if self._standby or self._health.faulty:
+            self._send_move(Move.STAY, stamp)
             return
         move = self._agent.select_move(self._learner.q, self._learner.epsilon, self._rng)
         self.get_logger().debug(
             f'block {self._agent.position[0]}.{self._agent.position[1]}: status '
             f'{result.status} ({result.confidence:.2f}), survivor {result.survivor_seen}; '
             f'move {move.name.lower()}')
-        self._move_pub.publish(move_msg(self._name, move, self._moves, stamp))
-        self._moves += 1
+        self._send_move(move, stamp)
         self._agent.moved(move)
         self._previous = (state, int(move) - 1)
+
+    def _send_move(self, move: Move, stamp: Time) -> None:
+        # Every frame gets an answer, Stay included: the sim renders a robot's next frame
+        # only after it has executed the answer to the last, so a frame always shows the
+        # block the robot believes it is in.
+        self._move_pub.publish(move_msg(self._name, move, self._moves, stamp))
+        self._moves += 1
 
     def _on_battery(self, message: BatteryState) -> None:
         if not message.present and not self._destroyed:

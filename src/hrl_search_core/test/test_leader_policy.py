@@ -1,0 +1,68 @@
+"""The leader's decisions: MDP state from the team, only actions that can be carried out."""
+
+from hrl_search_core.building import load_building
+from hrl_search_core.leader_mdp import LeaderMDP
+from hrl_search_core.leader_policy import LeaderPolicy
+from hrl_search_core.team import BlockStatus, Health, Reason, RobotMode, Team
+import numpy as np
+import pytest
+
+BUILDING = load_building()
+MDP = LeaderMDP.for_building(BUILDING)
+
+
+def team_heard() -> Team:
+    team = Team(BUILDING)
+    for robot in BUILDING.robots:
+        team.heartbeat(robot.name, 0.0, Health.OK, 1.0, robot.start)
+    return team
+
+
+def policy_preferring(action: int) -> LeaderPolicy:
+    """Return a policy whose Q-table ranks ``action`` first, then the rest by index."""
+    q = np.tile(-np.arange(MDP.n_actions, dtype=np.float64), (MDP.n_states, 1))
+    q[:, action] = 1.0
+    return LeaderPolicy(MDP, q)
+
+
+def test_state_is_read_off_the_team() -> None:
+    team = team_heard()
+    team.block_report((1, 3), BlockStatus.HAZARDOUS, 0.9, False)
+    team.check_timeouts(5.0)
+    team.heartbeat('member_1', 5.0, Health.OK, 1.0, (1, 1))
+    state = policy_preferring(MDP.noop).state(team)
+    assert str(state) == 'A=100 B=20 C=112 G=00 Sb=100'
+
+
+def test_assigning_moves_a_robot_and_takes_it_off_standby() -> None:
+    team = team_heard()
+    action, [order] = policy_preferring(1).decide(team)  # mu_1,2: agent 1 -> partition 2
+    assert action == 1 and (order.robot, order.partition, order.standby) == ('member_1', 2, False)
+    assert order.reason is Reason.POLICY and team.robots['member_1'].partition == 2
+    team.stand_by('member_1', 'test')
+    action, [order] = policy_preferring(0).decide(team)
+    assert (order.robot, order.partition) == ('member_1', 1)
+    assert team.robots['member_1'].mode is RobotMode.WORKING
+
+
+def test_impossible_actions_fall_through_to_the_next_best() -> None:
+    team = team_heard()
+    team.check_timeouts(5.0)  # every robot failed: only NOOP is possible
+    assert policy_preferring(0).possible(team).tolist() == [False] * 9 + [True]
+    assert policy_preferring(0).decide(team) == (MDP.noop, [])
+
+
+def test_the_last_searcher_of_a_partition_stays_while_goals_remain() -> None:
+    team = team_heard()
+    # member_3 is alone in partition 2: moving it or putting it on standby is not possible.
+    possible = policy_preferring(MDP.noop).possible(team)
+    assert not possible[2 * 2 + 0] and not possible[3 * 2 + 2]
+    assert possible[0 * 2 + 1] and possible[3 * 2 + 0]  # member_1 may go or stand by
+    team.block_report((2, 4), BlockStatus.FRIENDLY, 0.9, True)
+    team.block_report((1, 6), BlockStatus.FRIENDLY, 0.9, True)
+    assert policy_preferring(MDP.noop).possible(team)[3 * 2 + 2]
+
+
+def test_a_table_of_the_wrong_shape_is_refused() -> None:
+    with pytest.raises(ValueError, match='shape'):
+        LeaderPolicy(MDP, np.zeros((3, 3)))
