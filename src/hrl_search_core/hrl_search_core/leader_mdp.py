@@ -14,7 +14,8 @@ from dataclasses import dataclass
 import itertools
 import logging
 import math
-from typing import TYPE_CHECKING
+import threading
+from typing import Any, TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -23,6 +24,11 @@ if TYPE_CHECKING:
     from hrl_search_core.building import Building
 
 _LOG = logging.getLogger(__name__)
+
+_Plan = list[list[tuple[list[int], NDArray[np.float64]]]]
+"""Row operations of the factored backup, per factor (see LeaderMDP._contraction_plan)."""
+_Call = tuple[Any, tuple[Any, ...], dict[str, Any]]
+"""One prepared numpy call: function, positional and keyword arguments."""
 
 UNKNOWN = 0
 FRIENDLY = 1
@@ -286,7 +292,13 @@ class LeaderMDP:
              int(np.prod(dims[sb_axis + 1:], dtype=np.int64)))
             for c_axis, sb_axis in zip(self._c_ax, self._sb_ax)]
         self._tables: dict[str, NDArray[np.float64] | NDArray[np.int64]] | None = None
-        self._weights_cache: list[tuple[int, list[list[NDArray[np.float64]]]]] = []
+        # Place values of the digit groups, for sample_step's integer updates.
+        place_b = 3 ** np.arange(r - 1, -1, -1, dtype=np.int64)
+        self._b_steps = np.stack([2 * place_b, -place_b], axis=1).reshape(-1)
+        self._a_bits = 1 << np.arange(p - 1, -1, -1, dtype=np.int64)
+        self._g_bits = 1 << np.arange(q - 1, -1, -1, dtype=np.int64)
+        self._plan_cache: _Plan = []
+        self._local = threading.local()
 
     @classmethod
     def for_building(cls, building: Building, params: LeaderParams | None = None) -> LeaderMDP:
@@ -503,72 +515,47 @@ class LeaderMDP:
             out.append((self._g_ax[k], [[w(1.0 - pi), w(pi)], [w(0.0), w(1.0)]]))
         return out
 
-    def _rotated_weights(self, support: bool
-                         ) -> list[tuple[int, list[list[NDArray[np.float64]]]]]:
+    def _contraction_plan(self, support: bool) -> _Plan:
         """
-        Return :meth:`_factor_weights` laid out for :meth:`_contract`.
+        Return :meth:`_factor_weights` as the row operations of :class:`_Workspace`.
 
-        Each array weight is expanded to every digit but its factor's own, in the
-        cyclic digit order that follows that digit, and flattened, so each product
-        in the contraction is one contiguous 1-D loop; 0-d weights stay 0-d.
+        One list per factor, one ``(terms, weights)`` per next-digit row v: ``terms``
+        lists the current digits u whose weight is not a 0-d zero, and ``weights``
+        stacks their weights, shape (len(terms), S / radix), or (len(terms), 1) if
+        all are 0-d; each array weight is expanded to every digit but the factor's
+        own, in the cyclic order following it, and flattened, so every product is
+        one contiguous loop. A row that is one 0-d unit weight has ``weights`` of
+        size 0 (a copy).
         """
         n = len(self.dims)
-
-        def expand(axis: int, weight: NDArray[np.float64]) -> NDArray[np.float64]:
-            if weight.ndim == 0:
-                return weight
-            full = np.broadcast_to(weight, self.dims)[(slice(None),) * axis + (0,)]
+        plan: _Plan = []
+        for axis, rows in self._factor_weights(support):
             rest = list(range(axis, n - 1)) + list(range(axis))
-            return np.ascontiguousarray(full.transpose(rest)).reshape(-1)
+            factor = []
+            for row in rows:
+                terms = [u for u, weight in enumerate(row)
+                         if not (weight.ndim == 0 and float(weight) == 0.0)]
+                if len(terms) == 1 and row[terms[0]].ndim == 0 and float(row[terms[0]]) == 1.0:
+                    factor.append((terms, np.empty((1, 0))))
+                elif all(row[u].ndim == 0 for u in terms):
+                    factor.append((terms, np.array([[float(row[u])] for u in terms])))
+                else:
+                    full = [np.broadcast_to(row[u], self.dims)[(slice(None),) * axis + (0,)]
+                            for u in terms]
+                    factor.append((terms, np.stack([
+                        np.ascontiguousarray(f.transpose(rest)).reshape(-1) for f in full])))
+            plan.append(factor)
+        return plan
 
-        return [(axis, [[expand(axis, weight) for weight in row] for row in rows])
-                for axis, rows in self._factor_weights(support)]
-
-    def _contract(self, tensor: NDArray[np.float64], support: bool) -> NDArray[np.float64]:
-        """
-        Contract the factors of Fig. 2 one digit at a time, each as a few 1-D numpy loops.
-
-        ``tensor`` holds W with the digits in the cyclic order starting at a_1 (factor
-        digits first, then C and Sb); it is overwritten. The factor digits are the
-        last ones of the encoding and are contracted in order, each read as the
-        leading axis and written as the trailing one, so after the last factor the
-        result is U in the encoding's own order, with no transpose.
-        """
-        if support:
-            weights = self._rotated_weights(True)
-        else:
-            if not self._weights_cache:
-                self._weights_cache = self._rotated_weights(False)
-            weights = self._weights_cache
-        spare = np.empty(tensor.size)
-        scratch = np.empty(tensor.size // 2)
-        for axis, rows in weights:
-            radix = self.dims[axis]
-            src = tensor.reshape(radix, -1)
-            dst = spare.reshape(-1, radix)
-            tmp = scratch[:src.shape[1]]
-            # Same terms, order and skipped 0/1 weights as sum_u w[v][u] W[u], so U is
-            # reproducible bit for bit whatever the layout.
-            for v, row in enumerate(rows):
-                out = dst[:, v]
-                empty = True
-                for u, weight in enumerate(row):
-                    if weight.ndim == 0 and float(weight) == 0.0:
-                        continue
-                    unit = weight.ndim == 0 and float(weight) == 1.0
-                    if empty:
-                        if unit:
-                            np.copyto(out, src[u])
-                        else:
-                            np.multiply(src[u], weight, out=out)
-                        empty = False
-                    else:
-                        np.add(out, src[u] if unit else np.multiply(src[u], weight, out=tmp),
-                               out=out)
-                if empty:
-                    out[...] = 0.0
-            tensor, spare = spare, tensor
-        return tensor
+    def _workspace(self) -> _Workspace:
+        """Return this thread's backup workspace, built on first use."""
+        workspace: _Workspace | None = getattr(self._local, 'workspace', None)
+        if workspace is None:
+            if not self._plan_cache:
+                self._plan_cache = self._contraction_plan(False)
+            workspace = _Workspace(self, self._plan_cache)
+            self._local.workspace = workspace
+        return workspace
 
     def _cs_major(self, values: NDArray[np.float64]) -> NDArray[np.float64]:
         """View values of shape (S,) as (C-Sb digits, A-B-G digits)."""
@@ -588,16 +575,21 @@ class LeaderMDP:
         :param support: count successors instead (see :meth:`n_transitions`).
         :return: U, shape (S,).
         """
-        tensor = np.ascontiguousarray(self._cs_major(next_values).T).reshape(-1)
-        return self._contract(tensor, support)
+        workspace = (_Workspace(self, self._contraction_plan(True)) if support
+                     else self._workspace())
+        np.copyto(workspace.inputs, self._cs_major(next_values).T)
+        return workspace.contract().copy()
 
     def _post_values(self, values: NDArray[np.float64], gamma: float) -> NDArray[np.float64]:
-        """Return U for ``W = R + gamma V``, building W directly in the contraction's order."""
-        cs_major = self._cs_major(values)
-        tensor = np.empty(cs_major.shape[::-1])
-        np.multiply(cs_major.T, gamma, out=tensor)
-        tensor += self._reward_t
-        return self._contract(tensor.reshape(-1), False)
+        """
+        Return U for ``W = R + gamma V``, in this thread's workspace (valid until the next call).
+
+        W is built directly in the contraction's digit order.
+        """
+        workspace = self._workspace()
+        np.multiply(self._cs_major(values).T, gamma, out=workspace.inputs)
+        workspace.inputs += self._reward_t
+        return workspace.contract()
 
     def _action_view(self, post: NDArray[np.float64], action: int
                      ) -> tuple[NDArray[np.float64], tuple[int, ...]]:
@@ -660,7 +652,8 @@ class LeaderMDP:
             np.copyto(arg, action, where=better)
         return best, arg
 
-    def value_backup(self, values: NDArray[np.float64], gamma: float) -> NDArray[np.float64]:
+    def value_backup(self, values: NDArray[np.float64], gamma: float,
+                     out: NDArray[np.float64] | None = None) -> NDArray[np.float64]:
         """
         Return ``max_a Q(s, a)`` for every state, without Q or the policy (value iteration).
 
@@ -671,21 +664,12 @@ class LeaderMDP:
 
         :param values: V, shape (S,).
         :param gamma: discount factor in [0, 1).
+        :param out: array of shape (S,) to write the result into (not ``values``); a
+            new one if None.
         :return: new values, shape (S,).
         """
-        post = self._post_values(values, gamma)
-        best = np.empty(self.n_states)
-        for i, shape in enumerate(self._view_shapes):
-            x, r, y, _, z = shape
-            u5 = post.reshape(shape)
-            active = u5[:, :, :, 1:2, :].max(axis=1, keepdims=True)
-            mine = np.maximum(u5[:, :, :, 0:1, :], active)
-            best5 = best.reshape(shape)
-            if i == 0:
-                best5[...] = mine
-            else:
-                np.maximum(best5, mine, out=best5)
-        return best
+        self._post_values(values, gamma)
+        return self._workspace().best_values(np.empty(self.n_states) if out is None else out)
 
     def n_transitions(self) -> int:
         """
@@ -714,18 +698,28 @@ class LeaderMDP:
 
     def _sampler_tables(self) -> dict[str, NDArray[np.float64] | NDArray[np.int64]]:
         """
-        Small lookup tables for :meth:`sample_step`, built once.
+        Lookup tables for :meth:`sample_step`, built once.
 
-        A state index splits as ``((cs * 2^p + a) * 3^r + b) * 2^q + g`` with ``cs``
-        the (C, Sb) digits, ``a``, ``b``, ``g`` the A, B, G digits; every factor's
-        probability is a function of a few of these groups, so it is tabulated.
+        A state index splits as ``(cs * 2^p 3^r + ab) * 2^q + g`` with ``cs`` the
+        (C, Sb) digits, ``ab = a * 3^r + b`` the A and B digits and ``g`` the G
+        digits. Every factor's probability is a function of the context
+        ``x = cs' * 2^p 3^r + ab`` (cs' after the action) or, for A, of ``x`` with B
+        already moved, so each is tabulated as the threshold its uniform draw is
+        compared with:
+
+        - ``post[cs * A + action]``: cs' after the action;
+        - ``reveal[2 j, x]``, ``reveal[2 j + 1, x]``: partition j is revealed below the
+          first threshold and revealed friendly below the second (0 once known), and
+          ``reveal[2 r + k, x]``: goal k is achieved below it;
+        - ``fail[i, x']``: agent i's draw flips a_i below it (P(fail) if it works,
+          P(recover) if it has failed).
         """
         if self._tables is not None:
             return self._tables
         p, r, q = self.n_agents, self.n_partitions, self.n_goals
+        n_a, n_b = 2 ** p, 3 ** r
         n_cs = (2 * r) ** p
         cs_digits = np.stack(np.unravel_index(np.arange(n_cs), (r, 2) * p))
-        c, sb = cs_digits[0::2], cs_digits[1::2]
         post = np.empty((n_cs, self.n_actions), dtype=np.int64)
         for action in range(self.n_actions):
             d = cs_digits.copy()
@@ -735,23 +729,20 @@ class LeaderMDP:
                 elif action == p * r + i:
                     d[2 * i + 1] = 0
             post[:, action] = np.ravel_multi_index(tuple(d), (r, 2) * p)
-        a_bits = np.stack(np.unravel_index(np.arange(2 ** p), (2,) * p))
-        a_ctx, c_ctx, sb_ctx = (np.repeat(a_bits, n_cs, axis=1).reshape(p, 2 ** p, n_cs)
-                                .transpose(0, 2, 1).reshape(p, -1),
-                                np.repeat(c, 2 ** p, axis=1), np.repeat(sb, 2 ** p, axis=1))
-        b_digits = np.stack(np.unravel_index(np.arange(3 ** r), (3,) * r))
-        fail = np.empty((p, n_cs, 3 ** r))
-        for i in range(p):
-            status = b_digits[c[i][:, None], np.arange(3 ** r)[None, :]]
-            fail[i] = self._fail_prob(status, np.repeat(sb[i][:, None], 3 ** r, axis=1))
-        self._tables = {
-            'post': post,
-            'discover': np.stack([self._discover_prob(j, a_ctx, c_ctx, sb_ctx)
-                                  for j in range(r)]),
-            'goal': np.stack([self._goal_prob(k, a_ctx, c_ctx, sb_ctx) for k in range(q)])
-            if q else np.zeros((0, n_cs * 2 ** p)),
-            'fail': fail.reshape(p, -1),
-        }
+        # The digits of every context x, shape (digits, n_cs, n_a, n_b).
+        grid = np.indices((n_cs, n_a, n_b)).reshape(3, -1)
+        c, sb = cs_digits[0::2][:, grid[0]], cs_digits[1::2][:, grid[0]]
+        a = np.stack(np.unravel_index(grid[1], (2,) * p))
+        b = np.stack(np.unravel_index(grid[2], (3,) * r))
+        thresholds = []
+        for j in range(r):
+            disc = np.where(b[j] == UNKNOWN, self._discover_prob(j, a, c, sb), 0.0)
+            thresholds += [disc, disc * self.params.p_friendly]
+        thresholds += [self._goal_prob(k, a, c, sb) for k in range(q)]
+        fail = [np.where(a[i] == 1, self._fail_prob(b[c[i], np.arange(b.shape[1])], sb[i]),
+                         self.params.p_recover) for i in range(p)]
+        self._tables = {'post': post.reshape(-1), 'reveal': np.stack(thresholds),
+                        'fail': np.stack(fail)}
         return self._tables
 
     def sample_step(self, states: NDArray[np.int64], actions: NDArray[np.int64],
@@ -760,7 +751,8 @@ class LeaderMDP:
         Sample one transition for each (state, action) pair from the factors of Fig. 2.
 
         One uniform draw per factor (r partitions, p agents, q goals), in that
-        order; probabilities come from small tables (:meth:`_sampler_tables`).
+        order, each compared with a tabulated threshold (:meth:`_sampler_tables`);
+        the digits move by integer arithmetic on the mixed radix.
 
         :param states: shape (N,), state indices.
         :param actions: shape (N,), action indices.
@@ -769,37 +761,35 @@ class LeaderMDP:
         """
         p, r, q = self.n_agents, self.n_partitions, self.n_goals
         tab = self._sampler_tables()
-        prm = self.params
-        n_a, n_b, n_g = 2 ** p, 3 ** r, 2 ** q
+        n_b, n_ab = 3 ** r, 2 ** p * 3 ** r
         states = np.asarray(states, dtype=np.int64)
         u = rng.random((r + p + q, len(states)))
-        cs, rest = np.divmod(states, n_a * n_b * n_g)
-        cs = tab['post'][cs, np.asarray(actions, dtype=np.int64)]
-        a, rest = np.divmod(rest, n_b * n_g)
-        b, g = np.divmod(rest, n_g)
-        ctx = cs * n_a + a
-        b_next = np.zeros_like(b)
-        place = n_b
-        for j in range(r):
-            place //= 3
-            b_j = (b // place) % 3
-            disc = tab['discover'][j][ctx]
-            revealed = np.where(u[j] < disc * prm.p_friendly, FRIENDLY, HOSTILE)
-            b_j = np.where((b_j == UNKNOWN) & (u[j] < disc), revealed, b_j)
-            b_next += b_j * place
-        a_next = np.zeros_like(a)
-        cs_b = cs * n_b + b_next
-        for i in range(p):
-            bit = 1 << (p - 1 - i)
-            working = (a & bit) != 0
-            alive = np.where(working, u[r + i] >= tab['fail'][i][cs_b], u[r + i] < prm.p_recover)
-            a_next += alive * bit
-        g_next = g.copy()
-        for k in range(q):
-            bit = 1 << (q - 1 - k)
-            g_next |= (u[r + p + k] < tab['goal'][k][ctx]) * bit
-        nxt = ((cs * n_a + a_next) * n_b + b_next) * n_g + g_next
+        # Floor division and masks: np.divmod is several times slower here.
+        cs = states // (n_ab << q)
+        abg = states - cs * (n_ab << q)
+        ab = abg >> q
+        x = tab['post'][cs * self.n_actions + np.asarray(actions, dtype=np.int64)] * n_ab + ab
+        thresholds = np.take(tab['reveal'], x, axis=1)
+        revealed = u[:r, None] < thresholds[:2 * r].reshape(r, 2, -1)
+        moved = x + self._weighted(revealed.reshape(2 * r, -1), self._b_steps)
+        flips = u[r:r + p] < np.take(tab['fail'], moved, axis=1)
+        a = ab // n_b
+        nxt = (moved + ((a ^ self._weighted(flips, self._a_bits)) - a) * n_b) << q
+        achieved = u[r + p:] < thresholds[2 * r:]
+        nxt |= (abg & ((1 << q) - 1)) | self._weighted(achieved, self._g_bits)
         return nxt, self.reward_table[nxt]
+
+    @staticmethod
+    def _weighted(flags: NDArray[np.bool_],
+                  weights: NDArray[np.int64]) -> NDArray[np.signedinteger[Any]]:
+        """Return ``sum_k weights[k] * flags[k]`` for flags of shape (K, N), in small integers."""
+        # Two-byte sums cut the memory traffic of int64 ones; the callers' int64
+        # arithmetic widens them as it goes.
+        dtype = np.int16 if int(np.abs(weights).sum()) < 2 ** 15 else np.int64
+        total: NDArray[np.signedinteger[Any]] = np.zeros(flags.shape[1], dtype=dtype)
+        for row, weight in zip(flags, weights.astype(dtype)):
+            np.add(total, row * weight, out=total)
+        return total
 
     def transition_entries(self, action: int, states: NDArray[np.int64] | None = None
                            ) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.float64]]:
@@ -883,3 +873,110 @@ class LeaderMDP:
         :return: False.
         """
         return False
+
+
+class _Workspace:
+    """
+    Buffers and prepared numpy calls of the factored backup, reused from sweep to sweep.
+
+    At the paper's size a backup is a few dozen numpy calls on 10^4 numbers, so
+    building their views and allocating their buffers (page faults) anew each
+    sweep would cost as much as the arithmetic. One workspace per model and
+    thread (see :meth:`LeaderMDP._workspace`).
+    """
+
+    def __init__(self, mdp: LeaderMDP, plan: _Plan) -> None:
+        """
+        Allocate the buffers and prepare the calls of :meth:`contract` and :meth:`best_values`.
+
+        :param mdp: the model.
+        :param plan: its contraction plan (:meth:`LeaderMDP._contraction_plan`).
+        """
+        size = mdp.n_states
+        buffers = (np.empty(size), np.empty(size))
+        scratch = np.empty(size)
+        self.inputs = buffers[0].reshape(-1, (2 * mdp.n_partitions) ** mdp.n_agents)
+        """W, shape (A-B-G digits, C-Sb digits): the contraction's order; overwritten."""
+        self._calls: list[_Call] = []
+        for k, factor in enumerate(plan):
+            src = buffers[k % 2].reshape(len(factor), -1)
+            dst = buffers[(k + 1) % 2].reshape(-1, len(factor))
+            for v, (terms, weights) in enumerate(factor):
+                self._add_row(src, dst[:, v], terms, weights, scratch)
+        self._result = buffers[len(plan) % 2]
+        # Agent-wise max of value_backup: the best active partition (reduce over c_i at
+        # sb_i = 1), then against standing by (sb_i = 0); one shared buffer pair.
+        active = np.empty(size // (2 * mdp.n_partitions))
+        mine = np.empty(size // 2)
+        self._agents: list[tuple[tuple[int, ...], NDArray[np.float64], list[_Call]]] = []
+        for shape in mdp._view_shapes:
+            x, r, y, _, z = shape
+            u5 = self._result.reshape(shape)
+            best_active = active[:x * y * z].reshape(x, 1, y, 1, z)
+            mine5 = mine.reshape(x, r, y, 1, z)
+            self._agents.append((shape, mine5, [
+                (np.maximum.reduce, (u5[:, :, :, 1:2, :],),
+                 {'axis': 1, 'keepdims': True, 'out': best_active}),
+                (np.maximum, (u5[:, :, :, 0:1, :], best_active), {'out': mine5})]))
+
+    def _add_row(self, src: NDArray[np.float64], out: NDArray[np.float64], terms: list[int],
+                 weights: NDArray[np.float64], scratch: NDArray[np.float64]) -> None:
+        """Prepare ``out = sum_u weights[u] src[u]`` over ``terms``, left to right."""
+        if not terms:
+            self._calls.append((np.copyto, (out, 0.0), {}))
+        elif weights.size == 0:
+            self._calls.append((np.copyto, (out, src[terms[0]]), {}))
+        elif len(terms) == 1:
+            self._calls.append((np.multiply, (src[terms[0]], weights[0]), {'out': out}))
+        else:
+            consecutive = terms == list(range(terms[0], terms[-1] + 1))
+            rows = src[terms[0]:terms[-1] + 1] if consecutive else src[terms]
+            products = scratch[:rows.size].reshape(rows.shape)
+            if consecutive:
+                self._calls.append((np.multiply, (rows, weights), {'out': products}))
+            else:
+                self._calls.append((_take_multiply, (src, terms, weights, products), {}))
+            # Explicit adds: np.add.reduce over the leading axis is slower here.
+            self._calls.append((np.add, (products[0], products[1]), {'out': out}))
+            for extra in products[2:]:
+                self._calls.append((np.add, (out, extra), {'out': out}))
+
+    def contract(self) -> NDArray[np.float64]:
+        """
+        Contract :attr:`inputs` factor by factor, as prepared.
+
+        The factor digits are the last ones of the encoding and are contracted in
+        order, each read as the leading axis and written as the trailing one, so
+        after the last factor U is in the encoding's own order, with no transpose.
+        Each row sums the same products in the same order as
+        ``sum_u w[v][u] W[u]`` (multiplying by a 0-d one is exact), so U does not
+        depend on the layout, bit for bit.
+
+        :return: U, shape (S,), in the encoding's order; a buffer of this workspace.
+        """
+        for func, args, kwargs in self._calls:
+            func(*args, **kwargs)
+        return self._result
+
+    def best_values(self, out: NDArray[np.float64]) -> NDArray[np.float64]:
+        """
+        Write ``max_a Q`` of the last :meth:`contract` into ``out`` (see ``value_backup``).
+
+        :param out: shape (S,).
+        :return: out.
+        """
+        for k, (shape, mine, calls) in enumerate(self._agents):
+            for func, args, kwargs in calls:
+                func(*args, **kwargs)
+            view = out.reshape(shape)
+            if k == 0:
+                np.copyto(view, mine)
+            else:
+                np.maximum(view, mine, out=view)
+        return out
+
+
+def _take_multiply(src: NDArray[np.float64], terms: list[int], weights: NDArray[np.float64],
+                   out: NDArray[np.float64]) -> None:
+    """Multiply the rows ``terms`` of ``src`` by ``weights`` into ``out``."""
+    np.multiply(np.take(src, terms, axis=0), weights, out=out)

@@ -249,6 +249,20 @@ class QLearner:
         return td
 
 
+def _argmax_rows(table: NDArray[np.float64]) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
+    """
+    Return ``(table.argmax(axis=0), table.max(axis=0))`` for a table of shape (A, S) without NaN.
+
+    numpy's argmax over the leading axis of a C-ordered table is slow; the max is
+    fast, and the first row equal to it is found with one pass per row.
+    """
+    best = table.max(axis=0)
+    arg = np.full(table.shape[1], table.shape[0] - 1, dtype=np.int64)
+    for row in range(table.shape[0] - 2, -1, -1):
+        arg = np.where(table[row] == best, row, arg)
+    return arg, best
+
+
 @dataclass(frozen=True)
 class BatchResult:
     """The result of :func:`train_batch`."""
@@ -311,15 +325,13 @@ def train_batch(mdp: FactoredMDP, config: LearnerConfig, *, n_envs: int, n_steps
 
     states = restart()
     episodes = n_envs
-    terminated = False
     for step in range(n_steps):
         if step and step % episode_length == 0:
             states = restart()
             episodes += n_envs
         eps = config.epsilon.value(step)
         if whole_table:
-            greedy_table = qt.argmax(axis=0)
-            max_table = qt.max(axis=0)
+            greedy_table, max_table = _argmax_rows(qt)
             greedy = greedy_table[states]
         else:
             greedy = np.take(qt, states, axis=1).argmax(axis=0)
@@ -332,9 +344,11 @@ def train_batch(mdp: FactoredMDP, config: LearnerConfig, *, n_envs: int, n_steps
             bootstrap = max_table[nxt]
         else:
             bootstrap = np.take(qt, nxt, axis=1).max(axis=0)
-        target = rewards + config.gamma * np.where(terminated, 0.0, bootstrap)
+        # Episodes are truncated, never terminated, so every target bootstraps.
+        target = rewards + config.gamma * bootstrap
         idx = actions * n_s + states
-        flat[idx] += config.alpha * (target - flat[idx])
+        current = flat[idx]
+        flat[idx] = current + config.alpha * (target - current)
         states = nxt
     return BatchResult(q=np.ascontiguousarray(qt.T), updates=n_envs * n_steps,
                        episodes=episodes)

@@ -6,8 +6,9 @@ matrix: the model computes ``Q = R + gamma * E[V(s')]`` from its own factored
 structure. A model that also offers ``greedy_backup(values, gamma) -> (V, policy)``
 (the leader and member MDPs do) is swept without storing Q, which keeps memory at
 a few vectors of length S for the large sizes; one that offers
-``value_backup(values, gamma) -> V`` (the leader MDP does) is swept without
-computing the policy either, which is then found once from the final values.
+``value_backup(values, gamma, out) -> V`` (the leader MDP does) is swept without
+computing the policy either, which is then found once from the final values,
+and writes each sweep into the array the sweep before last used.
 """
 
 from __future__ import annotations
@@ -53,11 +54,11 @@ def _greedy(mdp: FactoredMDP, values: NDArray[np.float64], gamma: float
     return q.max(axis=1), q.argmax(axis=1).astype(np.int64)
 
 
-def _value_backup(mdp: FactoredMDP, values: NDArray[np.float64], gamma: float
-                  ) -> NDArray[np.float64]:
+def _value_backup(mdp: FactoredMDP, values: NDArray[np.float64], gamma: float,
+                  out: NDArray[np.float64]) -> NDArray[np.float64]:
     fast: Any = getattr(mdp, 'value_backup', None)
     if fast is not None:
-        return np.asarray(fast(values, gamma), dtype=np.float64)
+        return np.asarray(fast(values, gamma, out=out), dtype=np.float64)
     return _greedy(mdp, values, gamma)[0]
 
 
@@ -99,13 +100,13 @@ def value_iteration(
         raise ValueError(f'values has shape {v.shape}, expected ({mdp.n_states},)')
     converged = False
     sweeps = 0
-    diff = np.empty_like(v)
+    spare, diff = np.empty_like(v), np.empty_like(v)
     while sweeps < max_iter:
-        new = _value_backup(mdp, v, gamma)
+        new = _value_backup(mdp, v, gamma, spare)
         sweeps += 1
         np.subtract(new, v, out=diff)
         delta = float(np.abs(diff, out=diff).max())
-        v = new
+        v, spare = new, v
         if delta < tol:
             converged = True
             break

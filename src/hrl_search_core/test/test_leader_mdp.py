@@ -108,6 +108,23 @@ def test_greedy_backup_equals_q_backup(small):
     np.testing.assert_array_equal(policy, q.argmax(axis=1))
 
 
+def test_value_backup_is_greedy_backup_max_bit_for_bit(small):
+    big = LeaderMDP(3, 2, 2)
+    for mdp in (small, big):
+        values = np.random.default_rng(2).normal(size=mdp.n_states)
+        best, _ = mdp.greedy_backup(values, 0.9)
+        out = np.empty(mdp.n_states)
+        assert mdp.value_backup(values, 0.9, out=out) is out
+        np.testing.assert_array_equal(out, best)
+        np.testing.assert_array_equal(mdp.value_backup(values, 0.9), best)
+
+
+def test_expect_result_is_not_a_reused_buffer(small):
+    first = small.expect(np.ones(small.n_states))
+    small.expect(np.zeros(small.n_states))
+    np.testing.assert_allclose(first, 1.0)
+
+
 def test_n_transitions_counts_nonzero_entries(small):
     total = sum(len(small.transition_entries(a)[0]) for a in range(small.n_actions))
     assert small.n_transitions() == total

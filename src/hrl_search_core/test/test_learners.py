@@ -1,8 +1,8 @@
 """Tests of eq. (7), eq. (8), the per-step learner and the batch trainer."""
 
 from hrl_search_core.leader_mdp import LeaderMDP
-from hrl_search_core.learners import (EpsilonSchedule, LearnerConfig, q_learning_update,
-                                      QLearner, train_batch, value_update)
+from hrl_search_core.learners import (_argmax_rows, EpsilonSchedule, LearnerConfig,
+                                      q_learning_update, QLearner, train_batch, value_update)
 from hrl_search_core.solvers import value_iteration
 import numpy as np
 import pytest
@@ -49,6 +49,13 @@ def test_act_greedy_when_epsilon_zero():
                        q_init=np.array([[0.0, 2.0, 1.0]]))
     rng = np.random.default_rng(0)
     assert {learner.act(0, rng) for _ in range(20)} == {1}
+
+
+def test_argmax_rows_matches_numpy_with_ties():
+    table = np.random.default_rng(0).integers(0, 3, size=(5, 200)).astype(np.float64)
+    arg, best = _argmax_rows(table)
+    np.testing.assert_array_equal(arg, table.argmax(axis=0))
+    np.testing.assert_array_equal(best, table.max(axis=0))
 
 
 def test_batch_deterministic_for_seed():

@@ -48,6 +48,17 @@ def test_leader_vi_and_pi_same_values():
     np.testing.assert_allclose(q[rows, pi.policy], q.max(axis=1), atol=1e-6)
 
 
+def test_leader_value_sweeps_match_greedy_sweeps():
+    # The value-only sweeps (value_backup) give the iterates of greedy_backup bit for bit.
+    mdp = LeaderMDP(2, 2, 1)
+    sol = value_iteration(mdp, 0.9, tol=1e-6, with_q=False)
+    v = np.zeros(mdp.n_states)
+    for _ in range(sol.sweeps):
+        v, policy = mdp.greedy_backup(v, 0.9)
+    np.testing.assert_array_equal(sol.values, v)
+    np.testing.assert_array_equal(sol.policy, mdp.greedy_backup(v, 0.9)[1])
+
+
 def test_bad_arguments():
     with pytest.raises(ValueError, match='gamma'):
         value_iteration(two_state(), 1.0)
