@@ -21,6 +21,7 @@ from hrl_search_core.member_mdp import MemberMDP
 from hrl_search_core.policy_cache import default_cache_dir, member_values
 from hrl_search_core.qtable_io import load_qtable, save_qtable
 from hrl_search_msgs.msg import Assignment, BlockStatus, GroundTruth, RobotState, TeamState
+from hrl_search_msgs.srv import InjectFault
 import pytest
 import rclpy
 from rclpy.context import Context
@@ -202,3 +203,29 @@ def test_a_restarted_member_reloads_its_qtable(
     assert f'reloaded Q-table {table}' in processes.log(second)
     assert processes.stop(second, timeout_s=60.0) == 0, processes.log(second)
     assert load_qtable(table, 'member').q[0, 0] == 12345.0
+
+
+def test_injected_faults_reach_the_leader_as_standby_orders(
+        processes: Processes, probe: tuple[Probe, Callable[..., bool]], cache_dir: Path,
+        tmp_path: Path) -> None:
+    node, wait_for = probe
+    started = start_team(processes, cache_dir, tmp_path, ['member_1', 'member_3'])
+    assert wait_for(lambda: node.working() >= {'member_1', 'member_3'}, 120.0), (
+        processes.log(started['leader']))
+    client = node.create_client(InjectFault, '/sim/inject_fault')
+    assert client.wait_for_service(timeout_sec=30.0)
+    for robot, fault in (('member_1', InjectFault.Request.FAULT_SENSOR),
+                         ('member_3', InjectFault.Request.FAULT_DRAIN_BATTERY),
+                         ('nobody', InjectFault.Request.FAULT_DESTROY)):
+        future = client.call_async(InjectFault.Request(robot_name=robot, fault=fault))
+        assert wait_for(future.done, 30.0)
+        assert future.result().success == (robot != 'nobody'), future.result().message
+
+    def reason_of(robot: str) -> int | None:
+        return next((o.reason for o in node.orders if o.robot_name == robot
+                     and o.mode == Assignment.MODE_STANDBY), None)
+
+    assert wait_for(lambda: None not in (reason_of('member_1'), reason_of('member_3')),
+                    60.0), processes.log(started['leader'])
+    assert reason_of('member_1') == Assignment.REASON_FAULT
+    assert reason_of('member_3') == Assignment.REASON_LOW_FUEL

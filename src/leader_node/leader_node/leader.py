@@ -19,6 +19,7 @@ from leader_node.qos import heartbeat_qos, LATCHED, REPORTS
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 import rclpy
 from rclpy.event_handler import QoSRequestedDeadlineMissedInfo, SubscriptionEventCallbacks
+from rclpy.context import Context
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.publisher import Publisher
@@ -43,8 +44,9 @@ class LeaderNode(Node):
     ``{A, B, C, G, Sb}`` (eq. 1-3). Orders go out on ``/<robot>/assignment``, latched.
     """
 
-    def __init__(self) -> None:
-        super().__init__('leader')
+    def __init__(self, context: Context | None = None) -> None:
+        """Declare parameters, solve or load the policy, wire topics and timers."""
+        super().__init__('leader', context=context)
         building_file = self.declare_parameter(
             'building_file', '', ParameterDescriptor(
                 description='Building YAML shared by sim, leader and members; '
