@@ -18,8 +18,8 @@ from leader_node.conversions import (
 from leader_node.qos import heartbeat_qos, LATCHED, REPORTS
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 import rclpy
-from rclpy.event_handler import QoSRequestedDeadlineMissedInfo, SubscriptionEventCallbacks
 from rclpy.context import Context
+from rclpy.event_handler import QoSRequestedDeadlineMissedInfo, SubscriptionEventCallbacks
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.publisher import Publisher
