@@ -31,6 +31,7 @@ bootstrapping on the MDP's V, epsilon 1 -> 0.1, seeded.
 
 from __future__ import annotations
 
+import argparse
 from dataclasses import dataclass
 import importlib
 import json
@@ -270,9 +271,16 @@ def main(argv: list[str] | None = None) -> int:
     """
     Print the leader and member cases and, last, the JSON summary.
 
-    :param argv: unused; the command takes no arguments.
+    :param argv: command-line arguments; only ``-h``/``--help``.
     :return: exit status 0.
     """
+    argparse.ArgumentParser(
+        prog='paper_tables.sh',
+        description="Print the paper's Tables 2-9 next to ours: for the 9 leader and 6 member "
+                    'cases, the initial state, the action and next state by the MDP policy '
+                    'and by the Q-learning policy, and whether ours agrees (explained in '
+                    'docs/paper_tables.md). The last line is one JSON object.').parse_args(
+        sys.argv[1:] if argv is None else argv)
     leader = leader_cases()
     print('Leader cases (Tables 2-5); states as Table 3: A G C B Sb')
     for result in leader:
