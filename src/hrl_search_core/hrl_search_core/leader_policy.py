@@ -9,10 +9,15 @@ on standby is not put on standby again), so the policy never stalls on an imposs
 order; NOOP is always possible. While goals remain, an action that would take the last
 working robot out of a partition is not possible either: the leader's other rule
 (:meth:`Team.cover_orphans`) would send a robot back, and the two would undo each other
-every decision.
+every decision. And a robot the policy has just ordered keeps that order for
+``dwell_s`` of sim time: a Q-table learned from samples is noisy, and where two
+assignments are nearly tied it would send a robot back and forth every decision
+(seen on the larger building) before it could drive anywhere.
 """
 
 from __future__ import annotations
+
+import math
 
 from hrl_search_core.leader_mdp import LeaderMDP, LeaderState
 from hrl_search_core.team import Order, Reason, RobotMode, Team
@@ -26,16 +31,22 @@ class LeaderPolicy:
 
     :param mdp: the leader MDP of the building (p robots, r partitions, q goals).
     :param q: Q, shape (S, A), e.g. from :func:`hrl_search_core.policy_cache.leader_q`.
-    :raises ValueError: if ``q`` does not fit the model.
+    :param dwell_s: sim time a robot keeps a policy order before the policy may change it [s].
+    :raises ValueError: if ``q`` does not fit the model or ``dwell_s`` is negative.
     """
 
-    def __init__(self, mdp: LeaderMDP, q: NDArray[np.float64]) -> None:
+    def __init__(self, mdp: LeaderMDP, q: NDArray[np.float64], dwell_s: float = 10.0) -> None:
         """Keep the model and its table."""
         if q.shape != (mdp.n_states, mdp.n_actions):
             raise ValueError(f'Q has shape {q.shape}, the model needs '
                              f'{(mdp.n_states, mdp.n_actions)}')
+        if dwell_s < 0.0:
+            raise ValueError(f'dwell_s must be >= 0, got {dwell_s}')
         self.mdp = mdp
         self.q = q
+        self.dwell_s = dwell_s
+        self._ordered_at: dict[str, float] = {}
+        """Robot -> sim time of its last policy order."""
 
     def state(self, team: Team) -> LeaderState:
         """
@@ -52,14 +63,16 @@ class LeaderPolicy:
             goals=tuple(int(g) for g in team.goal_achieved),
             standby=tuple(0 if r.mode is RobotMode.STANDBY else 1 for r in robots))
 
-    def possible(self, team: Team) -> NDArray[np.bool_]:
-        """Return which actions can be carried out now, shape (A,)."""
+    def possible(self, team: Team, now_s: float) -> NDArray[np.bool_]:
+        """Return which actions can be carried out at sim time ``now_s`` [s], shape (A,)."""
         p, r = self.mdp.n_agents, self.mdp.n_partitions
         mask = np.zeros(self.mdp.n_actions, dtype=bool)
         mask[self.mdp.noop] = True
         searching = not all(team.goal_achieved)
         for i, robot in enumerate(team.robots.values()):
             if robot.failed or robot.mode is RobotMode.UNKNOWN:
+                continue
+            if now_s - self._ordered_at.get(robot.name, -math.inf) < self.dwell_s:
                 continue
             working = robot.mode is RobotMode.WORKING
             needed = searching and working and team.working_in(robot.partition) == [robot.name]
@@ -68,14 +81,15 @@ class LeaderPolicy:
             mask[p * r + i] = working and not needed
         return mask
 
-    def decide(self, team: Team) -> tuple[int, list[Order]]:
+    def decide(self, team: Team, now_s: float) -> tuple[int, list[Order]]:
         """
         Pick the best possible action for the team's state and carry it out on ``team``.
 
+        :param now_s: sim time of the decision [s].
         :return: (the action, 0-based; the orders it gives, none for NOOP).
         """
-        values = np.where(self.possible(team), self.q[self.mdp.encode(self.state(team))],
-                          -np.inf)
+        values = np.where(self.possible(team, now_s),
+                          self.q[self.mdp.encode(self.state(team))], -np.inf)
         action = int(values.argmax())
         p, r = self.mdp.n_agents, self.mdp.n_partitions
         names = list(team.robots)
@@ -83,7 +97,10 @@ class LeaderPolicy:
         if action < p * r:
             name, partition = names[action // r], action % r + 1
             team.assign(name, partition)
+            self._ordered_at[name] = now_s
             return action, [Order(name, partition, False, Reason.POLICY, detail)]
         if action < p * r + p:
-            return action, [team.stand_by(names[action - p * r], detail)]
+            name = names[action - p * r]
+            self._ordered_at[name] = now_s
+            return action, [team.stand_by(name, detail)]
         return action, []

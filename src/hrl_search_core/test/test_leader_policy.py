@@ -36,11 +36,11 @@ def test_state_is_read_off_the_team() -> None:
 
 def test_assigning_moves_a_robot_and_takes_it_off_standby() -> None:
     team = team_heard()
-    action, [order] = policy_preferring(1).decide(team)  # mu_1,2: agent 1 -> partition 2
+    action, [order] = policy_preferring(1).decide(team, 0.0)  # mu_1,2: agent 1 -> partition 2
     assert action == 1 and (order.robot, order.partition, order.standby) == ('member_1', 2, False)
     assert order.reason is Reason.POLICY and team.robots['member_1'].partition == 2
     team.stand_by('member_1', 'test')
-    action, [order] = policy_preferring(0).decide(team)
+    action, [order] = policy_preferring(0).decide(team, 0.0)
     assert (order.robot, order.partition) == ('member_1', 1)
     assert team.robots['member_1'].mode is RobotMode.WORKING
 
@@ -48,21 +48,34 @@ def test_assigning_moves_a_robot_and_takes_it_off_standby() -> None:
 def test_impossible_actions_fall_through_to_the_next_best() -> None:
     team = team_heard()
     team.check_timeouts(5.0)  # every robot failed: only NOOP is possible
-    assert policy_preferring(0).possible(team).tolist() == [False] * 9 + [True]
-    assert policy_preferring(0).decide(team) == (MDP.noop, [])
+    assert policy_preferring(0).possible(team, 0.0).tolist() == [False] * 9 + [True]
+    assert policy_preferring(0).decide(team, 0.0) == (MDP.noop, [])
 
 
 def test_the_last_searcher_of_a_partition_stays_while_goals_remain() -> None:
     team = team_heard()
     # member_3 is alone in partition 2: moving it or putting it on standby is not possible.
-    possible = policy_preferring(MDP.noop).possible(team)
+    possible = policy_preferring(MDP.noop).possible(team, 0.0)
     assert not possible[2 * 2 + 0] and not possible[3 * 2 + 2]
     assert possible[0 * 2 + 1] and possible[3 * 2 + 0]  # member_1 may go or stand by
     team.block_report((2, 4), BlockStatus.FRIENDLY, 0.9, True)
     team.block_report((1, 6), BlockStatus.FRIENDLY, 0.9, True)
-    assert policy_preferring(MDP.noop).possible(team)[3 * 2 + 2]
+    assert policy_preferring(MDP.noop).possible(team, 0.0)[3 * 2 + 2]
 
 
 def test_a_table_of_the_wrong_shape_is_refused() -> None:
     with pytest.raises(ValueError, match='shape'):
         LeaderPolicy(MDP, np.zeros((3, 3)))
+
+
+def test_a_robot_keeps_a_policy_order_for_the_dwell_time() -> None:
+    team = team_heard()
+    policy = LeaderPolicy(MDP, policy_preferring(1).q, dwell_s=10.0)
+    assert policy.decide(team, 0.0)[0] == 1  # agent 1 -> partition 2
+    q = np.tile(-np.arange(MDP.n_actions, dtype=np.float64), (MDP.n_states, 1))
+    q[:, 0] = 1.0  # now the policy wants agent 1 back in partition 1
+    policy.q = q
+    assert not policy.possible(team, 9.9)[0]
+    assert policy.decide(team, 10.0)[0] == 0
+    with pytest.raises(ValueError, match='dwell_s'):
+        LeaderPolicy(MDP, q, dwell_s=-1.0)

@@ -65,6 +65,10 @@ class LeaderNode(Node):
         decision_period = self.declare_parameter(
             'decision_period', 1.0, _seconds(
                 0.05, 600.0, "Period of the leader policy's decisions [s, sim time]")).value
+        dwell = self.declare_parameter(
+            'policy_dwell', 10.0, _seconds(
+                0.0, 600.0, 'A robot keeps a policy order at least this long before the '
+                'policy may change it [s, sim time]')).value
         policy_kind = self.declare_parameter(
             'policy', 'q_learning', ParameterDescriptor(
                 description='Leader policy: q_learning (eq. 8 trained on the leader MDP, '
@@ -79,7 +83,7 @@ class LeaderNode(Node):
         mdp = LeaderMDP.for_building(self._building)
         q, computed = leader_q(mdp, policy_kind,
                                cache_dir=Path(cache_dir) if cache_dir else default_cache_dir())
-        self._policy = LeaderPolicy(mdp, q)
+        self._policy = LeaderPolicy(mdp, q, dwell)
         self._last_action = 0
         self.dropped_messages = 0
 
@@ -144,7 +148,7 @@ class LeaderNode(Node):
     def _on_decide(self) -> None:
         if all(robot.last_heard_s is None for robot in self._team.robots.values()):
             return  # nobody to lead yet
-        action, orders = self._policy.decide(self._team)
+        action, orders = self._policy.decide(self._team, self._now_s())
         self._last_action = action + 1
         self._send(orders + self._team.cover_orphans())
 
