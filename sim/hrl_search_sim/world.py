@@ -325,11 +325,6 @@ class BurningBuildingWorld:
         return self._params
 
     @property
-    def step_count(self) -> int:
-        """Return the number of steps taken since the world was built."""
-        return self._step
-
-    @property
     def body_count(self) -> int:
         """Return the number of PyBullet bodies (a few dozen, so rendering stays cheap)."""
         return self._pb.getNumBodies()
