@@ -179,8 +179,11 @@ def test_a_killed_member_is_put_on_standby_in_time_and_replaced(
     flagged_at = order.header.stamp.sec + order.header.stamp.nanosec * 1e-9
     assert order.reason == Assignment.REASON_HEARTBEAT_LOST
     assert 0.0 < flagged_at - killed_at <= HEARTBEAT_TIMEOUT_S + HEARTBEAT_PERIOD_S + CLOCK_SKEW_S
-    assert wait_for(lambda: any(o.reason == Assignment.REASON_REASSIGNED and o.partition == 2
-                                for o in node.orders), 10.0), processes.log(started['leader'])
+    # Partition 2 has a working searcher again: given by the leader's reassignment rule, or
+    # already by its policy if that moved a robot there first.
+    assert wait_for(lambda: node.team is not None and any(
+        r.partition == 2 and r.state == RobotState.STATE_WORKING and r.robot_name != 'member_3'
+        for r in node.team.robots), 10.0), processes.log(started['leader'])
 
 
 def test_a_restarted_member_reloads_its_qtable(
