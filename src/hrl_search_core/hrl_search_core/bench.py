@@ -6,14 +6,20 @@ Prints one JSON object per line: per model and size ``model``, ``states``,
 implies; our solvers store none of them, only ``factor_entries`` table
 entries), ``solver_s``, ``sweeps``, ``peak_mb``; for the leader at the paper's
 size also ``pymdptoolbox_s``, ``ratio`` (theirs over ours) and
-``policies_agree``; then Q-learning throughput lines. Each case runs in its own
-subprocess so ``peak_mb`` (its ``ru_maxrss``) is that case's alone.
+``policies_agree`` (both greedy policies with ties broken the same way,
+``mdp.TIE_RTOL``; ``raw_policy_mismatches`` counts the states where
+pymdptoolbox's own argmax differs, all of them ties); then Q-learning
+throughput lines. Short cases run :data:`REPEATS` times and report the
+fastest. Each case runs in its own subprocess so ``peak_mb`` (its
+``ru_maxrss``) is that case's alone.
 pymdptoolbox and scipy are benchmark-only dependencies
 (``ros_ws/requirements-bench.txt``), imported only inside the benchmark case.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
+import copy
 import inspect
 import json
 import resource
@@ -22,6 +28,7 @@ import sys
 import time
 from typing import Any
 
+from hrl_search_core.mdp import greedy_actions
 from hrl_search_core.solvers import DEFAULT_GAMMA, value_iteration
 import numpy as np
 
@@ -29,6 +36,19 @@ import numpy as np
 LEADER_SIZES = [(3, 2, 2), (4, 2, 2), (3, 3, 2), (3, 3, 3), (4, 3, 2), (4, 3, 3)]
 """(p agents, r partitions, q goals) of the leader runs; (3, 2, 2) is the paper's."""
 CASE_TIMEOUT_S = 600
+REPEATS = 5
+"""Runs of each short case (under a few seconds); the fastest is reported, as timeit does:
+on a shared machine the others measure the neighbours too."""
+
+
+def _fastest(run: Callable[[], Any], repeats: int) -> tuple[float, Any]:
+    """Return (fastest of ``repeats`` timed calls, in s; the last call's result)."""
+    best, result = float('inf'), None
+    for _ in range(repeats):
+        start = time.perf_counter()
+        result = run()
+        best = min(best, time.perf_counter() - start)
+    return best, result
 
 
 def _peak_mb() -> float:
@@ -39,14 +59,15 @@ def _leader_case(p: int, r: int, q: int, with_toolbox: bool) -> dict[str, Any]:
     from hrl_search_core.leader_mdp import LeaderMDP
 
     mdp = LeaderMDP(p, r, q)
-    start = time.perf_counter()
-    sol = value_iteration(mdp, DEFAULT_GAMMA, tol=1e-6, with_q=False)
-    solver_s = time.perf_counter() - start
+    solver_s, sol = _fastest(
+        lambda: value_iteration(mdp, DEFAULT_GAMMA, tol=1e-6, with_q=False),
+        REPEATS if with_toolbox else 1)
     row: dict[str, Any] = {
         'model': 'leader', 'size': {'agents': p, 'partitions': r, 'goals': q},
         'states': mdp.n_states, 'actions': mdp.n_actions,
         'transitions': mdp.n_transitions(), 'factor_entries': mdp.n_factor_entries,
-        'solver_s': round(solver_s, 4), 'sweeps': sol.sweeps, 'converged': sol.converged}
+        'solver_s': round(solver_s, 4), 'sweeps': sol.sweeps, 'converged': sol.converged,
+        'runs': REPEATS if with_toolbox else 1}
     if with_toolbox:
         row.update(_toolbox(mdp, sol.policy, solver_s))
     row['peak_mb'] = round(_peak_mb(), 1)
@@ -73,20 +94,30 @@ def _toolbox(mdp: Any, policy: np.ndarray, solver_s: float) -> dict[str, Any]:
         # 4.0-b3 on PyPI has no skip_check (newer sources do); its input check densifies
         # the sparse matrices (minutes and 8 GB here), so it is skipped the same way.
         setattr(getattr(mdptoolbox.mdp, '_util'), 'check', lambda *args: None)
-    vi = mdptoolbox.mdp.ValueIteration(matrices, reward, DEFAULT_GAMMA, **options)
-    start = time.perf_counter()
-    vi.run()
-    theirs_s = time.perf_counter() - start
-    theirs = np.asarray(vi.policy, dtype=np.int64)
-    q_ours = mdp.q_backup(np.asarray(vi.V, dtype=np.float64), DEFAULT_GAMMA)
-    rows = np.flatnonzero(theirs != policy)
-    gap = np.abs(q_ours[rows, policy[rows]] - q_ours[rows, theirs[rows]])
+    # Only run() is timed: the constructor also bounds the number of iterations, a
+    # Python loop over the states that takes longer than the solve. Each run gets a
+    # fresh copy, as run() leaves its result in the object.
+    prepared = mdptoolbox.mdp.ValueIteration(matrices, reward, DEFAULT_GAMMA, **options)
+    theirs_s = float('inf')
+    for _ in range(REPEATS):
+        vi = copy.deepcopy(prepared)
+        start = time.perf_counter()
+        vi.run()
+        theirs_s = min(theirs_s, time.perf_counter() - start)
+    raw = np.asarray(vi.policy, dtype=np.int64)
+    # Their greedy policy under our tie rule, from their values and their own matrices.
+    their_v = np.asarray(vi.V, dtype=np.float64)
+    their_q = np.stack([reward[:, a] + DEFAULT_GAMMA * (matrices[a] @ their_v)
+                        for a in range(mdp.n_actions)], axis=1)
+    theirs = greedy_actions(their_q)
+    rows = np.flatnonzero(raw != policy)
+    gap = np.abs(their_q[rows, policy[rows]] - their_q[rows, raw[rows]])
     return {'pymdptoolbox_s': round(theirs_s, 4), 'pymdptoolbox_sweeps': int(vi.iter),
             'ratio': round(theirs_s / solver_s, 2),
             'policies_agree': bool(np.array_equal(theirs, policy)),
             'policy_mismatches': int((theirs != policy).sum()),
-            'mismatch_max_q_gap': float(gap.max()) if gap.size else 0.0,
-            'policies_agree_up_to_ties': bool(gap.size == 0 or gap.max() < 1e-9)}
+            'raw_policy_mismatches': int(rows.size),
+            'raw_mismatch_max_q_gap': float(gap.max()) if gap.size else 0.0}
 
 
 def _member_case() -> dict[str, Any]:
@@ -114,14 +145,17 @@ def _learner_case() -> list[dict[str, Any]]:
         config = LearnerConfig(rule=rule, epsilon=EpsilonSchedule(1.0, 0.1, 20))
         values = np.zeros(mdp.n_states)
         n_envs, n_steps = 100_000, 50
-        start = time.perf_counter()
-        result = train_batch(mdp, config, n_envs=n_envs, n_steps=n_steps,
-                             rng=np.random.default_rng(0), values=values)
-        elapsed = time.perf_counter() - start
+        times = []
+        for _ in range(REPEATS):
+            start = time.perf_counter()
+            result = train_batch(mdp, config, n_envs=n_envs, n_steps=n_steps,
+                                 rng=np.random.default_rng(0), values=values)
+            times.append(time.perf_counter() - start)
         rows.append({'model': 'leader', 'learner': f'batch_{rule}', 'states': mdp.n_states,
                      'actions': mdp.n_actions, 'n_envs': n_envs,
-                     'updates': result.updates,
-                     'updates_per_s': round(result.updates / elapsed),
+                     'updates': result.updates, 'runs': REPEATS,
+                     'updates_per_s': round(result.updates / min(times)),
+                     'updates_per_s_median': round(result.updates / float(np.median(times))),
                      'peak_mb': round(_peak_mb(), 1)})
     learner = QLearner(mdp.n_states, mdp.n_actions)
     rng = np.random.default_rng(0)

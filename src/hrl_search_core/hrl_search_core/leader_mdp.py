@@ -17,6 +17,7 @@ import math
 import threading
 from typing import Any, TYPE_CHECKING
 
+from hrl_search_core.mdp import bit_thresholds, tie_floor, uniform_bits
 import numpy as np
 from numpy.typing import NDArray
 
@@ -632,24 +633,23 @@ class LeaderMDP:
     def greedy_backup(self, values: NDArray[np.float64], gamma: float
                       ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
         """
-        Return ``(max_a Q, argmax_a Q)`` without storing Q (first best action on ties).
+        Return ``(max_a Q, greedy action)`` without storing Q (lowest index on ties, ``TIE_RTOL``).
 
         :param values: V, shape (S,).
         :param gamma: discount factor in [0, 1).
         :return: (new values, shape (S,); greedy actions, shape (S,)).
         """
-        post = self._post_values(values, gamma)
-        best = np.empty(self.n_states)
+        self._post_values(values, gamma)
+        post = self._workspace().result
+        best = self._workspace().best_values(np.empty(self.n_states))
+        floor = tie_floor(best)
         arg = np.zeros(self.n_states, dtype=np.int64)
-        better = np.empty(self.n_states, dtype=bool)
-        for action in range(self.n_actions):
+        tied = np.empty(self.n_states, dtype=bool)
+        # Highest index first, so the lowest tied action is written last.
+        for action in range(self.n_actions - 1, -1, -1):
             view, shape = self._action_view(post, action)
-            if action == 0:
-                best.reshape(shape)[...] = view
-                continue
-            np.greater(view, best.reshape(shape), out=better.reshape(shape))
-            np.copyto(best.reshape(shape), view, where=better.reshape(shape))
-            np.copyto(arg, action, where=better)
+            np.greater_equal(view, floor.reshape(shape), out=tied.reshape(shape))
+            np.copyto(arg, action, where=tied)
         return best, arg
 
     def value_backup(self, values: NDArray[np.float64], gamma: float,
@@ -704,10 +704,10 @@ class LeaderMDP:
         (C, Sb) digits, ``ab = a * 3^r + b`` the A and B digits and ``g`` the G
         digits. Every factor's probability is a function of the context
         ``x = cs' * 2^p 3^r + ab`` (cs' after the action) or, for A, of ``x`` with B
-        already moved, so each is tabulated as the threshold its uniform draw is
-        compared with:
+        already moved, so each is tabulated as the threshold its 32-bit uniform
+        draw is compared with (:func:`~hrl_search_core.mdp.bit_thresholds`):
 
-        - ``post[cs * A + action]``: cs' after the action;
+        - ``post[cs * A + action]``: cs' after the action, times ``2^p 3^r``;
         - ``reveal[2 j, x]``, ``reveal[2 j + 1, x]``: partition j is revealed below the
           first threshold and revealed friendly below the second (0 once known), and
           ``reveal[2 r + k, x]``: goal k is achieved below it;
@@ -741,8 +741,9 @@ class LeaderMDP:
         thresholds += [self._goal_prob(k, a, c, sb) for k in range(q)]
         fail = [np.where(a[i] == 1, self._fail_prob(b[c[i], np.arange(b.shape[1])], sb[i]),
                          self.params.p_recover) for i in range(p)]
-        self._tables = {'post': post.reshape(-1), 'reveal': np.stack(thresholds),
-                        'fail': np.stack(fail)}
+        self._tables = {'post': post.reshape(-1) * (n_a * n_b),
+                        'reveal': bit_thresholds(np.stack(thresholds)),
+                        'fail': bit_thresholds(np.stack(fail))}
         return self._tables
 
     def sample_step(self, states: NDArray[np.int64], actions: NDArray[np.int64],
@@ -750,9 +751,10 @@ class LeaderMDP:
         """
         Sample one transition for each (state, action) pair from the factors of Fig. 2.
 
-        One uniform draw per factor (r partitions, p agents, q goals), in that
-        order, each compared with a tabulated threshold (:meth:`_sampler_tables`);
-        the digits move by integer arithmetic on the mixed radix.
+        One 32-bit uniform draw per factor (r partitions, p agents, q goals), in
+        that order (:func:`~hrl_search_core.mdp.uniform_bits`), each compared with
+        a tabulated threshold (:meth:`_sampler_tables`); the digits move by integer
+        arithmetic on the mixed radix.
 
         :param states: shape (N,), state indices.
         :param actions: shape (N,), action indices.
@@ -763,12 +765,12 @@ class LeaderMDP:
         tab = self._sampler_tables()
         n_b, n_ab = 3 ** r, 2 ** p * 3 ** r
         states = np.asarray(states, dtype=np.int64)
-        u = rng.random((r + p + q, len(states)))
+        u = uniform_bits(rng, (r + p + q, len(states)))
         # Floor division and masks: np.divmod is several times slower here.
         cs = states // (n_ab << q)
         abg = states - cs * (n_ab << q)
         ab = abg >> q
-        x = tab['post'][cs * self.n_actions + np.asarray(actions, dtype=np.int64)] * n_ab + ab
+        x = tab['post'][cs * self.n_actions + np.asarray(actions, dtype=np.int64)] + ab
         thresholds = np.take(tab['reveal'], x, axis=1)
         revealed = u[:r, None] < thresholds[:2 * r].reshape(r, 2, -1)
         moved = x + self._weighted(revealed.reshape(2 * r, -1), self._b_steps)
@@ -903,7 +905,8 @@ class _Workspace:
             dst = buffers[(k + 1) % 2].reshape(-1, len(factor))
             for v, (terms, weights) in enumerate(factor):
                 self._add_row(src, dst[:, v], terms, weights, scratch)
-        self._result = buffers[len(plan) % 2]
+        self.result = buffers[len(plan) % 2]
+        """U of the last :meth:`contract`, shape (S,), in the encoding's order."""
         # Agent-wise max of value_backup: the best active partition (reduce over c_i at
         # sb_i = 1), then against standing by (sb_i = 0); one shared buffer pair.
         active = np.empty(size // (2 * mdp.n_partitions))
@@ -911,7 +914,7 @@ class _Workspace:
         self._agents: list[tuple[tuple[int, ...], NDArray[np.float64], list[_Call]]] = []
         for shape in mdp._view_shapes:
             x, r, y, _, z = shape
-            u5 = self._result.reshape(shape)
+            u5 = self.result.reshape(shape)
             best_active = active[:x * y * z].reshape(x, 1, y, 1, z)
             mine5 = mine.reshape(x, r, y, 1, z)
             self._agents.append((shape, mine5, [
@@ -956,7 +959,7 @@ class _Workspace:
         """
         for func, args, kwargs in self._calls:
             func(*args, **kwargs)
-        return self._result
+        return self.result
 
     def best_values(self, out: NDArray[np.float64]) -> NDArray[np.float64]:
         """

@@ -14,6 +14,12 @@ need, each computed from the model's own factored structure:
 States are integers ``0..n_states-1`` from a mixed-radix encoding of the
 model's state variables; actions are integers ``0..n_actions-1`` (the paper
 numbers them from 1; models document the offset).
+
+Batch sampling draws its uniforms as 32-bit integers, two from each 64-bit word
+of the generator (:func:`uniform_bits`), and compares them with probabilities
+scaled to 2^32 (:func:`bit_thresholds`): a double from ``Generator.random``
+costs a whole word, and drawing words is most of a sampled step's cost. A
+probability is then rounded to a multiple of 2^-32, an error below 1.2e-10.
 """
 
 from __future__ import annotations
@@ -22,6 +28,71 @@ from typing import Protocol
 
 import numpy as np
 from numpy.typing import NDArray
+
+
+TIE_RTOL = 1e-10
+"""Greedy ties: actions whose Q is within ``TIE_RTOL * max(1, |max Q|)`` of the best.
+
+Symmetric actions (two agents alike, two partitions alike) have equal Q in exact
+arithmetic but differ by rounding (about 1e-13 relative at the paper's size), while
+real differences are above 1e-8 relative there; a greedy policy takes the lowest
+index among the tied actions, so it does not depend on the order of a solver's sums.
+"""
+
+
+def tie_floor(best: NDArray[np.float64]) -> NDArray[np.float64]:
+    """
+    Return the least Q that ties with ``best`` (see :data:`TIE_RTOL`).
+
+    :param best: max_a Q per state.
+    :return: same shape.
+    """
+    return best - TIE_RTOL * np.maximum(1.0, np.abs(best))
+
+
+def greedy_actions(q: NDArray[np.float64]) -> NDArray[np.int64]:
+    """
+    Return the greedy action of each row of Q, the lowest index among ties (:data:`TIE_RTOL`).
+
+    :param q: Q, shape (S, A).
+    :return: shape (S,).
+    """
+    floor = tie_floor(q.max(axis=1))
+    return np.asarray((q >= floor[:, None]).argmax(axis=1), dtype=np.int64)
+
+
+UNIFORM_BITS = 32
+"""Bits of each uniform draw of :func:`uniform_bits`."""
+_WORD_MAX = np.iinfo(np.uint64).max
+
+
+def uniform_bits(rng: np.random.Generator, shape: tuple[int, ...]) -> NDArray[np.uint32]:
+    """
+    Draw independent uniform integers in ``[0, 2^32)``, two per 64-bit word of ``rng``.
+
+    :param rng: source of randomness; advanced by ``ceil(size / 2)`` words.
+    :param shape: shape of the result.
+    :return: the draws, dtype uint32.
+    """
+    size = int(np.prod(shape, dtype=np.int64))
+    # Full-range integers are the generator's raw words (no rejection), its cheapest draw.
+    words = rng.integers(0, _WORD_MAX, size=(size + 1) // 2, dtype=np.uint64, endpoint=True)
+    return words.view(np.uint32)[:size].reshape(shape)
+
+
+def bit_thresholds(probabilities: NDArray[np.float64] | float
+                   ) -> NDArray[np.uint32] | NDArray[np.int64]:
+    """
+    Scale probabilities to thresholds: ``uniform_bits(...) < t`` holds with about probability p.
+
+    :param probabilities: values in [0, 1].
+    :return: ``round(p * 2^32)``, so p = 1 always holds and p = 0 never does; uint32
+        (the fast comparison with the draws) unless some p rounds to 1, else int64.
+    """
+    scaled = np.rint(np.asarray(probabilities, dtype=np.float64) * 2.0 ** UNIFORM_BITS)
+    if scaled.size and scaled.max() >= 2.0 ** UNIFORM_BITS:
+        return scaled.astype(np.int64)
+    return scaled.astype(np.uint32)
 
 
 class FactoredMDP(Protocol):

@@ -15,6 +15,7 @@ from dataclasses import replace
 
 from hrl_search_core.building import BlockId
 from hrl_search_core.building import Move
+from hrl_search_core.mdp import tie_floor
 from hrl_search_core.member_mdp import MemberMDP
 from hrl_search_core.member_mdp import MemberState
 from hrl_search_core.member_mdp import UNKNOWN
@@ -25,21 +26,19 @@ STAY = int(Move.STAY) - 1
 """Action index of Stay (paper's action 5)."""
 
 
-def preferred_action(q_values: NDArray[np.float64], rtol: float = 1e-9) -> int:
+def preferred_action(q_values: NDArray[np.float64]) -> int:
     """
     Return the greedy action, preferring Stay, then the lowest index, among ties.
 
     Reward (6) pays nothing for moving, so many actions tie exactly (a move
     into a wall and Stay, or two friendly blocks); the robot then stays, the
-    cheapest action.
+    cheapest action. Ties as in :func:`~hrl_search_core.mdp.tie_floor`.
 
     :param q_values: Q(s, .), shape (5,).
-    :param rtol: actions within ``rtol * max(1, |max Q|)`` of the best tie.
     :return: action index 0..4.
     """
     q = np.asarray(q_values, dtype=np.float64)
-    best = float(q.max())
-    tied = np.flatnonzero(q >= best - rtol * max(1.0, abs(best)))
+    tied = np.flatnonzero(q >= tie_floor(np.asarray(q.max())))
     return STAY if STAY in tied else int(tied[0])
 
 

@@ -30,6 +30,7 @@ import math
 
 from hrl_search_core.building import Building
 from hrl_search_core.building import Move
+from hrl_search_core.mdp import tie_floor
 import numpy as np
 from numpy.typing import NDArray
 
@@ -515,19 +516,23 @@ class MemberMDP:
 
         :param values: V, shape (S,).
         :param gamma: discount factor in [0, 1).
-        :return: (new values, shape (S,); greedy actions, shape (S,), lowest index on ties).
+        :return: (new values, shape (S,); greedy actions, shape (S,), lowest index on
+            ties, ``mdp.TIE_RTOL``).
         :raises ValueError: if ``values`` does not have shape (S,).
         """
         u = self._folded(values, gamma)
         best = np.empty(self._n_states)
         self._action_values(u, 0, best.reshape(self.shape))
-        policy = np.zeros(self._n_states, dtype=np.int64)
         scratch = np.empty(self._n_states)
         for a in range(1, N_ACTIONS):
             self._action_values(u, a, scratch.reshape(self.shape))
-            better = scratch > best
-            np.copyto(best, scratch, where=better)
-            policy[better] = a
+            np.maximum(best, scratch, out=best)
+        floor = tie_floor(best)
+        policy = np.zeros(self._n_states, dtype=np.int64)
+        # Highest index first, so the lowest tied action is written last.
+        for a in range(N_ACTIONS - 1, -1, -1):
+            self._action_values(u, a, scratch.reshape(self.shape))
+            np.copyto(policy, a, where=scratch >= floor)
         return best, policy
 
     def _folded(self, values: NDArray[np.float64], gamma: float) -> NDArray[np.float64]:

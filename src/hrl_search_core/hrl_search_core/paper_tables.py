@@ -18,6 +18,9 @@ What "agrees" means (``docs/paper_tables.md`` explains every disagreement):
   Ours agrees when our action is one of the single steps of the paper's change
   of (C, Sb) (an assignment ``c_i -> j`` or a standby ``sb_i 1 -> 0`` that
   Table 4 shows), or when the paper changes neither and ours does not either.
+  Symmetric actions (agents 1 and 3 alike in the same partition) have equal
+  Q: ours agrees when any action tied with our greedy one (``mdp.TIE_RTOL``)
+  is such a step, and the tied actions are printed after ours.
 - Next states are printed for reference but not compared: Table 4's goals
   go from achieved to unachieved and known partitions change status, which no
   reading of Fig. 2 allows (an achieved goal stays achieved).
@@ -41,6 +44,7 @@ import sys
 from hrl_search_core.building import load_building
 from hrl_search_core.leader_mdp import LeaderMDP, LeaderState
 from hrl_search_core.learners import EpsilonSchedule, LearnerConfig, train_batch
+from hrl_search_core.mdp import greedy_actions, tie_floor
 from hrl_search_core.solvers import DEFAULT_GAMMA, value_iteration
 import numpy as np
 
@@ -192,7 +196,8 @@ def leader_cases(seed: int = Q_TRAINING['seed']) -> list[CaseResult]:
                           episode_length=Q_TRAINING['episode_length'],
                           rng=np.random.default_rng(seed), values=solution.values,
                           q_init=solution.q)
-    q_policy = learned.q.argmax(axis=1)
+    q_policy = greedy_actions(learned.q)
+    assert solution.q is not None
     results = []
     for case, cols in LEADER_INITIAL.items():
         start = _state(cols)
@@ -201,7 +206,10 @@ def leader_cases(seed: int = Q_TRAINING['seed']) -> list[CaseResult]:
         paper_mdp_next = _state(LEADER_PAPER_MDP_NEXT[case])
         mdp_steps = _steps_of_change(start, paper_mdp_next, mdp)
         paper_q = LEADER_PAPER_Q_ACTION[case] - 1
-        agree_mdp = ours_mdp in mdp_steps
+        q_here = solution.q[index]
+        optimal = {int(a) for a in np.flatnonzero(q_here >= tie_floor(np.asarray(q_here.max())))}
+        agree_mdp = bool(optimal & mdp_steps)
+        ties = sorted(optimal - {ours_mdp})
         agree_q = _effect(start, ours_q, mdp) == _effect(start, paper_q, mdp)
         n_changed = sum(x != y for x, y in zip(start.assigned, paper_mdp_next.assigned))
         note = f'Table 4 changes {n_changed} assignments at once' if n_changed > 1 else ''
@@ -211,7 +219,8 @@ def leader_cases(seed: int = Q_TRAINING['seed']) -> list[CaseResult]:
                               if mdp.noop in mdp_steps else
                               ' or '.join(mdp.action_name(a) for a in sorted(mdp_steps))),
             paper_mdp_next=_table3(paper_mdp_next),
-            mdp_action=_name(mdp, start, ours_mdp),
+            mdp_action=_name(mdp, start, ours_mdp) + (
+                f' (ties {", ".join(str(a + 1) for a in ties)})' if ties else ''),
             mdp_next=_table3(_most_likely_next(mdp, index, ours_mdp)),
             agree_mdp=agree_mdp, paper_q_action=mdp.action_name(paper_q),
             paper_q_next=_table3(_state(LEADER_PAPER_Q_NEXT[case])),

@@ -24,6 +24,9 @@ from hrl_search_core.solvers import DEFAULT_GAMMA, value_iteration
 import numpy as np
 from numpy.typing import NDArray
 
+CACHE_REVISION = 2
+"""Part of every key; raised when the code computes a different table from the same settings
+(2: the leader's sampler draws 32-bit uniforms, and greedy ties go to the lowest action)."""
 LEADER_POLICIES = ('q_learning', 'mdp')
 """Leader policy kinds: eq. (8) Q-learning trained on the leader MDP, or its VI solution."""
 LEADER_TRAINING_STEPS = 4_000
@@ -53,7 +56,7 @@ def building_key(building: Building) -> tuple[object, ...]:
 
 
 def _key(*parts: object) -> str:
-    return hashlib.sha256(repr(parts).encode()).hexdigest()[:16]
+    return hashlib.sha256(repr((CACHE_REVISION, *parts)).encode()).hexdigest()[:16]
 
 
 def cached_array(path: Path | None, compute: Callable[[], NDArray[np.float64]],

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import logging
 from typing import Any
 
-from hrl_search_core.mdp import FactoredMDP
+from hrl_search_core.mdp import FactoredMDP, greedy_actions, tie_floor
 import numpy as np
 from numpy.typing import NDArray
 
@@ -37,7 +37,7 @@ class Solution:
     q: NDArray[np.float64] | None
     """Q = R + gamma E[V(s')], shape (S, A), from the final values; None if not asked for."""
     policy: NDArray[np.int64]
-    """Greedy action per state, shape (S,), lowest index on ties."""
+    """Greedy action per state, shape (S,), lowest index on ties (``mdp.TIE_RTOL``)."""
     sweeps: int
     """Number of full Bellman backups performed."""
     converged: bool
@@ -51,7 +51,7 @@ def _greedy(mdp: FactoredMDP, values: NDArray[np.float64], gamma: float
         new, policy = fast(values, gamma)
         return np.asarray(new, dtype=np.float64), np.asarray(policy, dtype=np.int64)
     q = mdp.q_backup(values, gamma)
-    return q.max(axis=1), q.argmax(axis=1).astype(np.int64)
+    return q.max(axis=1), greedy_actions(q)
 
 
 def _value_backup(mdp: FactoredMDP, values: NDArray[np.float64], gamma: float,
@@ -116,7 +116,7 @@ def value_iteration(
     q: NDArray[np.float64] | None = None
     if with_q:
         q = mdp.q_backup(v, gamma)
-        policy = q.argmax(axis=1).astype(np.int64)
+        policy = greedy_actions(q)
     else:
         _, policy = _greedy(mdp, v, gamma)
     return Solution(values=v, q=q, policy=policy, sweeps=sweeps, converged=converged)
@@ -155,7 +155,7 @@ def policy_iteration(
     states = np.arange(mdp.n_states)
     v = np.zeros(mdp.n_states)
     q = mdp.q_backup(v, gamma)
-    policy = q.argmax(axis=1).astype(np.int64)
+    policy = greedy_actions(q)
     sweeps = 1
     converged = False
     for _ in range(max_iter):
@@ -169,8 +169,8 @@ def policy_iteration(
         q = mdp.q_backup(v, gamma)
         sweeps += 1
         best = q.max(axis=1)
-        keep = q[states, policy] >= best
-        improved = np.where(keep, policy, q.argmax(axis=1)).astype(np.int64)
+        keep = q[states, policy] >= tie_floor(best)
+        improved = np.where(keep, policy, greedy_actions(q)).astype(np.int64)
         residual = float(np.max(np.abs(best - v)))
         stable = bool(np.array_equal(improved, policy))
         policy = improved

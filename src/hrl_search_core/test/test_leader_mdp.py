@@ -3,6 +3,8 @@
 import math
 
 from hrl_search_core.leader_mdp import LeaderMDP, LeaderParams, LeaderState
+from hrl_search_core.mdp import greedy_actions
+from hrl_search_core.solvers import value_iteration
 import numpy as np
 import pytest
 
@@ -105,7 +107,24 @@ def test_greedy_backup_equals_q_backup(small):
     q = small.q_backup(values, 0.8)
     v, policy = small.greedy_backup(values, 0.8)
     np.testing.assert_allclose(v, q.max(axis=1))
-    np.testing.assert_array_equal(policy, q.argmax(axis=1))
+    np.testing.assert_array_equal(policy, greedy_actions(q))
+
+
+def test_greedy_backup_breaks_symmetric_ties_to_the_lowest_action():
+    # At the paper's size hundreds of states have actions tied by symmetry, equal in
+    # exact arithmetic but not in rounding; both policy paths must pick the lowest.
+    mdp = LeaderMDP(3, 2, 2)
+    with_q = value_iteration(mdp, 0.9, tol=1e-6)
+    without_q = value_iteration(mdp, 0.9, tol=1e-6, with_q=False)
+    assert with_q.q is not None
+    np.testing.assert_array_equal(without_q.policy, with_q.policy)
+    q = with_q.q
+    rows = np.arange(mdp.n_states)
+    raw = q.argmax(axis=1)
+    ties = np.flatnonzero(raw != with_q.policy)
+    assert ties.size > 100
+    assert (with_q.policy[ties] < raw[ties]).all()
+    np.testing.assert_allclose(q[rows, with_q.policy], q[rows, raw], rtol=1e-12)
 
 
 def test_value_backup_is_greedy_backup_max_bit_for_bit(small):

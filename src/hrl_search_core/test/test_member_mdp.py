@@ -2,6 +2,7 @@
 
 from hrl_search_core.building import load_building
 from hrl_search_core.building import parse_building
+from hrl_search_core.mdp import greedy_actions
 from hrl_search_core.member_mdp import MemberMDP
 from hrl_search_core.member_mdp import MemberParams
 from hrl_search_core.member_mdp import MemberState
@@ -175,7 +176,7 @@ def test_transition_rows_sum_to_one_and_q_backup_matches_brute_force(text: str) 
     np.testing.assert_allclose(q, brute, rtol=1e-12, atol=1e-9)
     best, policy = mdp.greedy_backup(values, gamma)
     np.testing.assert_array_equal(best, np.asarray(q).max(axis=1))
-    np.testing.assert_array_equal(policy, np.asarray(q).argmax(axis=1))
+    np.testing.assert_array_equal(policy, greedy_actions(np.asarray(q)))
 
 
 def test_sample_step_is_seeded_and_follows_the_distribution() -> None:
