@@ -292,7 +292,7 @@ class LeaderMDP:
              int(np.prod(dims[c_axis + 1:sb_axis], dtype=np.int64)), 2,
              int(np.prod(dims[sb_axis + 1:], dtype=np.int64)))
             for c_axis, sb_axis in zip(self._c_ax, self._sb_ax)]
-        self._tables: dict[str, NDArray[np.float64] | NDArray[np.int64]] | None = None
+        self._tables: dict[str, NDArray[np.integer[Any]]] | None = None
         # Place values of the digit groups, for sample_step's integer updates.
         place_b = 3 ** np.arange(r - 1, -1, -1, dtype=np.int64)
         self._b_steps = np.stack([2 * place_b, -place_b], axis=1).reshape(-1)
@@ -696,7 +696,7 @@ class LeaderMDP:
             digits[sb_axis] = np.where(mine, 1, digits[sb_axis])
             digits[sb_axis] = np.where(actions == p * r + i, 0, digits[sb_axis])
 
-    def _sampler_tables(self) -> dict[str, NDArray[np.float64] | NDArray[np.int64]]:
+    def _sampler_tables(self) -> dict[str, NDArray[np.integer[Any]]]:
         """
         Lookup tables for :meth:`sample_step`, built once.
 
