@@ -20,6 +20,7 @@ from __future__ import annotations
 import math
 
 from hrl_search_core.leader_mdp import LeaderMDP, LeaderState
+from hrl_search_core.mdp import greedy_actions
 from hrl_search_core.team import Order, Reason, RobotMode, Team
 import numpy as np
 from numpy.typing import NDArray
@@ -85,12 +86,14 @@ class LeaderPolicy:
         """
         Pick the best possible action for the team's state and carry it out on ``team``.
 
+        Among tied actions (``mdp.TIE_RTOL``) the lowest index is taken.
+
         :param now_s: sim time of the decision [s].
         :return: (the action, 0-based; the orders it gives, none for NOOP).
         """
         values = np.where(self.possible(team, now_s),
                           self.q[self.mdp.encode(self.state(team))], -np.inf)
-        action = int(values.argmax())
+        action = int(greedy_actions(values[np.newaxis, :])[0])
         p, r = self.mdp.n_agents, self.mdp.n_partitions
         names = list(team.robots)
         detail = f'policy action {self.mdp.action_name(action)}'
