@@ -15,11 +15,12 @@ States are integers ``0..n_states-1`` from a mixed-radix encoding of the
 model's state variables; actions are integers ``0..n_actions-1`` (the paper
 numbers them from 1; models document the offset).
 
-Batch sampling draws its uniforms as 32-bit integers, two from each 64-bit word
-of the generator (:func:`uniform_bits`), and compares them with probabilities
-scaled to 2^32 (:func:`bit_thresholds`): a double from ``Generator.random``
-costs a whole word, and drawing words is most of a sampled step's cost. A
-probability is then rounded to a multiple of 2^-32, an error below 1.2e-10.
+A batch sampler may draw its uniforms as 32-bit integers, two from each 64-bit
+word of the generator (:func:`uniform_bits`), and compare them with
+probabilities scaled to 2^32 (:func:`bit_thresholds`), as the leader's does: a
+double from ``Generator.random`` costs a whole word, and drawing words is most
+of a sampled step's cost. A probability is then rounded to a multiple of
+2^-32, an error below 1.2e-10.
 """
 
 from __future__ import annotations
