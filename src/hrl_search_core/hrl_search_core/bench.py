@@ -4,11 +4,14 @@ Solver and learner benchmarks: ``python -m hrl_search_core.bench solver``.
 Prints one JSON object per line: per model and size ``model``, ``states``,
 ``actions``, ``transitions`` (nonzero successor entries (s, a, s') the model
 implies; our solvers store none of them, only ``factor_entries`` table
-entries), ``solver_s``, ``sweeps``, ``peak_mb``; for the leader at the paper's
-size also ``pymdptoolbox_s``, ``ratio`` (theirs over ours) and
+entries), ``solver_s``, ``sweeps``, ``split_self_loops`` (whether the sweeps
+were the split form, ``solvers.split_backup``), ``peak_mb``; for the leader at
+the paper's size also ``pymdptoolbox_s``, ``ratio`` (theirs over ours) and
 ``policies_agree`` (both greedy policies with ties broken the same way,
 ``mdp.TIE_RTOL``; ``raw_policy_mismatches`` counts the states where
-pymdptoolbox's own argmax differs, all of them ties); then Q-learning
+pymdptoolbox's own argmax differs, all of them ties), and the same for our
+plain sweeps, the form pymdptoolbox's ValueIteration takes (``plain_solver_s``,
+``plain_sweeps``, ``plain_ratio``, ``plain_policies_agree``); then Q-learning
 throughput lines. Short cases run :data:`REPEATS` times and report the
 fastest. Each case runs in its own subprocess so ``peak_mb`` (its
 ``ru_maxrss``) is that case's alone.
@@ -33,7 +36,8 @@ from hrl_search_core.solvers import DEFAULT_GAMMA, value_iteration
 import numpy as np
 
 
-LEADER_SIZES = [(3, 2, 2), (4, 2, 2), (3, 3, 2), (3, 3, 3), (4, 3, 2), (4, 3, 3)]
+LEADER_SIZES = [(3, 2, 2), (4, 2, 2), (3, 3, 2), (3, 3, 3), (4, 3, 2), (4, 3, 3), (4, 3, 4),
+                (4, 3, 5), (4, 4, 2), (4, 3, 6)]
 """(p agents, r partitions, q goals) of the leader runs; (3, 2, 2) is the paper's."""
 CASE_TIMEOUT_S = 600
 REPEATS = 5
@@ -59,22 +63,31 @@ def _leader_case(p: int, r: int, q: int, with_toolbox: bool) -> dict[str, Any]:
     from hrl_search_core.leader_mdp import LeaderMDP
 
     mdp = LeaderMDP(p, r, q)
+    # Counted first: its buffers are freed before the solve's, so peak_mb is the larger
+    # of the two, not their sum.
+    transitions = mdp.n_transitions()
+    repeats = REPEATS if with_toolbox else 1
     solver_s, sol = _fastest(
-        lambda: value_iteration(mdp, DEFAULT_GAMMA, tol=1e-6, with_q=False),
-        REPEATS if with_toolbox else 1)
+        lambda: value_iteration(mdp, DEFAULT_GAMMA, tol=1e-6, with_q=False), repeats)
     row: dict[str, Any] = {
         'model': 'leader', 'size': {'agents': p, 'partitions': r, 'goals': q},
         'states': mdp.n_states, 'actions': mdp.n_actions,
-        'transitions': mdp.n_transitions(), 'factor_entries': mdp.n_factor_entries,
+        'transitions': transitions, 'factor_entries': mdp.n_factor_entries,
         'solver_s': round(solver_s, 4), 'sweeps': sol.sweeps, 'converged': sol.converged,
-        'runs': REPEATS if with_toolbox else 1}
+        'split_self_loops': sol.split_self_loops, 'runs': repeats}
     if with_toolbox:
-        row.update(_toolbox(mdp, sol.policy, solver_s))
+        # The plain sweeps too, so the ratio of the sweep alone is on record.
+        plain_s, plain = _fastest(
+            lambda: value_iteration(mdp, DEFAULT_GAMMA, tol=1e-6, with_q=False,
+                                    split_self_loops=False), repeats)
+        row.update({'plain_solver_s': round(plain_s, 4), 'plain_sweeps': plain.sweeps})
+        row.update(_toolbox(mdp, sol.policy, plain.policy, solver_s, plain_s))
     row['peak_mb'] = round(_peak_mb(), 1)
     return row
 
 
-def _toolbox(mdp: Any, policy: np.ndarray, solver_s: float) -> dict[str, Any]:
+def _toolbox(mdp: Any, policy: np.ndarray, plain_policy: np.ndarray, solver_s: float,
+             plain_s: float) -> dict[str, Any]:
     import mdptoolbox.mdp
     import scipy.sparse
 
@@ -114,8 +127,10 @@ def _toolbox(mdp: Any, policy: np.ndarray, solver_s: float) -> dict[str, Any]:
     gap = np.abs(their_q[rows, policy[rows]] - their_q[rows, raw[rows]])
     return {'pymdptoolbox_s': round(theirs_s, 4), 'pymdptoolbox_sweeps': int(vi.iter),
             'ratio': round(theirs_s / solver_s, 2),
+            'plain_ratio': round(theirs_s / plain_s, 2),
             'policies_agree': bool(np.array_equal(theirs, policy)),
             'policy_mismatches': int((theirs != policy).sum()),
+            'plain_policies_agree': bool(np.array_equal(theirs, plain_policy)),
             'raw_policy_mismatches': int(rows.size),
             'raw_mismatch_max_q_gap': float(gap.max()) if gap.size else 0.0}
 
@@ -132,7 +147,8 @@ def _member_case() -> dict[str, Any]:
     return {'model': 'member', 'size': {'building': 'paper-fig3'}, 'states': mdp.n_states,
             'actions': mdp.n_actions, 'transitions': transitions,
             'solver_s': round(solver_s, 4), 'sweeps': sol.sweeps,
-            'converged': sol.converged, 'peak_mb': round(_peak_mb(), 1)}
+            'converged': sol.converged, 'split_self_loops': sol.split_self_loops,
+            'peak_mb': round(_peak_mb(), 1)}
 
 
 def _learner_case() -> list[dict[str, Any]]:

@@ -299,6 +299,7 @@ class LeaderMDP:
         self._a_bits = 1 << np.arange(p - 1, -1, -1, dtype=np.int64)
         self._g_bits = 1 << np.arange(q - 1, -1, -1, dtype=np.int64)
         self._plan_cache: _Plan = []
+        self._stay: NDArray[np.float64] | None = None
         self._local = threading.local()
 
     @classmethod
@@ -671,6 +672,51 @@ class LeaderMDP:
         self._post_values(values, gamma)
         return self._workspace().best_values(np.empty(self.n_states) if out is None else out)
 
+    def stay_probabilities(self) -> NDArray[np.float64]:
+        """
+        Return ``P(s' = x | x)`` for every post-action state x: no factor of Fig. 2 moves.
+
+        Every factor keeps its digit: A given B' = B, then B and G; a product of the
+        diagonal weights of :meth:`_factor_weights`. Built once (one array of S).
+
+        :return: shape (S,).
+        """
+        if self._stay is None:
+            stay = np.ones(self.dims)
+            for axis, rows in self._factor_weights(False):
+                for v, row in enumerate(rows):
+                    keep = (slice(None),) * axis + (v,)
+                    stay[keep] *= np.broadcast_to(row[v], self.dims)[keep]
+            self._stay = stay.reshape(-1)
+        return self._stay
+
+    def split_value_backup(self, values: NDArray[np.float64], gamma: float,
+                           out: NDArray[np.float64] | None = None) -> NDArray[np.float64]:
+        """
+        Return the split backup of :func:`~hrl_search_core.solvers.split_backup`, without Q.
+
+        Chance never changes C or Sb, so s can follow s only through the actions
+        that leave every assignment as it is (NOOP, an active agent sent to its own
+        partition, a standby agent put on standby): all lead to x = s, and s' = s
+        with ``stay(s)`` (:meth:`stay_probabilities`). Their Jacobi value is
+        ``V + (U(s) - V) / (1 - gamma stay(s))``; every other action has no
+        self-loop, so its Jacobi value is its Q, and the result is
+        ``max(value_backup, that value)``.
+
+        :param values: V, shape (S,).
+        :param gamma: discount factor in [0, 1).
+        :param out: array of shape (S,) to write the result into (not ``values``); a
+            new one if None.
+        :return: new values, shape (S,).
+        """
+        best = self.value_backup(values, gamma, out)
+        workspace = self._workspace()
+        jacobi = workspace.scratch
+        np.subtract(workspace.result, values, out=jacobi)
+        np.multiply(jacobi, workspace.jacobi_gain(self, gamma), out=jacobi)
+        np.add(jacobi, values, out=jacobi)
+        return np.maximum(best, jacobi, out=best)
+
     def n_transitions(self) -> int:
         """
         Count the (s, a, s') with T > 0, from the factors (nothing is enumerated).
@@ -897,6 +943,9 @@ class _Workspace:
         size = mdp.n_states
         buffers = (np.empty(size), np.empty(size))
         scratch = np.empty(size)
+        self.scratch = scratch
+        """Products of :meth:`contract`; free for the caller between contractions."""
+        self._gain: tuple[float, NDArray[np.float64]] | None = None
         self.inputs = buffers[0].reshape(-1, (2 * mdp.n_partitions) ** mdp.n_agents)
         """W, shape (A-B-G digits, C-Sb digits): the contraction's order; overwritten."""
         self._calls: list[_Call] = []
@@ -960,6 +1009,12 @@ class _Workspace:
         for func, args, kwargs in self._calls:
             func(*args, **kwargs)
         return self.result
+
+    def jacobi_gain(self, mdp: LeaderMDP, gamma: float) -> NDArray[np.float64]:
+        """Return ``1 / (1 - gamma stay)`` (``split_value_backup``), kept for the last gamma."""
+        if self._gain is None or self._gain[0] != gamma:
+            self._gain = (gamma, 1.0 / (1.0 - gamma * mdp.stay_probabilities()))
+        return self._gain[1]
 
     def best_values(self, out: NDArray[np.float64]) -> NDArray[np.float64]:
         """

@@ -24,9 +24,10 @@ from hrl_search_core.solvers import DEFAULT_GAMMA, value_iteration
 import numpy as np
 from numpy.typing import NDArray
 
-CACHE_REVISION = 2
+CACHE_REVISION = 3
 """Part of every key; raised when the code computes a different table from the same settings
-(2: the leader's sampler draws 32-bit uniforms, and greedy ties go to the lowest action)."""
+(2: the leader's sampler draws 32-bit uniforms, and greedy ties go to the lowest action;
+3: the leader's value iteration splits self-loops, so its values are closer to V*)."""
 LEADER_POLICIES = ('q_learning', 'mdp')
 """Leader policy kinds: eq. (8) Q-learning trained on the leader MDP, or its VI solution."""
 LEADER_TRAINING_STEPS = 4_000

@@ -9,11 +9,20 @@ a few vectors of length S for the large sizes; one that offers
 ``value_backup(values, gamma, out) -> V`` (the leader MDP does) is swept without
 computing the policy either, which is then found once from the final values,
 and writes each sweep into the array the sweep before last used.
+
+Value iteration splits self-loops (the Jacobi form, Puterman 1994, section 6.3.3)
+when the model says how: ``split_value_backup(values, gamma, out) -> V`` (the
+leader MDP) or ``self_loop_probabilities() -> P(s | s, a)``, shape (S, A)
+(:class:`TabularMDP`); see :func:`split_backup`. The leader's states keep
+themselves with probability 0.75 on average under the actions that change no
+assignment, so this takes about 20 sweeps where the plain form takes about 175.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
+from functools import partial
 import logging
 from typing import Any
 
@@ -23,6 +32,9 @@ from numpy.typing import NDArray
 
 
 _LOG = logging.getLogger(__name__)
+
+_Sweep = Callable[[NDArray[np.float64], NDArray[np.float64]], NDArray[np.float64]]
+"""One value-iteration sweep: (V, array to write into) -> the next V."""
 
 DEFAULT_GAMMA = 0.9
 """Discount factor used by the tables and benchmarks; the paper gives none."""
@@ -42,6 +54,8 @@ class Solution:
     """Number of full Bellman backups performed."""
     converged: bool
     """True if the stopping test passed before the iteration cap."""
+    split_self_loops: bool = False
+    """True if the sweeps used the Jacobi form (:func:`split_backup`), False if the plain one."""
 
 
 def _greedy(mdp: FactoredMDP, values: NDArray[np.float64], gamma: float
@@ -54,12 +68,51 @@ def _greedy(mdp: FactoredMDP, values: NDArray[np.float64], gamma: float
     return q.max(axis=1), greedy_actions(q)
 
 
-def _value_backup(mdp: FactoredMDP, values: NDArray[np.float64], gamma: float,
-                  out: NDArray[np.float64]) -> NDArray[np.float64]:
+def _value_backup(mdp: FactoredMDP, values: NDArray[np.float64],
+                  out: NDArray[np.float64], gamma: float) -> NDArray[np.float64]:
     fast: Any = getattr(mdp, 'value_backup', None)
     if fast is not None:
         return np.asarray(fast(values, gamma, out=out), dtype=np.float64)
     return _greedy(mdp, values, gamma)[0]
+
+
+def split_backup(q: NDArray[np.float64], values: NDArray[np.float64],
+                 self_loops: NDArray[np.float64], gamma: float) -> NDArray[np.float64]:
+    """
+    Return the split value backup: per state, the larger of the plain and the Jacobi backups.
+
+    The Jacobi backup solves each action's self-loop in closed form,
+    ``J(s, a) = (Q(s, a) - gamma p V(s)) / (1 - gamma p)`` with ``p = P(s | s, a)``:
+    the value of repeating a until the state changes, then following V (Puterman
+    1994, section 6.3.3). ``max_a Q`` and ``max_a J`` are both monotone
+    gamma-contractions with the fixed point V*, so their larger one is too, and
+    the stopping test keeps its meaning. ``J(s, a) >= Q(s, a)`` exactly when
+    ``Q(s, a) >= V(s)``, so while the iterates rise the larger one is ``max_a J``,
+    the textbook Jacobi backup. It is much faster where states mostly keep
+    themselves: ``J = V + (Q - V) / (1 - gamma p)`` moves V a factor
+    ``1 / (1 - gamma p)`` further towards Q.
+
+    :param q: Q of ``values``, shape (S, A).
+    :param values: V, shape (S,).
+    :param self_loops: ``P(s | s, a)``, shape (S, A).
+    :param gamma: discount factor in [0, 1).
+    :return: the new values, shape (S,).
+    """
+    jacobi = (q - gamma * self_loops * values[:, None]) / (1.0 - gamma * self_loops)
+    return np.maximum(q.max(axis=1), jacobi.max(axis=1))
+
+
+def _split_sweep(mdp: FactoredMDP, gamma: float) -> _Sweep | None:
+    """Return ``sweep(values, out) -> V`` in the split form if the model offers it, else None."""
+    fast: Any = getattr(mdp, 'split_value_backup', None)
+    if fast is not None:
+        return lambda values, out: fast(values, gamma, out=out)
+    loops: Any = getattr(mdp, 'self_loop_probabilities', None)
+    if loops is None:
+        return None
+    self_loops = np.asarray(loops(), dtype=np.float64)
+    return lambda values, out: split_backup(mdp.q_backup(values, gamma), values, self_loops,
+                                            gamma)
 
 
 def _check(mdp: FactoredMDP, gamma: float, tol: float, max_iter: int) -> None:
@@ -80,9 +133,10 @@ def value_iteration(
     max_iter: int = 100_000,
     values: NDArray[np.float64] | None = None,
     with_q: bool = True,
+    split_self_loops: bool = True,
 ) -> Solution:
     """
-    Solve an MDP by value iteration, ``V_{k+1}(s) = max_a Q_k(s, a)``.
+    Solve an MDP by value iteration, ``V_{k+1}(s) = max_a Q_k(s, a)``, or its split form.
 
     :param mdp: the model.
     :param gamma: discount factor in [0, 1).
@@ -90,11 +144,18 @@ def value_iteration(
     :param max_iter: cap on the number of sweeps.
     :param values: initial V, shape (S,); zeros if None.
     :param with_q: also return Q of the final values, shape (S, A) (one more backup).
+    :param split_self_loops: sweep with :func:`split_backup` (same fixed point, fewer
+        sweeps) if the model offers it (see the module docstring); models that do not
+        are swept plainly, and ``Solution.split_self_loops`` says which was used.
     :return: the solution; ``policy`` is greedy with respect to the returned values.
     :raises ValueError: if gamma, tol or max_iter is out of range, or ``values`` has the
         wrong shape.
     """
     _check(mdp, gamma, tol, max_iter)
+    sweep = _split_sweep(mdp, gamma) if split_self_loops else None
+    split = sweep is not None
+    if sweep is None:
+        sweep = partial(_value_backup, mdp, gamma=gamma)
     v = np.zeros(mdp.n_states) if values is None else np.array(values, dtype=np.float64)
     if v.shape != (mdp.n_states,):
         raise ValueError(f'values has shape {v.shape}, expected ({mdp.n_states},)')
@@ -102,7 +163,7 @@ def value_iteration(
     sweeps = 0
     spare, diff = np.empty_like(v), np.empty_like(v)
     while sweeps < max_iter:
-        new = _value_backup(mdp, v, gamma, spare)
+        new = np.asarray(sweep(v, spare), dtype=np.float64)
         sweeps += 1
         np.subtract(new, v, out=diff)
         delta = float(np.abs(diff, out=diff).max())
@@ -119,7 +180,8 @@ def value_iteration(
         policy = greedy_actions(q)
     else:
         _, policy = _greedy(mdp, v, gamma)
-    return Solution(values=v, q=q, policy=policy, sweeps=sweeps, converged=converged)
+    return Solution(values=v, q=q, policy=policy, sweeps=sweeps, converged=converged,
+                    split_self_loops=split)
 
 
 def policy_iteration(
@@ -243,6 +305,14 @@ class TabularMDP:
         :return: Q, shape (S, A).
         """
         return self.reward + gamma * (self.transition @ np.asarray(values))
+
+    def self_loop_probabilities(self) -> NDArray[np.float64]:
+        """
+        Return ``P(s | s, a)`` for the split form of value iteration.
+
+        :return: shape (S, A).
+        """
+        return np.ascontiguousarray(np.diagonal(self.transition, axis1=0, axis2=2).T)
 
     def sample_step(self, states: NDArray[np.int64], actions: NDArray[np.int64],
                     rng: np.random.Generator) -> tuple[NDArray[np.int64], NDArray[np.float64]]:

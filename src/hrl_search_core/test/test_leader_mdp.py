@@ -4,7 +4,7 @@ import math
 
 from hrl_search_core.leader_mdp import LeaderMDP, LeaderParams, LeaderState
 from hrl_search_core.mdp import greedy_actions
-from hrl_search_core.solvers import value_iteration
+from hrl_search_core.solvers import split_backup, value_iteration
 import numpy as np
 import pytest
 
@@ -136,6 +136,25 @@ def test_value_backup_is_greedy_backup_max_bit_for_bit(small):
         assert mdp.value_backup(values, 0.9, out=out) is out
         np.testing.assert_array_equal(out, best)
         np.testing.assert_array_equal(mdp.value_backup(values, 0.9), best)
+
+
+@pytest.mark.parametrize('params', [LeaderParams(p_recover=0.1, p_fail_standby=0.03),
+                                    LeaderParams()])
+def test_split_value_backup_is_the_jacobi_form_of_the_enumerated_transitions(params):
+    mdp = LeaderMDP(2, 2, 1, params)
+    loops = np.zeros((mdp.n_states, mdp.n_actions))
+    for action in range(mdp.n_actions):
+        src, dst, prob = mdp.transition_entries(action)
+        back = src == dst
+        np.add.at(loops[:, action], src[back], prob[back])
+    # Only the actions that keep every assignment loop back, all with stay(s).
+    np.testing.assert_allclose(loops[:, mdp.noop], mdp.stay_probabilities(), rtol=1e-15)
+    assert ((loops == 0) | np.isclose(loops, mdp.stay_probabilities()[:, None])).all()
+    values = np.random.default_rng(3).normal(0.0, 10.0, size=mdp.n_states)
+    expected = split_backup(mdp.q_backup(values, 0.9), values, loops, 0.9)
+    out = np.empty(mdp.n_states)
+    assert mdp.split_value_backup(values, 0.9, out=out) is out
+    np.testing.assert_allclose(out, expected, rtol=1e-12, atol=1e-12)
 
 
 def test_expect_result_is_not_a_reused_buffer(small):

@@ -17,9 +17,9 @@ def test_leader_agreement_pinned(leader):
     summary = paper_tables.summarise(leader, [])
     assert summary['leader_cases'] == 9
     assert summary['leader_agree_mdp'] == 5
-    assert summary['leader_agree_q'] == 2
+    assert summary['leader_agree_q'] == 3
     assert [c.case for c in leader if c.agree_mdp] == ['A', 'D', 'E', 'F', 'H']
-    assert [c.case for c in leader if c.agree_q] == ['A', 'I']
+    assert [c.case for c in leader if c.agree_q] == ['A', 'B', 'I']
     # F: agents 1 and 3 share partition 1, so sending either to partition 2 ties; ours
     # names the lower (paper's 2) and agrees through the tie with Table 4's 6.
     case_f = next(c for c in leader if c.case == 'F')
@@ -56,5 +56,5 @@ def test_cli_last_line_is_json():
     for key in ('leader_cases', 'leader_agree_mdp', 'leader_agree_q', 'member_cases',
                 'member_agree_mdp', 'member_agree_q'):
         assert key in summary
-    assert (summary['leader_agree_mdp'], summary['leader_agree_q']) == (5, 2)
+    assert (summary['leader_agree_mdp'], summary['leader_agree_q']) == (5, 3)
     assert (summary['member_agree_mdp'], summary['member_agree_q']) == (2, 3)
