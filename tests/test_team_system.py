@@ -44,7 +44,7 @@ CLOCK_SKEW_S = 0.2  # the probe's /clock may trail the sim's by a tick or two
 
 @pytest.fixture(scope='session')
 def cache_dir() -> Path:
-    """Solve the member MDP once for the session (about a minute), as demo.sh does."""
+    """Solve the member MDP once for the session (a few seconds), as demo.sh does."""
     path = default_cache_dir()  # the session's own folder, see the root conftest.py
     member_values(MemberMDP(BUILDING), cache_dir=path)
     return path

@@ -304,6 +304,18 @@ class MemberMDP:
                     self._dest_block[cp, block, a] = dest[1] - 1
         self._energy_cost = np.array(p.energy_cost, dtype=np.int64)
         self._rewards: NDArray[np.float64] | None = None
+        self._stay: NDArray[np.float64] | None = None
+        self._gain: tuple[float, NDArray[np.float64]] | None = None
+        # (cp, block, energy) where some action leaves the robot as it is (Stay, a move
+        # into a wall), as a mask over ``shape``: there the post-move state is s itself.
+        levels = np.arange(self.levels)
+        in_place = np.zeros((self.r, self.x, self.levels), dtype=bool)
+        for a in range(N_ACTIONS):
+            here = ((self._dest_partition[:, :, a] == np.arange(self.r)[:, None])
+                    & (self._dest_block[:, :, a] == np.arange(self.x)[None, :]))
+            keeps_energy = np.maximum(levels - self._energy_cost[a], 0) == levels
+            in_place |= here[:, :, None] & keeps_energy[None, None, :]
+        self._in_place = in_place.transpose(0, 2, 1)[None, :, None, :, None, :, None, None]
 
     def _goal_likelihood(self) -> NDArray[np.float64]:
         given = self.params.goal_likelihood
@@ -521,12 +533,8 @@ class MemberMDP:
         :raises ValueError: if ``values`` does not have shape (S,).
         """
         u = self._folded(values, gamma)
-        best = np.empty(self._n_states)
-        self._action_values(u, 0, best.reshape(self.shape))
-        scratch = np.empty(self._n_states)
-        for a in range(1, N_ACTIONS):
-            self._action_values(u, a, scratch.reshape(self.shape))
-            np.maximum(best, scratch, out=best)
+        best, scratch = np.empty(self._n_states), np.empty(self._n_states)
+        self._best_values(u, best, scratch)
         floor = tie_floor(best)
         policy = np.zeros(self._n_states, dtype=np.int64)
         # Highest index first, so the lowest tied action is written last.
@@ -534,6 +542,71 @@ class MemberMDP:
             self._action_values(u, a, scratch.reshape(self.shape))
             np.copyto(policy, a, where=scratch >= floor)
         return best, policy
+
+    def split_value_backup(self, values: NDArray[np.float64], gamma: float,
+                           out: NDArray[np.float64] | None = None) -> NDArray[np.float64]:
+        """
+        Return the split backup of :func:`~hrl_search_core.solvers.split_backup`, without Q.
+
+        s can follow s only through an action that leaves the robot where it is
+        (Stay, or a move into a wall, with no energy spent or none left): its
+        post-move state is s itself, which Fig. 4 keeps with ``stay(s)``
+        (:meth:`stay_probabilities`), so its Jacobi value is
+        ``V + (U(s) - V) / (1 - gamma stay(s))``. Every other action has no self-loop.
+
+        :param values: V, shape (S,).
+        :param gamma: discount factor in [0, 1).
+        :param out: array of shape (S,) to write the result into (not ``values``); a
+            new one if None.
+        :return: new values, shape (S,).
+        :raises ValueError: if ``values`` does not have shape (S,).
+        """
+        u = self._folded(values, gamma)
+        best = np.empty(self._n_states) if out is None else out
+        scratch = np.empty(self._n_states)
+        self._best_values(u, best, scratch)
+        if self._gain is None or self._gain[0] != gamma:
+            self._gain = (gamma, 1.0 / (1.0 - gamma * self.stay_probabilities()))
+        np.subtract(u.reshape(-1), values, out=scratch)
+        np.multiply(scratch, self._gain[1], out=scratch)
+        np.add(scratch, values, out=scratch)
+        np.maximum(best.reshape(self.shape), scratch.reshape(self.shape),
+                   out=best.reshape(self.shape), where=self._in_place)
+        return best
+
+    def stay_probabilities(self) -> NDArray[np.float64]:
+        """
+        Return the probability that Fig. 4 leaves each post-move state as it is, per state.
+
+        Nothing moves: an unknown block entered is not observed, a fault-free robot
+        gets no fault (by that status), no open goal is achieved there, and ps does
+        not latch (it does when it is 0 and every block is known). Built once.
+
+        :return: shape (S,).
+        """
+        if self._stay is None:
+            p = self.params
+            ps, cp, goals, _, _, block, status, fault = np.ix_(
+                *(np.arange(n) for n in self.shape))
+            seen = self._status_at[block, status]
+            stay = (np.where(seen == UNKNOWN, 1.0 - p.observe_probability, 1.0)
+                    * np.where(fault == 1, 1.0, 1.0 - self._fault_by_status[seen])
+                    * np.where((ps == 0) & self._all_known[status], 0.0, 1.0))
+            for k in range(self.q):
+                open_goal = (goals >> (self.q - 1 - k)) & 1 == 0
+                chance = p.goal_probability * self.goal_likelihood[k][cp, block]
+                stay = stay * np.where(open_goal, 1.0 - chance, 1.0)
+            self._stay = np.ascontiguousarray(
+                np.broadcast_to(stay, self.shape), dtype=np.float64).reshape(-1)
+        return self._stay
+
+    def _best_values(self, u: NDArray[np.float64], out: NDArray[np.float64],
+                     scratch: NDArray[np.float64]) -> None:
+        """Write ``max_a Q`` from the folded U into ``out``, using ``scratch``; both shape (S,)."""
+        self._action_values(u, 0, out.reshape(self.shape))
+        for a in range(1, N_ACTIONS):
+            self._action_values(u, a, scratch.reshape(self.shape))
+            np.maximum(out, scratch, out=out)
 
     def _folded(self, values: NDArray[np.float64], gamma: float) -> NDArray[np.float64]:
         """Return E[R + gamma V] over the stochastic factors, per post-move state (``shape``)."""

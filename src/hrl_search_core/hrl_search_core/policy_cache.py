@@ -1,7 +1,7 @@
 """
 Solve a model once, keep the answer on disk: the policies the nodes start from.
 
-A member starts its Q-table from the member MDP's value-iteration solution (about a minute
+A member starts its Q-table from the member MDP's value-iteration solution (a few seconds
 for the paper's building); the leader starts from the leader MDP's solution or a Q-table
 trained on it. Each is cached under a key made from the building, the model parameters and
 the solver settings, so only the first run on a machine pays, and a change of any of them
@@ -27,7 +27,8 @@ from numpy.typing import NDArray
 CACHE_REVISION = 3
 """Part of every key; raised when the code computes a different table from the same settings
 (2: the leader's sampler draws 32-bit uniforms, and greedy ties go to the lowest action;
-3: the leader's value iteration splits self-loops, so its values are closer to V*)."""
+3: value iteration splits self-loops, so the leader's and member's values are closer to
+V*)."""
 LEADER_POLICIES = ('q_learning', 'mdp')
 """Leader policy kinds: eq. (8) Q-learning trained on the leader MDP, or its VI solution."""
 LEADER_TRAINING_STEPS = 4_000

@@ -12,10 +12,11 @@ and writes each sweep into the array the sweep before last used.
 
 Value iteration splits self-loops (the Jacobi form, Puterman 1994, section 6.3.3)
 when the model says how: ``split_value_backup(values, gamma, out) -> V`` (the
-leader MDP) or ``self_loop_probabilities() -> P(s | s, a)``, shape (S, A)
-(:class:`TabularMDP`); see :func:`split_backup`. The leader's states keep
-themselves with probability 0.75 on average under the actions that change no
-assignment, so this takes about 20 sweeps where the plain form takes about 175.
+leader and member MDPs) or ``self_loop_probabilities() -> P(s | s, a)``, shape
+(S, A) (:class:`TabularMDP`); see :func:`split_backup`. The paper's models keep
+most states as they are under some action (the leader's that change no
+assignment, the member's Stay), so this takes 16-25 sweeps where the plain form
+takes 175-210.
 """
 
 from __future__ import annotations

@@ -6,7 +6,7 @@ from hrl_search_core.mdp import greedy_actions
 from hrl_search_core.member_mdp import MemberMDP
 from hrl_search_core.member_mdp import MemberParams
 from hrl_search_core.member_mdp import MemberState
-from hrl_search_core.solvers import value_iteration
+from hrl_search_core.solvers import split_backup, value_iteration
 import numpy as np
 import pytest
 
@@ -177,6 +177,31 @@ def test_transition_rows_sum_to_one_and_q_backup_matches_brute_force(text: str) 
     best, policy = mdp.greedy_backup(values, gamma)
     np.testing.assert_array_equal(best, np.asarray(q).max(axis=1))
     np.testing.assert_array_equal(policy, greedy_actions(np.asarray(q)))
+
+
+@pytest.mark.parametrize('text, params', [
+    (ONE_PARTITION, MIXED), (TWO_PARTITIONS, MIXED),
+    (TWO_PARTITIONS, MemberParams(observe_probability=0.8, energy_cost=(1, 1, 1, 1, 1)))],
+    ids=['one', 'two', 'stay-costs-energy'])
+def test_split_value_backup_is_the_jacobi_form_of_the_enumerated_transitions(
+        text: str, params: MemberParams) -> None:
+    mdp = MemberMDP(parse_building(text), params)
+    gamma = 0.9
+    loops = np.zeros((mdp.n_states, 5))
+    for s in range(mdp.n_states):
+        for a in range(5):
+            loops[s, a] = sum(p for n, p in mdp.transition(mdp.decode(s), a)
+                              if mdp.encode(n) == s)
+    # Every action that loops back does so with stay(s); Stay does wherever it is free.
+    stay = mdp.stay_probabilities()
+    assert ((loops == 0) | np.isclose(loops, stay[:, None], rtol=1e-12)).all()
+    if params.energy_cost[STAY] == 0:
+        np.testing.assert_allclose(loops[:, STAY], stay, rtol=1e-12)
+    values = np.random.default_rng(2).normal(0.0, 10.0, size=mdp.n_states)
+    expected = split_backup(np.asarray(mdp.q_backup(values, gamma)), values, loops, gamma)
+    out = np.empty(mdp.n_states)
+    assert mdp.split_value_backup(values, gamma, out=out) is out
+    np.testing.assert_allclose(out, expected, rtol=1e-12, atol=1e-9)
 
 
 def test_sample_step_is_seeded_and_follows_the_distribution() -> None:

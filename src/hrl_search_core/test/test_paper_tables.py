@@ -35,7 +35,7 @@ def test_paper_q_actions_match_table5(leader):
 
 @pytest.fixture(scope='module')
 def member():
-    # Solves the member MDP once per test session (50-90 s cold, cached in
+    # Solves the member MDP once per test session (a few seconds cold, cached in
     # $XDG_CACHE_HOME, see conftest.py), then Q-learning from it with seed 0.
     return paper_tables.member_results()
 

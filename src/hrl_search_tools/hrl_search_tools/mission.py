@@ -147,7 +147,7 @@ def prepare_policies(building: Building, cache_dir: Path) -> None:
     member = MemberMDP(building)
     work = threading.Thread(target=member_values, args=(member,),
                             kwargs={'cache_dir': cache_dir})
-    announce_solve(f'one-time solve of the member MDP ({member.n_states:,} states)', 60.0, work)
+    announce_solve(f'one-time solve of the member MDP ({member.n_states:,} states)', 5.0, work)
     leader = LeaderMDP.for_building(building)
     work = threading.Thread(target=leader_q, args=(leader, 'q_learning'),
                             kwargs={'cache_dir': cache_dir})
