@@ -300,6 +300,7 @@ class LeaderMDP:
         self._g_bits = 1 << np.arange(q - 1, -1, -1, dtype=np.int64)
         self._plan_cache: _Plan = []
         self._stay: NDArray[np.float64] | None = None
+        self._gain: tuple[float, NDArray[np.float64]] | None = None
         self._local = threading.local()
 
     @classmethod
@@ -710,10 +711,12 @@ class LeaderMDP:
         :return: new values, shape (S,).
         """
         best = self.value_backup(values, gamma, out)
+        if self._gain is None or self._gain[0] != gamma:
+            self._gain = (gamma, 1.0 / (1.0 - gamma * self.stay_probabilities()))
         workspace = self._workspace()
         jacobi = workspace.scratch
         np.subtract(workspace.result, values, out=jacobi)
-        np.multiply(jacobi, workspace.jacobi_gain(self, gamma), out=jacobi)
+        np.multiply(jacobi, self._gain[1], out=jacobi)
         np.add(jacobi, values, out=jacobi)
         return np.maximum(best, jacobi, out=best)
 
@@ -945,7 +948,6 @@ class _Workspace:
         scratch = np.empty(size)
         self.scratch = scratch
         """Products of :meth:`contract`; free for the caller between contractions."""
-        self._gain: tuple[float, NDArray[np.float64]] | None = None
         self.inputs = buffers[0].reshape(-1, (2 * mdp.n_partitions) ** mdp.n_agents)
         """W, shape (A-B-G digits, C-Sb digits): the contraction's order; overwritten."""
         self._calls: list[_Call] = []
@@ -1009,12 +1011,6 @@ class _Workspace:
         for func, args, kwargs in self._calls:
             func(*args, **kwargs)
         return self.result
-
-    def jacobi_gain(self, mdp: LeaderMDP, gamma: float) -> NDArray[np.float64]:
-        """Return ``1 / (1 - gamma stay)`` (``split_value_backup``), kept for the last gamma."""
-        if self._gain is None or self._gain[0] != gamma:
-            self._gain = (gamma, 1.0 / (1.0 - gamma * mdp.stay_probabilities()))
-        return self._gain[1]
 
     def best_values(self, out: NDArray[np.float64]) -> NDArray[np.float64]:
         """

@@ -593,7 +593,7 @@ class MemberMDP:
                     * np.where(fault == 1, 1.0, 1.0 - self._fault_by_status[seen])
                     * np.where((ps == 0) & self._all_known[status], 0.0, 1.0))
             for k in range(self.q):
-                open_goal = (goals >> (self.q - 1 - k)) & 1 == 0
+                open_goal = ((goals >> (self.q - 1 - k)) & 1) == 0
                 chance = p.goal_probability * self.goal_likelihood[k][cp, block]
                 stay = stay * np.where(open_goal, 1.0 - chance, 1.0)
             self._stay = np.ascontiguousarray(
