@@ -1,14 +1,22 @@
 """
 Building model: blocks, partitions, doors and the move rules of the paper's Fig. 3.
 
-A building is read from the YAML file format of ``design.md``; sim, leader and
+A building is read from the YAML file format of ``docs/team.md``; sim, leader and
 members all read the same file. Every error names the file, the line and the
 problem, and nothing is half-built: :func:`parse_building` either returns a
 complete, checked :class:`Building` or raises :class:`BuildingError`.
+
+The file holds two kinds of facts. What the team may know: the grid, the doors,
+the robots' start blocks and the goal priors (``goals:``, how many survivors to
+find and where each is likely). What only the sim knows: the true ``survivors``,
+the initial ``hazards`` and the fire's rate. Leader and members build their
+models from the first kind only (:attr:`Building.goal_priors`,
+:func:`goal_found_at`, :func:`likely_partition`).
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 import enum
 import functools
@@ -58,7 +66,7 @@ class Robot:
 @dataclass(frozen=True)
 class Building:
     """
-    A checked building: the grid, doors, initial fire, survivors and robots.
+    A checked building: the grid, doors, goal priors, initial fire, survivors and robots.
 
     Blocks are numbered 1..``blocks_per_partition`` in every partition, and
     partitions 1..``n_partitions``; ``cells`` maps each block to its grid
@@ -74,6 +82,36 @@ class Building:
     fire_spread_per_step: float
     n_partitions: int
     blocks_per_partition: int
+    goal_priors: tuple[tuple[float, ...], ...] = ()
+    """
+    What the team knows of the goals: per goal, P(its survivor is in block b), one
+    probability per block of :attr:`blocks` (in that order), summing to 1. One goal per
+    survivor to find (the paper's q).
+    """
+
+    @property
+    def n_goals(self) -> int:
+        """Return q, the number of goals (survivors to find) the team knows of."""
+        return len(self.goal_priors)
+
+    def goal_prior(self, goal: int, block: BlockId) -> float:
+        """
+        Return P(goal ``goal``'s survivor is in ``block``), the team's prior.
+
+        :param goal: 0-based goal index.
+        :param block: a block of this building.
+        :raises KeyError: if the block is not in the building.
+        """
+        return self.goal_priors[goal][self._block_index[block]]
+
+    def partition_prior(self, goal: int, partition: int) -> float:
+        """Return P(goal ``goal``'s survivor is in ``partition``), 1-based partition."""
+        return sum(self.goal_priors[goal][i] for i, block in enumerate(self.blocks)
+                   if block[0] == partition)
+
+    @functools.cached_property
+    def _block_index(self) -> dict[BlockId, int]:
+        return {block: i for i, block in enumerate(self.blocks)}
 
     @property
     def blocks(self) -> list[BlockId]:
@@ -151,6 +189,44 @@ class Building:
         return sorted(reached)
 
 
+def goal_found_at(building: Building, block: BlockId,
+                  achieved: Sequence[bool | int]) -> int | None:
+    """
+    Return the goal a survivor found in ``block`` achieves: goals by place.
+
+    The open goal whose prior makes ``block`` most likely; ties go to the lowest
+    index. Leader (:class:`~hrl_search_core.team.Team`) and members use this one rule,
+    so a survivor achieves the same goal for all of them whatever the order of finds.
+
+    :param building: the building (its goal priors).
+    :param block: the block where a survivor was seen.
+    :param achieved: per goal, true once achieved; length q.
+    :return: the 0-based goal index, or None when every goal is achieved.
+    :raises KeyError: if the block is not in the building.
+    """
+    open_goals = [k for k, done in enumerate(achieved) if not done]
+    if not open_goals:
+        return None
+    return max(open_goals, key=lambda k: (building.goal_prior(k, block), -k))
+
+
+def likely_partition(building: Building, goal: int) -> int:
+    """
+    Return the partition (1-based) goal ``goal`` is most likely in, by its prior.
+
+    Where several partitions are equally likely (a uniform prior), goal k takes the
+    ``k mod n``-th of the n tied partitions, so the goals of a uniform prior are spread
+    over the partitions as the paper's default (goal k in partition ``k mod r + 1``).
+
+    :param building: the building (its goal priors).
+    :param goal: 0-based goal index.
+    """
+    mass = [building.partition_prior(goal, j) for j in range(1, building.n_partitions + 1)]
+    best = max(mass)
+    tied = [j + 1 for j, m in enumerate(mass) if m >= best - 1e-12]
+    return tied[goal % len(tied)]
+
+
 def default_building_path() -> Path:
     """Return the path of the embedded default building, the paper's Fig. 3 (``paper.yaml``)."""
     return embedded_building_path('paper')
@@ -194,7 +270,8 @@ def parse_building(text: str, source: str = '<string>') -> Building:
 class _Parser:
     """Checks a building file node by node, keeping line numbers for the messages."""
 
-    KEYS = {'name', 'grid', 'doors', 'hazards', 'survivors', 'robots', 'fire_spread_per_step'}
+    KEYS = {'name', 'grid', 'doors', 'goals', 'hazards', 'survivors', 'robots',
+            'fire_spread_per_step'}
     REQUIRED = ('name', 'grid', 'robots')
 
     def __init__(self, text: str, source: str) -> None:
@@ -240,13 +317,15 @@ class _Parser:
                         for node in self.sequence(fields.get('hazards'), 'hazards'))
         survivors = tuple(self.block(node, cells, 'survivor')
                           for node in self.sequence(fields.get('survivors'), 'survivors'))
-        robots = self.robots(fields['robots'], cells)
+        goal_priors = self.goals(fields.get('goals'), cells, len(survivors))
+        robots = self.robots(fields['robots'], cells, hazards)
         spread = DEFAULT_FIRE_SPREAD_PER_STEP
         if 'fire_spread_per_step' in fields:
             spread = self.probability(fields['fire_spread_per_step'], 'fire_spread_per_step')
         return Building(name=name, cells=cells, doors=doors, hazards=hazards,
                         survivors=survivors, robots=robots, fire_spread_per_step=spread,
-                        n_partitions=n_partitions, blocks_per_partition=per_partition)
+                        n_partitions=n_partitions, blocks_per_partition=per_partition,
+                        goal_priors=goal_priors)
 
     def scalar(self, node: yaml.Node, what: str) -> str:
         if not isinstance(node, yaml.ScalarNode) or node.value == '':
@@ -341,7 +420,58 @@ class _Parser:
                             'not side by side in the grid')
         return frozenset((a, b))
 
-    def robots(self, node: yaml.Node, cells: dict[BlockId, tuple[int, int]]) -> tuple[Robot, ...]:
+    def goals(self, node: yaml.Node | None, cells: dict[BlockId, tuple[int, int]],
+              n_survivors: int) -> tuple[tuple[float, ...], ...]:
+        """
+        Read ``goals:``, the team's knowledge of the survivors, as one prior per goal.
+
+        ``goals: N`` is N goals, each uniform over every block; a list gives one entry per
+        goal: ``any`` (uniform), or a mapping with ``partitions: [j, ...]`` and/or
+        ``blocks: [[p, b], ...]``, uniform over the blocks they name. Without ``goals:``
+        the team is told how many survivors there are and nothing of where (uniform).
+        """
+        blocks = sorted(cells)
+        uniform = tuple(1.0 / len(blocks) for _ in blocks)
+        if node is None:
+            return (uniform,) * n_survivors
+        if isinstance(node, yaml.ScalarNode) and not node.tag.endswith(':null'):
+            entries: list[yaml.Node | None] = [None] * self.integer(node, 'goals')
+        else:
+            entries = list(self.sequence(node, 'goals'))
+        if n_survivors and len(entries) != n_survivors:
+            raise self.fail(self.line(node), f'goals names {len(entries)} goals and survivors '
+                            f'lists {n_survivors}; the team must know how many to find')
+        priors = []
+        for entry in entries:
+            if entry is None or (isinstance(entry, yaml.ScalarNode) and entry.value == 'any'):
+                priors.append(uniform)
+                continue
+            if not isinstance(entry, yaml.MappingNode):
+                raise self.fail(self.line(entry), 'a goal must be any, {partitions: [j, ...]} '
+                                'or {blocks: [[p, b], ...]}')
+            likely: set[BlockId] = set()
+            for key_node, value in entry.value:
+                if key_node.value == 'partitions':
+                    for item in self.sequence(value, 'goal partitions'):
+                        j = self.integer(item, 'goal partition')
+                        if not any(b[0] == j for b in blocks):
+                            raise self.fail(self.line(item), f'goal partition {j} is not a '
+                                            'partition of the grid')
+                        likely.update(b for b in blocks if b[0] == j)
+                elif key_node.value == 'blocks':
+                    likely.update(self.block(item, cells, 'goal block')
+                                  for item in self.sequence(value, 'goal blocks'))
+                else:
+                    raise self.fail(self.line(key_node), f'unknown goal key '
+                                    f'{key_node.value!r}; expected partitions or blocks')
+            if not likely:
+                raise self.fail(self.line(entry), 'a goal must name at least one partition or '
+                                'block (or be any)')
+            priors.append(tuple(1.0 / len(likely) if b in likely else 0.0 for b in blocks))
+        return tuple(priors)
+
+    def robots(self, node: yaml.Node, cells: dict[BlockId, tuple[int, int]],
+               hazards: tuple[BlockId, ...] = ()) -> tuple[Robot, ...]:
         robots: list[Robot] = []
         for item in self.sequence(node, 'robots'):
             if not isinstance(item, yaml.MappingNode):
@@ -357,7 +487,12 @@ class _Parser:
                                 'ROS name (letter, then letters, digits or _)')
             if any(robot.name == name for robot in robots):
                 raise self.fail(self.line(fields['name']), f'two robots are named {name!r}')
-            robots.append(Robot(name, self.block(fields['start'], cells, 'robot start')))
+            start = self.block(fields['start'], cells, 'robot start')
+            if start in hazards:
+                raise self.fail(self.line(fields['start']), f'robot {name} starts in block '
+                                f'{start[0]}.{start[1]}, which burns at the start (hazards); '
+                                'start it in a block that is not on fire')
+            robots.append(Robot(name, start))
         if not robots:
             raise self.fail(self.line(node), 'robots must list at least one robot')
         return tuple(robots)

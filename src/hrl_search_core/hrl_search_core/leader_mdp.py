@@ -10,6 +10,7 @@ stated where they are used.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 import itertools
 import logging
@@ -17,6 +18,7 @@ import math
 import threading
 from typing import Any, TYPE_CHECKING
 
+from hrl_search_core.building import likely_partition
 from hrl_search_core.mdp import bit_thresholds, tie_floor, uniform_bits
 import numpy as np
 from numpy.typing import NDArray
@@ -306,10 +308,11 @@ class LeaderMDP:
     @classmethod
     def for_building(cls, building: Building, params: LeaderParams | None = None) -> LeaderMDP:
         """
-        Build the model for a building: p robots, r partitions, q survivors.
+        Build the model for a building: p robots, r partitions, q goals of its priors.
 
-        Each goal's likely partition is its survivor's partition, unless ``params``
-        names them.
+        Each goal's likely partition is the one its prior makes most likely
+        (:func:`~hrl_search_core.building.likely_partition`), unless ``params`` names
+        them; the true survivors are never read.
 
         :param building: a checked building.
         :param params: weights and probabilities; ``goal_partitions`` is filled in.
@@ -317,10 +320,9 @@ class LeaderMDP:
         """
         base = params if params is not None else LeaderParams()
         if not base.goal_partitions:
-            fields = {name: getattr(base, name) for name in base.__dataclass_fields__}
-            fields['goal_partitions'] = tuple(s[0] for s in building.survivors)
-            base = LeaderParams(**fields)
-        return cls(len(building.robots), building.n_partitions, len(building.survivors), base)
+            base = dataclasses.replace(base, goal_partitions=tuple(
+                likely_partition(building, k) for k in range(building.n_goals)))
+        return cls(len(building.robots), building.n_partitions, building.n_goals, base)
 
     @property
     def n_states(self) -> int:

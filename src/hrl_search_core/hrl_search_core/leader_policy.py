@@ -6,10 +6,10 @@ The leader node calls :meth:`LeaderPolicy.decide` every decision period. The sta
 best one by the policy's Q-table among those that can be carried out (a failed robot
 cannot be assigned, a robot already in a partition is not assigned to it again, and one
 on standby is not put on standby again), so the policy never stalls on an impossible
-order; NOOP is always possible. While goals remain, an action that would take the last
-working robot out of a partition is not possible either: the leader's other rule
-(:meth:`Team.cover_orphans`) would send a robot back, and the two would undo each other
-every decision. And a robot the policy has just ordered keeps that order for
+order; NOOP is always possible. Nothing else is masked: which partition keeps a searcher
+is the model's to say (the live team's model, :mod:`hrl_search_core.leader_extension`,
+penalises an open goal whose likely partition has none). A robot the policy has just
+ordered keeps that order for
 ``dwell_s`` of sim time: a Q-table learned from samples is noisy, and where two
 assignments are nearly tied it would send a robot back and forth every decision
 (seen on the larger building) before it could drive anywhere.
@@ -69,17 +69,15 @@ class LeaderPolicy:
         p, r = self.mdp.n_agents, self.mdp.n_partitions
         mask = np.zeros(self.mdp.n_actions, dtype=bool)
         mask[self.mdp.noop] = True
-        searching = not all(team.goal_achieved)
         for i, robot in enumerate(team.robots.values()):
             if robot.failed or robot.mode is RobotMode.UNKNOWN:
                 continue
             if now_s - self._ordered_at.get(robot.name, -math.inf) < self.dwell_s:
                 continue
             working = robot.mode is RobotMode.WORKING
-            needed = searching and working and team.working_in(robot.partition) == [robot.name]
             for j in range(1, r + 1):
-                mask[i * r + j - 1] = (not working or robot.partition != j) and not needed
-            mask[p * r + i] = working and not needed
+                mask[i * r + j - 1] = not working or robot.partition != j
+            mask[p * r + i] = working
         return mask
 
     def decide(self, team: Team, now_s: float) -> tuple[int, list[Order]]:

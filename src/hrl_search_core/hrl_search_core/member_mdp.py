@@ -93,8 +93,9 @@ class MemberParams:
 
     Shape (q, r, x) as nested tuples; the chance per step of achieving goal k in
     block (p, b) is ``goal_probability * goal_likelihood[k][p-1][b-1]``. ``None``
-    takes the building's survivors: goal k is likely (1.0) in survivor k's block
-    only, and q is the number of survivors.
+    takes the building's goal priors (``Building.goal_priors``, never the true
+    survivors): the likelihood of goal k in a block is its prior there, and q is
+    the number of goals.
     """
     energy_levels: int = 3
     """Number of discrete energy levels y + 1 (0 = low ... y = full); the paper has 3."""
@@ -320,9 +321,12 @@ class MemberMDP:
     def _goal_likelihood(self) -> NDArray[np.float64]:
         given = self.params.goal_likelihood
         if given is None:
-            likelihood = np.zeros((len(self.building.survivors), self.r, self.x))
-            for k, (partition, block) in enumerate(self.building.survivors):
-                likelihood[k, partition - 1, block - 1] = 1.0
+            # The team's priors, never the true survivors: P(goal k in block (p, b)).
+            likelihood = np.zeros((self.building.n_goals, self.r, self.x))
+            for k in range(self.building.n_goals):
+                for (partition, block) in self.building.blocks:
+                    likelihood[k, partition - 1, block - 1] = self.building.goal_prior(
+                        k, (partition, block))
             return likelihood
         likelihood = np.asarray(given, dtype=np.float64)
         if likelihood.ndim != 3 or likelihood.shape[1:] != (self.r, self.x):

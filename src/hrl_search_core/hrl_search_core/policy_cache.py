@@ -52,9 +52,9 @@ def default_cache_dir() -> Path:
 
 
 def building_key(building: Building) -> tuple[object, ...]:
-    """Return what of a building shapes its models (not its name, nor where fire is)."""
+    """Return what of a building shapes its models: what the team knows, never the truth."""
     return (sorted(building.cells.items()), sorted(tuple(sorted(d)) for d in building.doors),
-            building.survivors, len(building.robots))
+            building.goal_priors, len(building.robots))
 
 
 def _key(*parts: object) -> str:

@@ -8,7 +8,10 @@ heartbeats and block reports it receives and publishes what it returns.
 Failure rules (design.md, paper section 1 "Error Detection"): a robot is failed
 (``a_i = 0``) and put on standby (``sb_i = 0``) when its heartbeats stop for the timeout,
 when it reports a fault, or when it reports low or empty fuel. It is working again when a
-healthy heartbeat arrives after the failure.
+healthy heartbeat arrives after the failure. These are the only rules: every other order
+(which partition a robot searches, standby by choice) is the leader policy's
+(:mod:`hrl_search_core.leader_policy`), and every order names its source
+(:func:`order_source`).
 """
 
 from __future__ import annotations
@@ -17,7 +20,7 @@ from dataclasses import dataclass, field
 import enum
 import math
 
-from hrl_search_core.building import BlockId, Building
+from hrl_search_core.building import BlockId, Building, goal_found_at
 
 
 class Health(enum.IntEnum):
@@ -48,6 +51,28 @@ class Reason(enum.IntEnum):
     LOW_FUEL = 5
     RECOVERED = 6
     REASSIGNED = 7
+    """Not given any more (the policy covers a lost robot's partition); kept for the message."""
+
+
+ORDER_SOURCES = {
+    Reason.UNKNOWN: 'unknown', Reason.INITIAL: 'rule-initial', Reason.POLICY: 'policy',
+    Reason.HEARTBEAT_LOST: 'rule-heartbeat', Reason.FAULT: 'rule-fault',
+    Reason.LOW_FUEL: 'rule-low-fuel', Reason.RECOVERED: 'rule-recovered',
+    Reason.REASSIGNED: 'rule-reassigned'}
+"""Source of an order by its reason: the leader's policy, or which rule of the paper."""
+
+
+def order_source(reason: Reason | int) -> str:
+    """
+    Return the source of an order with this reason: ``policy`` or ``rule-<which>``.
+
+    :param reason: a :class:`Reason` or its value (``Assignment.REASON_*``); an unknown
+        value is ``'unknown'``.
+    """
+    try:
+        return ORDER_SOURCES[Reason(reason)]
+    except ValueError:
+        return 'unknown'
 
 
 class BlockStatus(enum.IntEnum):
@@ -110,8 +135,10 @@ class Team:
     ``partition_status`` is B (index 0 = partition 1) and ``goal_achieved`` is G. A partition
     is hazardous as soon as one of its blocks is reported hazardous, friendly once a block is
     reported friendly and none hazardous. The leader does not know where survivors are: the
-    building file gives only how many there are (q); each distinct block where a survivor is
-    seen achieves the next goal.
+    building file gives how many there are (q) and where each is likely (the goal priors);
+    a survivor seen in a block not reported before achieves the open goal that block's
+    prior makes most likely (:func:`~hrl_search_core.building.goal_found_at`), so goal k
+    of G is the goal the leader's model places in its likely partition.
     """
 
     building: Building
@@ -120,18 +147,15 @@ class Team:
     block_status: dict[BlockId, BlockStatus] = field(init=False)
     survivors_seen: list[BlockId] = field(init=False)
     """Blocks where a survivor was reported, in order of report."""
+    goal_achieved: list[bool] = field(init=False)
+    """Goal status (G), one per goal of the building's priors."""
 
     def __post_init__(self) -> None:
         self.robots = {robot.name: RobotRecord(robot.name, partition=robot.start[0])
                        for robot in self.building.robots}
         self.block_status = {block: BlockStatus.UNKNOWN for block in self.building.blocks}
         self.survivors_seen = []
-
-    @property
-    def goal_achieved(self) -> list[bool]:
-        """Goal status (G): the first ``len(survivors_seen)`` goals are achieved."""
-        found = len(self.survivors_seen)
-        return [index < found for index in range(len(self.building.survivors))]
+        self.goal_achieved = [False] * self.building.n_goals
 
     @property
     def partition_status(self) -> list[BlockStatus]:
@@ -207,8 +231,8 @@ class Team:
         """
         Fold one member's block report into B and G; return True if either changed.
 
-        A survivor seen in a block not reported before achieves the next goal.
-        Reports below ``min_confidence`` are ignored.
+        A survivor seen in a block not reported before achieves the open goal most likely
+        there (goals by place). Reports below ``min_confidence`` are ignored.
 
         :raises KeyError: if the block is not in the building.
         """
@@ -218,46 +242,18 @@ class Team:
             return False
         changed = self.block_status[block] is not status
         self.block_status[block] = status
-        if (survivor_seen and block not in self.survivors_seen
-                and len(self.survivors_seen) < len(self.building.survivors)):
-            self.survivors_seen.append(block)
-            changed = True
+        if survivor_seen and block not in self.survivors_seen:
+            goal = goal_found_at(self.building, block, self.goal_achieved)
+            if goal is not None:
+                self.survivors_seen.append(block)
+                self.goal_achieved[goal] = True
+                changed = True
         return changed
 
     def working_in(self, partition: int) -> list[str]:
         """Return the working robots assigned to ``partition``, in building order."""
         return [r.name for r in self.robots.values()
                 if not r.failed and r.mode is RobotMode.WORKING and r.partition == partition]
-
-    def cover_orphans(self) -> list[Order]:
-        """
-        Give each partition without a working robot one from a partition that has two.
-
-        While goals remain, every partition should have a searcher: when a failure (or a
-        standby order) leaves a partition with none, the first working robot of the partition
-        with the most working robots (at least two) is reassigned to it. The leader applies
-        this after its policy's action, so a failed robot's partition is always taken over
-        when the team can spare a robot.
-
-        :return: the reassignment orders, already recorded.
-        """
-        if all(self.goal_achieved):
-            return []
-        orders = []
-        for orphan in range(1, self.building.n_partitions + 1):
-            if self.working_in(orphan) or any(
-                    r.partition == orphan and r.mode is RobotMode.UNKNOWN
-                    for r in self.robots.values()):
-                continue  # searched, or its robot has not been heard from yet
-            donors = sorted(range(1, self.building.n_partitions + 1),
-                            key=lambda p: -len(self.working_in(p)))
-            if not donors or len(self.working_in(donors[0])) < 2:
-                continue
-            robot = self.working_in(donors[0])[0]
-            self.assign(robot, orphan)
-            orders.append(Order(robot, orphan, False, Reason.REASSIGNED,
-                                f'partition {orphan} has no working robot left'))
-        return orders
 
     def assign(self, name: str, partition: int) -> None:
         """Record that ``name`` now searches ``partition`` (1-based), active."""

@@ -1,8 +1,8 @@
 """Building files: the move rules of Fig. 3, and refusal of malformed files with the line."""
 
 from hrl_search_core.building import (
-    BuildingError, default_building_path, embedded_building_path, load_building, Move,
-    parse_building)
+    BuildingError, default_building_path, embedded_building_path, goal_found_at,
+    likely_partition, load_building, Move, parse_building)
 import pytest
 
 PAPER = load_building()
@@ -73,3 +73,62 @@ def test_malformed_files_name_line_and_reason(text: str, line: int, reason: str)
 def test_missing_robots_key() -> None:
     with pytest.raises(BuildingError, match="missing required key 'robots'"):
         parse_building('name: x\ngrid: |\n  1.1\n', source='bad.yaml')
+
+
+def test_a_robot_starting_in_fire_is_refused_with_its_line() -> None:
+    burning = MINIMAL + 'hazards: [[1, 1]]\n'
+    # The line of the robot's start (line 7), in the file:line: format of every error.
+    with pytest.raises(BuildingError, match='^bad.yaml:7: robot member_1 starts in block 1.1, '
+                       'which burns at the start'):
+        parse_building(burning, source='bad.yaml')
+
+
+def test_the_paper_building_starts_no_robot_in_fire() -> None:
+    assert [r.start for r in PAPER.robots] == [(1, 1), (1, 2), (2, 1)]
+    assert not {r.start for r in PAPER.robots} & set(PAPER.hazards)
+
+
+GOALS = MINIMAL + 'survivors: [[2, 2], [1, 1]]\n'
+
+
+def test_goal_priors_by_partition_block_or_any() -> None:
+    b = parse_building(GOALS + 'goals: [{partitions: [2]}, {blocks: [[1, 1], [1, 2]]}]\n')
+    assert b.n_goals == 2
+    assert b.goal_priors[0] == (0.0, 0.0, 0.5, 0.5)  # blocks 1.1 1.2 2.1 2.2
+    assert b.goal_priors[1] == (0.5, 0.5, 0.0, 0.0)
+    assert parse_building(GOALS + 'goals: [any, any]\n').goal_priors == ((0.25,) * 4,) * 2
+    assert parse_building(GOALS + 'goals: 2\n').goal_priors == ((0.25,) * 4,) * 2
+    # Without goals: the team knows how many survivors there are, not where.
+    assert parse_building(GOALS).goal_priors == ((0.25,) * 4,) * 2
+    assert PAPER.goal_priors[0][PAPER.blocks.index((2, 4))] == pytest.approx(1 / 7)
+
+
+@pytest.mark.parametrize('goals, line, reason', [
+    ('goals: [any]', 9, 'goals names 1 goals and survivors lists 2'),
+    ('goals: [{partitions: [3]}, any]', 9, 'goal partition 3 is not a partition'),
+    ('goals: [{blocks: [[1, 9]]}, any]', 9, 'goal block \\[1, 9\\] is not a block'),
+    ('goals: [{rooms: [1]}, any]', 9, "unknown goal key 'rooms'"),
+    ('goals: [{}, any]', 9, 'at least one partition or block'),
+    ('goals: [7, any]', 9, 'a goal must be any'),
+])
+def test_malformed_goals_name_line_and_reason(goals: str, line: int, reason: str) -> None:
+    with pytest.raises(BuildingError, match=f'^bad.yaml:{line}: .*{reason}'):
+        parse_building(GOALS + goals + '\n', source='bad.yaml')
+
+
+def test_goals_by_place_take_the_most_likely_open_goal() -> None:
+    b = parse_building(MINIMAL + 'survivors: [[2, 2], [1, 1], [1, 2]]\n'
+                       'goals: [{partitions: [2]}, {partitions: [1]}, any]\n')
+    assert goal_found_at(b, (1, 1), [False, False, False]) == 1
+    assert goal_found_at(b, (2, 1), [False, False, False]) == 0
+    assert goal_found_at(b, (1, 2), [False, True, False]) == 2  # next most likely
+    assert goal_found_at(b, (1, 2), [True, True, False]) == 2
+    assert goal_found_at(b, (1, 2), [True, True, True]) is None
+    uniform = parse_building(GOALS)
+    assert goal_found_at(uniform, (2, 2), [False, False]) == 0  # ties: lowest index
+
+
+def test_likely_partitions_follow_the_priors_and_spread_ties() -> None:
+    assert [likely_partition(PAPER, k) for k in range(2)] == [2, 1]
+    uniform = parse_building(GOALS)
+    assert [likely_partition(uniform, k) for k in range(2)] == [1, 2]

@@ -52,15 +52,14 @@ def test_impossible_actions_fall_through_to_the_next_best() -> None:
     assert policy_preferring(0).decide(team, 0.0) == (MDP.noop, [])
 
 
-def test_the_last_searcher_of_a_partition_stays_while_goals_remain() -> None:
+def test_no_rule_keeps_the_last_searcher_of_a_partition() -> None:
     team = team_heard()
-    # member_3 is alone in partition 2: moving it or putting it on standby is not possible.
+    # member_3 is alone in partition 2 with goals open: the policy may still move it or
+    # put it on standby (whether it should is its model's to say, see test_leader_extension).
     possible = policy_preferring(MDP.noop).possible(team, 0.0)
-    assert not possible[2 * 2 + 0] and not possible[3 * 2 + 2]
-    assert possible[0 * 2 + 1] and possible[3 * 2 + 0]  # member_1 may go or stand by
-    team.block_report((2, 4), BlockStatus.FRIENDLY, 0.9, True)
-    team.block_report((1, 6), BlockStatus.FRIENDLY, 0.9, True)
-    assert policy_preferring(MDP.noop).possible(team, 0.0)[3 * 2 + 2]
+    assert possible[2 * 2 + 0] and possible[3 * 2 + 2]
+    action, [order] = policy_preferring(2 * 2 + 0).decide(team, 0.0)
+    assert (order.robot, order.partition, order.reason) == ('member_3', 1, Reason.POLICY)
 
 
 def test_a_table_of_the_wrong_shape_is_refused() -> None:

@@ -3,7 +3,8 @@
 import math
 
 from hrl_search_core.building import load_building
-from hrl_search_core.team import BlockStatus, Health, Reason, RobotMode, Team, TeamConfig
+from hrl_search_core.team import (
+    BlockStatus, Health, order_source, Reason, RobotMode, Team, TeamConfig)
 import pytest
 
 BUILDING = load_building()
@@ -39,7 +40,7 @@ def test_silence_for_the_timeout_fails_a_robot_once() -> None:
 def test_a_failed_robot_heard_again_recovers() -> None:
     team = heard_team()
     team.check_timeouts(5.0)
-    order = team.heartbeat('member_2', 5.5, Health.OK, 0.5, (1, 3))
+    order = team.heartbeat('member_2', 5.5, Health.OK, 0.5, (1, 2))
     assert order is not None and order.reason is Reason.RECOVERED and not order.standby
     assert not team.robots['member_2'].failed
 
@@ -76,36 +77,41 @@ def test_unknown_block_and_bad_config_are_refused() -> None:
     assert math.isnan(Team(BUILDING).robots['member_1'].energy)
 
 
-def test_a_failed_robots_partition_is_taken_over_when_a_robot_can_be_spared() -> None:
+def test_goals_are_achieved_by_place_not_by_order() -> None:
+    # paper.yaml: goal 1 is likely in partition 2, goal 2 in partition 1. The survivor
+    # listed second (1.6) found first achieves goal 2, the one its partition holds.
     team = heard_team()
-    assert team.cover_orphans() == []
+    assert team.block_report((1, 6), BlockStatus.FRIENDLY, 0.9, True)
+    assert team.goal_achieved == [False, True]
+    assert team.block_report((2, 4), BlockStatus.FRIENDLY, 0.9, True)
+    assert team.goal_achieved == [True, True]
+    team.block_report((2, 2), BlockStatus.FRIENDLY, 0.9, True)  # no goal left to achieve
+    assert team.survivors_seen == [(1, 6), (2, 4)]
+
+
+def test_a_second_survivor_where_the_first_goal_was_likely_takes_the_next_goal() -> None:
+    team = heard_team()
+    team.block_report((1, 6), BlockStatus.FRIENDLY, 0.9, True)
+    team.block_report((1, 2), BlockStatus.FRIENDLY, 0.9, True)  # goal 2 done: goal 1 is left
+    assert team.goal_achieved == [True, True]
+
+
+def test_every_order_names_its_source() -> None:
+    assert order_source(Reason.POLICY) == 'policy'
+    assert order_source(Reason.HEARTBEAT_LOST) == 'rule-heartbeat'
+    assert order_source(Reason.FAULT) == 'rule-fault'
+    assert order_source(Reason.LOW_FUEL) == 'rule-low-fuel'
+    assert order_source(Reason.RECOVERED) == 'rule-recovered'
+    assert order_source(int(Reason.INITIAL)) == 'rule-initial'
+    assert order_source(99) == 'unknown'
+
+
+def test_a_lost_robot_is_not_replaced_by_a_rule() -> None:
+    # Reassignment is the policy's (leader_extension's goal cover), not the team's.
+    team = heard_team()
     team.heartbeat('member_1', 1.0, Health.OK, 1.0, (1, 1))
-    team.heartbeat('member_2', 1.0, Health.OK, 1.0, (1, 3))
+    team.heartbeat('member_2', 1.0, Health.OK, 1.0, (1, 2))
     [lost] = team.check_timeouts(2.5)
-    assert lost.robot == 'member_3'
-    [order] = team.cover_orphans()
-    assert (order.robot, order.partition, order.standby, order.reason) == (
-        'member_1', 2, False, Reason.REASSIGNED)
-    assert team.robots['member_1'].partition == 2
-    assert team.cover_orphans() == []
-
-
-def test_no_takeover_without_a_spare_robot_or_once_goals_are_met() -> None:
-    team = heard_team()
-    team.heartbeat('member_3', 1.0, Health.OK, 1.0, (2, 1))
-    team.check_timeouts(2.5)  # both robots of partition 1 fail
-    assert team.cover_orphans() == []
-    done = heard_team()
-    done.block_report((2, 4), BlockStatus.FRIENDLY, 0.9, True)
-    done.block_report((1, 6), BlockStatus.FRIENDLY, 0.9, True)
-    done.heartbeat('member_1', 1.0, Health.OK, 1.0, (1, 1))
-    done.heartbeat('member_2', 1.0, Health.OK, 1.0, (1, 3))
-    done.check_timeouts(2.5)
-    assert done.cover_orphans() == []
-
-
-def test_a_partition_whose_robot_is_not_heard_yet_is_no_orphan() -> None:
-    team = Team(BUILDING)
-    team.heartbeat('member_1', 0.0, Health.OK, 1.0, (1, 1))
-    team.heartbeat('member_2', 0.0, Health.OK, 1.0, (1, 3))
-    assert team.cover_orphans() == []
+    assert lost.robot == 'member_3' and lost.reason is Reason.HEARTBEAT_LOST
+    assert [r.partition for r in team.robots.values()] == [1, 1, 2]
+    assert not hasattr(team, 'cover_orphans')

@@ -25,7 +25,7 @@ import time
 from ament_index_python.packages import get_package_prefix
 from hrl_search_core.building import Building, BuildingError, default_building_path
 from hrl_search_core.building import load_building
-from hrl_search_core.leader_mdp import LeaderMDP
+from hrl_search_core.leader_extension import team_leader_mdp
 from hrl_search_core.member_mdp import MemberMDP
 from hrl_search_core.policy_cache import default_cache_dir, leader_q, member_values
 from hrl_search_msgs.msg import Assignment, BlockStatus, GroundTruth
@@ -148,7 +148,7 @@ def prepare_policies(building: Building, cache_dir: Path) -> None:
     work = threading.Thread(target=member_values, args=(member,),
                             kwargs={'cache_dir': cache_dir})
     announce_solve(f'one-time solve of the member MDP ({member.n_states:,} states)', 5.0, work)
-    leader = LeaderMDP.for_building(building)
+    leader = team_leader_mdp(building)
     work = threading.Thread(target=leader_q, args=(leader, 'q_learning'),
                             kwargs={'cache_dir': cache_dir})
     announce_solve(f'one-time eq. (8) training of the leader policy ({leader.n_states:,} '

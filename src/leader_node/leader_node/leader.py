@@ -7,11 +7,11 @@ from pathlib import Path
 import sys
 
 from hrl_search_core.building import Building, load_building
-from hrl_search_core.leader_mdp import LeaderMDP
+from hrl_search_core.leader_extension import team_leader_mdp
 from hrl_search_core.leader_policy import LeaderPolicy
 from hrl_search_core.node_help import node_help, wants_help
 from hrl_search_core.policy_cache import default_cache_dir, LEADER_POLICIES, leader_q
-from hrl_search_core.team import Order, Team, TeamConfig
+from hrl_search_core.team import Order, order_source, Team, TeamConfig
 from hrl_search_msgs.msg import Assignment, BlockStatus, Heartbeat, TeamState
 from leader_node.conversions import (
     MalformedMessage, order_to_msg, parse_block_status, parse_heartbeat, team_to_msg)
@@ -38,10 +38,12 @@ class LeaderNode(Node):
     """
     Track the members' heartbeats and reports, order standby and reassignments.
 
-    Every ``heartbeat_period`` the leader fails silent members (``a_i = 0``, standby) and
-    gives a partition left without a working robot to one from a partition that has two.
-    Every ``decision_period`` it takes the action its leader policy picks on its MDP state
-    ``{A, B, C, G, Sb}`` (eq. 1-3). Orders go out on ``/<robot>/assignment``, latched.
+    Every ``heartbeat_period`` the leader fails silent members (``a_i = 0``, standby); a
+    fault or low fuel in a heartbeat means standby, a robot heard again is working (the
+    paper's rules). Every ``decision_period`` it takes the action its leader policy picks on
+    its MDP state ``{A, B, C, G, Sb}`` (eq. 1-3 with the goal-cover term of
+    ``hrl_search_core.leader_extension``): every other order is the policy's. Orders go out
+    on ``/<robot>/assignment``, latched, each with its source (policy or which rule).
     """
 
     def __init__(self, context: Context | None = None) -> None:
@@ -80,7 +82,7 @@ class LeaderNode(Node):
                 read_only=True)).value
         self._building: Building = load_building(building_file)
         self._team = Team(self._building, TeamConfig(heartbeat_timeout_s=timeout))
-        mdp = LeaderMDP.for_building(self._building)
+        mdp = team_leader_mdp(self._building)
         q, computed = leader_q(mdp, policy_kind,
                                cache_dir=Path(cache_dir) if cache_dir else default_cache_dir())
         self._policy = LeaderPolicy(mdp, q, dwell)
@@ -104,7 +106,7 @@ class LeaderNode(Node):
         self.get_logger().info(
             f'leading {len(self._building.robots)} robots in building '
             f'{self._building.name!r} ({self._building.n_partitions} partitions, '
-            f'{len(self._building.survivors)} goals); heartbeat timeout {timeout} s; '
+            f'{self._building.n_goals} goals); heartbeat timeout {timeout} s; '
             f'{policy_kind} policy over {mdp.n_states:,} states'
             f'{" (computed now, cached)" if computed else " (from cache)"}')
 
@@ -130,7 +132,7 @@ class LeaderNode(Node):
             return
         order = self._team.heartbeat(robot, self._now_s(), health, energy, position)
         if order is not None:
-            self._send([order] + self._team.cover_orphans())
+            self._send([order])
 
     def _on_block_status(self, robot: str, message: BlockStatus) -> None:
         try:
@@ -142,15 +144,14 @@ class LeaderNode(Node):
             self._publish_team_state()
 
     def _on_check(self) -> None:
-        orders = self._team.check_timeouts(self._now_s())
-        self._send(orders + self._team.cover_orphans())
+        self._send(self._team.check_timeouts(self._now_s()))
 
     def _on_decide(self) -> None:
         if all(robot.last_heard_s is None for robot in self._team.robots.values()):
             return  # nobody to lead yet
         action, orders = self._policy.decide(self._team, self._now_s())
         self._last_action = action + 1
-        self._send(orders + self._team.cover_orphans())
+        self._send(orders)
 
     def _on_deadline_missed(self, info: QoSRequestedDeadlineMissedInfo) -> None:
         self.get_logger().debug(f'heartbeat deadline missed ({info.total_count} in all)')
@@ -158,12 +159,12 @@ class LeaderNode(Node):
     def _send(self, orders: list[Order]) -> None:
         stamp = self.get_clock().now().to_msg()
         for order in orders:
+            source = order_source(order.reason)
             if order.standby:
-                self.get_logger().warning(f'{order.robot}: standby '
-                                          f'({order.reason.name.lower()}: {order.detail})')
+                self.get_logger().warning(f'{order.robot}: standby ({source}: {order.detail})')
             else:
                 self.get_logger().info(f'{order.robot}: partition {order.partition} '
-                                       f'({order.reason.name.lower()}: {order.detail})')
+                                       f'({source}: {order.detail})')
             self._assignment_pubs[order.robot].publish(order_to_msg(order, stamp))
         if orders:
             self._publish_team_state()

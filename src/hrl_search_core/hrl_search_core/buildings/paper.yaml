@@ -1,5 +1,8 @@
 # The paper's building (Fig. 3 and Fig. 5): two partitions of seven blocks side
 # by side; the partitions' blocks 7 touch through a door.
+#
+# What the team (leader and members) may know: grid, doors, robot starts, goals.
+# What only the sim knows: survivors, hazards, fire_spread_per_step.
 name: paper-fig3
 grid: |
   1.1 1.2 2.1 2.2
@@ -7,10 +10,13 @@ grid: |
   1.5 1.6 2.5 2.6
   .   1.7 2.7 .
 doors: [[[1, 7], [2, 7]]]        # pairs of [partition, block]
-hazards: [[1, 3], [2, 5]]        # blocks on fire at the start (unknown to the robots)
-survivors: [[2, 4], [1, 6]]      # goals: one per survivor (q = 2 here)
-robots:                          # p = 3 here; names are also ROS namespaces
+goals:                           # the team's priors: one entry per survivor to find (q = 2)
+  - {partitions: [2]}            # goal 1: likely somewhere in partition 2 (uniform over it)
+  - {partitions: [1]}            # goal 2: likely in partition 1; also: any, {blocks: [[p, b]]}
+hazards: [[1, 3], [2, 5]]        # sim only: blocks on fire at the start
+survivors: [[2, 4], [1, 6]]      # sim only: where the survivors are
+robots:                          # p = 3 here; names are also ROS namespaces; never start in fire
   - {name: member_1, start: [1, 1]}
-  - {name: member_2, start: [1, 3]}
+  - {name: member_2, start: [1, 2]}
   - {name: member_3, start: [2, 1]}
-fire_spread_per_step: 0.01       # chance that a burning block ignites a neighbour, per step
+fire_spread_per_step: 0.01       # sim only: chance a burning block ignites a neighbour, per step
