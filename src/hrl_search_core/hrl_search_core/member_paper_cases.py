@@ -22,7 +22,7 @@ How ours is compared (see ``docs/paper_tables.md``, section "Member cases"):
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 import logging
 from pathlib import Path
 from typing import Any
@@ -159,7 +159,17 @@ def member_case_details(params: MemberParams | None = None, gamma: float = DEFAU
     :param q_envs: episodes stepped together.
     :return: one :class:`MemberCase` per case, A-F.
     """
-    mdp = MemberMDP(load_building(), params)
+    building = load_building()
+    params = params if params is not None else MemberParams()
+    if params.goal_likelihood is None:
+        # The paper's cases place goal k at survivor k's block of Fig. 5 (its own model);
+        # the live team's members read the building's goal priors instead.
+        params = replace(params, goal_likelihood=tuple(
+            tuple(tuple(1.0 if (p, b) == survivor else 0.0
+                        for b in range(1, building.blocks_per_partition + 1))
+                  for p in range(1, building.n_partitions + 1))
+            for survivor in building.survivors))
+    mdp = MemberMDP(building, params)
     values, _ = member_values(mdp, gamma, cache_dir=cache_dir)
     q_mdp = mdp.q_backup(values, gamma)
     starts = np.array([mdp.encode(MemberState.from_paper_row(c.initial))
