@@ -7,6 +7,15 @@ executables, exactly what ``ros2 run`` would exec), watches the mission until ev
 survivor is found, every robot is lost, or the timeout, stops every process it started
 (also on Ctrl-C) and prints a summary, then one JSON object as the last line. ``--kill
 ROBOT@SECONDS`` SIGKILLs a member's process at that sim time, to show the leader noticing.
+
+While it runs, a status line (sim time, survivors found, robots working / standby / lost,
+last order) goes to stderr: redrawn in place on a terminal, a plain line every
+``STATUS_PERIOD_S`` otherwise, so stdout's last line stays the JSON.
+
+Ctrl-C (SIGINT, or SIGTERM) at any moment, as often as it comes, never ends the tool with a
+traceback: the first one ends the mission (during the one-time solve, the start, the
+watch), the tool stops every process it started and prints what it knows; one during that
+shutdown kills the processes still running at once instead of waiting their grace period.
 """
 
 from __future__ import annotations
@@ -14,6 +23,7 @@ from __future__ import annotations
 import argparse
 from dataclasses import dataclass
 import json
+import math
 import os
 from pathlib import Path
 import signal
@@ -28,24 +38,54 @@ from hrl_search_core.building import load_building
 from hrl_search_core.leader_extension import team_leader_mdp
 from hrl_search_core.member_mdp import MemberMDP
 from hrl_search_core.policy_cache import default_cache_dir, leader_q, member_values
+from hrl_search_core.team import order_source
 from hrl_search_msgs.msg import Assignment, BlockStatus, GroundTruth
 from hrl_search_sim.map_picture import draw_map
-from hrl_search_tools.mission_log import MissionLog, Truth
+from hrl_search_tools.mission_log import BadTruth, make_truth, MissionLog, Truth
 import rclpy
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
 
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
+ORDERS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
+                    durability=DurabilityPolicy.TRANSIENT_LOCAL)
+"""Assignments: latched by the leader, kept 10 deep here so quick successive orders all count."""
 REPORTS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
 STOP_GRACE_S = 15.0
 PROGRESS_WIDTH = 30
-REASONS = {value: name[len('REASON_'):].lower() for name, value in vars(Assignment).items()
-           if name.startswith('REASON_') and isinstance(value, int)}
+STATUS_PERIOD_S = 10.0
+"""Wall time between two plain status lines when stderr is not a terminal [s]."""
+
+
+class Interrupts:
+    """
+    SIGINT and SIGTERM as a counter the tool polls: a signal never raises in the middle of it.
+
+    Every wait of the tool is a short poll that looks at :attr:`count`, so an interrupt at
+    any moment (solve, start, watch, shutdown) is handled where the tool is, not as a
+    KeyboardInterrupt from wherever Python happened to be.
+    """
+
+    def __init__(self) -> None:
+        """Count nothing yet; call :meth:`install` to catch the signals."""
+        self.count = 0
+
+    def install(self) -> None:
+        """Catch SIGINT and SIGTERM from now on."""
+        signal.signal(signal.SIGINT, self._on_signal)
+        signal.signal(signal.SIGTERM, self._on_signal)
+
+    def _on_signal(self, signum: int, frame: object) -> None:
+        self.count += 1
+
+
+INTERRUPTS = Interrupts()
 
 
 def executable(package: str, name: str) -> str:
@@ -73,17 +113,29 @@ class TeamProcess:
         if self.process is not None and self.process.poll() is None:
             os.killpg(self.process.pid, signum)
 
-    def stop(self) -> int | None:
-        """Stop with SIGINT, then SIGKILL after a grace period; return the exit code."""
-        if self.process is None:
-            return None
-        self.signal(signal.SIGINT)
-        try:
-            self.process.wait(STOP_GRACE_S)
-        except subprocess.TimeoutExpired:
-            self.signal(signal.SIGKILL)
-            self.process.wait()
-        return self.process.returncode
+    def running(self) -> bool:
+        """Return True while the process runs."""
+        return self.process is not None and self.process.poll() is None
+
+
+def stop_all(processes: list[TeamProcess], interrupts: Interrupts) -> None:
+    """
+    Stop every process: SIGINT to all, then SIGKILL to those still running after the grace.
+
+    An interrupt during the grace period kills the rest at once. Returns when none runs.
+    """
+    for process in processes:
+        process.signal(signal.SIGINT)
+    seen = interrupts.count
+    deadline = time.monotonic() + STOP_GRACE_S
+    while any(p.running() for p in processes):
+        if time.monotonic() >= deadline or interrupts.count > seen:
+            for process in processes:
+                process.signal(signal.SIGKILL)
+        time.sleep(0.05)
+    for process in processes:
+        if process.process is not None:
+            process.process.wait()
 
 
 def kill_spec(text: str) -> tuple[str, float]:
@@ -118,19 +170,28 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
     return parser.parse_args(argv)
 
 
-def announce_solve(what: str, expected_s: float, work: threading.Thread) -> None:
+def announce_solve(what: str, expected_s: float, work: threading.Thread,
+                   interrupts: Interrupts) -> bool:
     """
     Run ``work``; if it takes more than a second, show its progress on stderr.
 
     The bar is scaled to the expected time (the solvers report no progress); on a
     terminal it is redrawn in place, elsewhere only the start and the end are written.
+
+    :return: True when the work finished, False when an interrupt came first (the work, a
+        daemon thread, is abandoned; its cache file is written atomically or not at all).
     """
     start = time.monotonic()
+    seen = interrupts.count
+    work.daemon = True
     work.start()
     work.join(1.0)
     if work.is_alive() and not sys.stderr.isatty():
         sys.stderr.write(f'{what}, about {expected_s:.0f} s...\n')
     while work.is_alive():
+        if interrupts.count > seen:
+            sys.stderr.write(f'\n{what}: interrupted\n')
+            return False
         work.join(0.5)
         if sys.stderr.isatty():
             elapsed = time.monotonic() - start
@@ -140,19 +201,51 @@ def announce_solve(what: str, expected_s: float, work: threading.Thread) -> None
     if time.monotonic() - start > 1.0:
         sys.stderr.write(f'\r{what} [{"#" * PROGRESS_WIDTH}] done in '
                          f'{time.monotonic() - start:.0f} s, cached\n')
+    return True
 
 
-def prepare_policies(building: Building, cache_dir: Path) -> None:
-    """Solve the member and leader models once (cached) before the nodes load them."""
+def prepare_policies(building: Building, cache_dir: Path, interrupts: Interrupts) -> bool:
+    """
+    Solve the member and leader models once (cached) before the nodes load them.
+
+    :return: False if interrupted.
+    """
     member = MemberMDP(building)
     work = threading.Thread(target=member_values, args=(member,),
                             kwargs={'cache_dir': cache_dir})
-    announce_solve(f'one-time solve of the member MDP ({member.n_states:,} states)', 5.0, work)
+    if not announce_solve(f'one-time solve of the member MDP ({member.n_states:,} states)',
+                          5.0, work, interrupts):
+        return False
     leader = team_leader_mdp(building)
     work = threading.Thread(target=leader_q, args=(leader, 'q_learning'),
                             kwargs={'cache_dir': cache_dir})
-    announce_solve(f'one-time eq. (8) training of the leader policy ({leader.n_states:,} '
-                   'states)', 10.0, work)
+    return announce_solve(f'one-time eq. (8) training of the leader policy '
+                          f'({leader.n_states:,} states)', 10.0, work, interrupts)
+
+
+class StatusDisplay:
+    """The live status line on stderr: in place on a terminal, periodic plain lines else."""
+
+    def __init__(self) -> None:
+        """Write nothing yet."""
+        self.tty = sys.stderr.isatty()
+        self._last = -math.inf
+        self._shown = ''
+
+    def show(self, line: str) -> None:
+        """Show the status (on a terminal at most 5 times a second)."""
+        now = time.monotonic()
+        if now - self._last < (0.2 if self.tty else STATUS_PERIOD_S) or line == self._shown:
+            return
+        self._last, self._shown = now, line
+        sys.stderr.write(f'\r\x1b[K{line}' if self.tty else f'{line}\n')
+        sys.stderr.flush()
+
+    def end(self) -> None:
+        """Finish the in-place line, so what follows starts on a line of its own."""
+        if self.tty and self._shown:
+            sys.stderr.write('\n')
+            sys.stderr.flush()
 
 
 def team_processes(building: Building, options: argparse.Namespace, building_file: str,
@@ -176,17 +269,16 @@ def team_processes(building: Building, options: argparse.Namespace, building_fil
     return processes
 
 
-def truth_of(message: GroundTruth, sim_time_s: float) -> Truth:
-    """Return the pure Truth of a GroundTruth message."""
-    blocks = list(zip(message.block_partition, message.block_number))
-    return Truth(
-        sim_time_s=sim_time_s, step=message.step,
-        block_status=dict(zip(blocks, message.block_status)),
-        survivors=frozenset(b for b, s in zip(blocks, message.survivor_present) if s),
-        positions={n: (p, b) for n, p, b in zip(message.robot_names, message.robot_partition,
-                                                message.robot_block)},
-        alive=dict(zip(message.robot_names, message.robot_alive)),
-        moves=dict(zip(message.robot_names, (int(m) for m in message.robot_moves))))
+def truth_of(building: Building, message: GroundTruth, sim_time_s: float) -> Truth:
+    """
+    Return the pure Truth of a GroundTruth message.
+
+    :raises BadTruth: if the message does not fit the building (see ``make_truth``).
+    """
+    return make_truth(building, sim_time_s, message.step, message.block_partition,
+                      message.block_number, message.block_status, message.survivor_present,
+                      message.robot_names, message.robot_partition, message.robot_block,
+                      message.robot_alive, message.robot_moves)
 
 
 class MissionObserver(Node):
@@ -195,12 +287,13 @@ class MissionObserver(Node):
     def __init__(self, building: Building, context: Context) -> None:
         super().__init__('mission', context=context,
                          parameter_overrides=[Parameter('use_sim_time', value=True)])
+        self.building = building
         self.log = MissionLog(building)
         self.create_subscription(GroundTruth, '/sim/ground_truth', self._on_truth, LATCHED)
         for name in building.robot_names:
             self.create_subscription(BlockStatus, f'/{name}/block_status', self._on_report,
                                      REPORTS)
-            self.create_subscription(Assignment, f'/{name}/assignment', self._on_order, LATCHED)
+            self.create_subscription(Assignment, f'/{name}/assignment', self._on_order, ORDERS)
 
     def sim_time_s(self) -> float:
         """Return the current sim time [s]."""
@@ -208,7 +301,14 @@ class MissionObserver(Node):
 
     def _on_truth(self, message: GroundTruth) -> None:
         stamp = message.header.stamp
-        self.log.on_truth(truth_of(message, stamp.sec + stamp.nanosec * 1e-9))
+        try:
+            truth = truth_of(self.building, message, stamp.sec + stamp.nanosec * 1e-9)
+        except BadTruth as error:
+            self.log.dropped['ground_truth'] += 1
+            self.get_logger().warning(f'dropped a ground truth message: {error}',
+                                      throttle_duration_sec=5.0)
+            return
+        self.log.on_truth(truth)
 
     def _on_report(self, message: BlockStatus) -> None:
         self.log.on_report((message.partition, message.block), message.status,
@@ -216,15 +316,13 @@ class MissionObserver(Node):
 
     def _on_order(self, message: Assignment) -> None:
         stamp = message.header.stamp
-        sim_time_s = stamp.sec + stamp.nanosec * 1e-9
-        reason = f'{REASONS.get(message.reason, "unknown")}: {message.detail}'
-        if message.mode == Assignment.MODE_STANDBY:
-            self.log.on_standby(message.robot_name, sim_time_s, reason)
-        elif message.reason != Assignment.REASON_INITIAL:
-            self.log.on_reassignment(message.robot_name, sim_time_s, message.partition, reason)
+        self.log.on_order(message.robot_name, stamp.sec + stamp.nanosec * 1e-9,
+                          order_source(message.reason), message.detail,
+                          message.mode == Assignment.MODE_STANDBY, message.partition)
 
 
-def run(options: argparse.Namespace) -> tuple[dict[str, object], str]:
+def run(options: argparse.Namespace, interrupts: Interrupts = INTERRUPTS
+        ) -> tuple[dict[str, object], str]:
     """Run one mission; return its summary and a human-readable report."""
     building_file = str(Path(options.building).resolve() if options.building
                         else default_building_path())
@@ -235,38 +333,51 @@ def run(options: argparse.Namespace) -> tuple[dict[str, object], str]:
     run_dir = Path(options.run_dir or Path('runs') /
                    f'{time.strftime("%Y%m%d-%H%M%S")}-seed{options.seed}')
     run_dir.mkdir(parents=True, exist_ok=True)
-    prepare_policies(building, cache_dir)
-    processes = team_processes(building, options, building_file, cache_dir, run_dir)
-    members = {p.name: p for p in processes if p.name in building.robot_names}
-    kills = sorted((seconds, robot) for robot, seconds in options.kill)
-    context = Context()
-    rclpy.init(context=context)
-    observer = MissionObserver(building, context)
-    executor = SingleThreadedExecutor(context=context)
-    executor.add_node(observer)
     start = time.monotonic()
-    exit_reason = 'timeout'
+    processes: list[TeamProcess] = []
+    observer: MissionObserver | None = None
+    context = Context()
+    exit_reason = 'interrupted'
+    display = StatusDisplay()
     try:
-        for process in processes:
-            process.start()
-        while time.monotonic() - start < options.timeout:
-            executor.spin_once(timeout_sec=0.1)
-            while kills and observer.sim_time_s() >= kills[0][0]:
-                _, robot = kills.pop(0)
-                members[robot].signal(signal.SIGKILL)
-                observer.log.killed.add(robot)
-            reason = observer.log.exit_reason()
-            if reason is not None:
-                exit_reason = reason
-                break
-    except KeyboardInterrupt:
-        exit_reason = 'interrupted'
+        if prepare_policies(building, cache_dir, interrupts):
+            processes = team_processes(building, options, building_file, cache_dir, run_dir)
+            members = {p.name: p for p in processes if p.name in building.robot_names}
+            kills = sorted((seconds, robot) for robot, seconds in options.kill)
+            # Our own signal handling (Interrupts), not rclpy's: it would raise anywhere.
+            rclpy.init(context=context, signal_handler_options=SignalHandlerOptions.NO)
+            observer = MissionObserver(building, context)
+            executor = SingleThreadedExecutor(context=context)
+            executor.add_node(observer)
+            for process in processes:
+                if interrupts.count:
+                    break
+                process.start()
+            start = time.monotonic()
+            exit_reason = 'timeout'
+            while time.monotonic() - start < options.timeout:
+                if interrupts.count:
+                    exit_reason = 'interrupted'
+                    break
+                executor.spin_once(timeout_sec=0.1)
+                while kills and observer.sim_time_s() >= kills[0][0]:
+                    _, robot = kills.pop(0)
+                    members[robot].signal(signal.SIGKILL)
+                    observer.log.killed.add(robot)
+                display.show(observer.log.status_line(observer.sim_time_s()))
+                reason = observer.log.exit_reason()
+                if reason is not None:
+                    exit_reason = reason
+                    break
     finally:
-        for process in processes:
-            process.stop()
-        observer.destroy_node()
+        display.end()
+        if processes:
+            sys.stderr.write(f'{exit_reason}: stopping {len(processes)} processes...\n')
+        stop_all(processes, interrupts)
+        if observer is not None:
+            observer.destroy_node()
         rclpy.try_shutdown(context=context)
-    log = observer.log
+    log = observer.log if observer is not None else MissionLog(building)
     truth = log.truth
     map_png = draw_map(building, truth.block_status if truth else {}, log.believed, log.tracks,
                        {b: b in log.found for b in building.survivors}, run_dir / 'map.png')
@@ -284,6 +395,7 @@ def run(options: argparse.Namespace) -> tuple[dict[str, object], str]:
 def main(args: list[str] | None = None) -> int:
     """Run the demo; return 0 when every survivor was found."""
     options = parse_args(sys.argv[1:] if args is None else args)
+    INTERRUPTS.install()
     try:
         summary, report = run(options)
     except (BuildingError, FileNotFoundError, KeyError) as error:

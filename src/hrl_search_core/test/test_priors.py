@@ -1,0 +1,78 @@
+"""Priors, not truth: the team's models read the goal priors, never the true survivors."""
+
+from pathlib import Path
+
+from hrl_search_core.building import (
+    embedded_building_path, goal_found_at, likely_partition, load_building, parse_building)
+from hrl_search_core.leader_extension import team_leader_mdp
+from hrl_search_core.leader_mdp import LeaderMDP
+from hrl_search_core.member_mdp import MemberMDP
+from hrl_search_core.policy_cache import building_key
+import numpy as np
+import pytest
+
+PAPER_TEXT = embedded_building_path('paper').read_text(encoding='utf-8')
+
+
+def variant(survivors: str, hazards: str) -> str:
+    text = PAPER_TEXT.replace('survivors: [[2, 4], [1, 6]]', f'survivors: {survivors}')
+    return text.replace('hazards: [[1, 3], [2, 5]]', f'hazards: {hazards}')
+
+
+def test_the_models_do_not_change_when_only_the_truth_does() -> None:
+    paper = parse_building(PAPER_TEXT)
+    moved = parse_building(variant('[[2, 1], [1, 7]]', '[[1, 4]]'))
+    assert moved.survivors != paper.survivors and moved.hazards != paper.hazards
+    assert building_key(moved) == building_key(paper)
+    for make in (LeaderMDP.for_building, team_leader_mdp):
+        a, b = make(paper), make(moved)
+        assert a.goal_partitions == b.goal_partitions
+        assert np.array_equal(a.reward_table, b.reward_table)
+    assert np.array_equal(MemberMDP(paper).goal_likelihood, MemberMDP(moved).goal_likelihood)
+
+
+def test_the_models_change_when_the_priors_do() -> None:
+    paper = parse_building(PAPER_TEXT)
+    swapped = parse_building(PAPER_TEXT.replace('{partitions: [2]}', '{partitions: [x]}')
+                             .replace('{partitions: [1]}', '{partitions: [2]}')
+                             .replace('{partitions: [x]}', '{partitions: [1]}'))
+    assert LeaderMDP.for_building(paper).goal_partitions == (1, 0)
+    assert LeaderMDP.for_building(swapped).goal_partitions == (0, 1)
+    assert building_key(swapped) != building_key(paper)
+    likelihood = MemberMDP(paper).goal_likelihood
+    assert likelihood.shape == (2, 2, 7)
+    assert np.allclose(likelihood[0, 1], 1 / 7) and np.allclose(likelihood[0, 0], 0.0)
+    assert np.allclose(likelihood.sum(axis=(1, 2)), 1.0)
+
+
+TEST_BUILDINGS = Path(__file__).parent / 'buildings'
+
+
+@pytest.mark.parametrize('name', ['tee', 'four_rooms'])
+def test_other_shapes_load_with_their_priors(name: str) -> None:
+    building = load_building(TEST_BUILDINGS / f'{name}.yaml')
+    assert len(building.robots) == 4 and building.n_partitions in (3, 4)
+    assert building.n_goals == len(building.survivors)
+    assert all(sum(prior) == pytest.approx(1.0) for prior in building.goal_priors)
+    member = MemberMDP(building)
+    assert member.goal_likelihood.shape == (building.n_goals, building.n_partitions,
+                                            building.blocks_per_partition)
+    # Every survivor achieves a goal by place, whatever the order of finds.
+    achieved = [False] * building.n_goals
+    for block in reversed(building.survivors):
+        goal = goal_found_at(building, block, achieved)
+        assert goal is not None and not achieved[goal]
+        achieved[goal] = True
+    assert all(achieved)
+
+
+def test_goals_by_place_on_the_tee() -> None:
+    tee = load_building(TEST_BUILDINGS / 'tee.yaml')
+    assert goal_found_at(tee, (1, 6), [False, False]) == 1  # the corridor's goal
+    assert goal_found_at(tee, (3, 4), [False, False]) == 0
+    assert [likely_partition(tee, k) for k in range(2)] == [2, 1]  # 2 and 3 tie: goal 1 -> 2
+    mdp = team_leader_mdp(tee)
+    assert (mdp.n_agents, mdp.n_partitions, mdp.n_goals) == (4, 3, 2)
+    assert mdp.goal_partitions == (1, 0)
+    uniform = load_building(TEST_BUILDINGS / 'four_rooms.yaml')
+    assert [likely_partition(uniform, k) for k in range(4)] == [1, 2, 3, 4]
