@@ -9,10 +9,12 @@ on standby is not put on standby again), so the policy never stalls on an imposs
 order; NOOP is always possible. Nothing else is masked: which partition keeps a searcher
 is the model's to say (the live team's model, :mod:`hrl_search_core.leader_extension`,
 penalises an open goal whose likely partition has none). A robot the policy has just
-ordered keeps that order for
-``dwell_s`` of sim time: a Q-table learned from samples is noisy, and where two
-assignments are nearly tied it would send a robot back and forth every decision
-(seen on the larger building) before it could drive anywhere.
+ordered keeps that order for ``dwell_s`` of sim time: a Q-table learned from samples is
+noisy, and where two assignments are nearly tied it would send a robot back and forth
+every decision (seen on the larger building) before it could drive anywhere. The dwell
+holds only while the team is as it was when the order was given: once a robot fails or
+recovers (A) or a goal is achieved (G), every order may change at once (a lost searcher's
+partition is not left empty for the rest of a dwell).
 """
 
 from __future__ import annotations
@@ -46,8 +48,8 @@ class LeaderPolicy:
         self.mdp = mdp
         self.q = q
         self.dwell_s = dwell_s
-        self._ordered_at: dict[str, float] = {}
-        """Robot -> sim time of its last policy order."""
+        self._ordered_at: dict[str, tuple[float, tuple[int, ...], tuple[int, ...]]] = {}
+        """Robot -> (sim time, A, G) of its last policy order."""
 
     def state(self, team: Team) -> LeaderState:
         """
@@ -69,16 +71,23 @@ class LeaderPolicy:
         p, r = self.mdp.n_agents, self.mdp.n_partitions
         mask = np.zeros(self.mdp.n_actions, dtype=bool)
         mask[self.mdp.noop] = True
+        state = self.state(team)
         for i, robot in enumerate(team.robots.values()):
             if robot.failed or robot.mode is RobotMode.UNKNOWN:
                 continue
-            if now_s - self._ordered_at.get(robot.name, -math.inf) < self.dwell_s:
+            if self._dwelling(robot.name, now_s, state):
                 continue
             working = robot.mode is RobotMode.WORKING
             for j in range(1, r + 1):
                 mask[i * r + j - 1] = not working or robot.partition != j
             mask[p * r + i] = working
         return mask
+
+    def _dwelling(self, name: str, now_s: float, state: LeaderState) -> bool:
+        """Return True while ``name`` keeps its last policy order (dwell, same A and G)."""
+        at, working, goals = self._ordered_at.get(name, (-math.inf, (), ()))
+        return (now_s - at < self.dwell_s and working == state.working
+                and goals == state.goals)
 
     def decide(self, team: Team, now_s: float) -> tuple[int, list[Order]]:
         """
@@ -89,8 +98,8 @@ class LeaderPolicy:
         :param now_s: sim time of the decision [s].
         :return: (the action, 0-based; the orders it gives, none for NOOP).
         """
-        values = np.where(self.possible(team, now_s),
-                          self.q[self.mdp.encode(self.state(team))], -np.inf)
+        state = self.state(team)
+        values = np.where(self.possible(team, now_s), self.q[self.mdp.encode(state)], -np.inf)
         action = int(greedy_actions(values[np.newaxis, :])[0])
         p, r = self.mdp.n_agents, self.mdp.n_partitions
         names = list(team.robots)
@@ -98,10 +107,10 @@ class LeaderPolicy:
         if action < p * r:
             name, partition = names[action // r], action % r + 1
             team.assign(name, partition)
-            self._ordered_at[name] = now_s
+            self._ordered_at[name] = (now_s, state.working, state.goals)
             return action, [Order(name, partition, False, Reason.POLICY, detail)]
         if action < p * r + p:
             name = names[action - p * r]
-            self._ordered_at[name] = now_s
+            self._ordered_at[name] = (now_s, state.working, state.goals)
             return action, [team.stand_by(name, detail)]
         return action, []

@@ -27,7 +27,7 @@ import logging
 from pathlib import Path
 from typing import Any
 
-from hrl_search_core.building import load_building
+from hrl_search_core.building import Building, load_building
 from hrl_search_core.learners import EpsilonSchedule
 from hrl_search_core.learners import LearnerConfig
 from hrl_search_core.learners import train_batch
@@ -144,6 +144,24 @@ def rollout(mdp: MemberMDP, q: NDArray[np.float64], state: MemberState,
     return states, actions
 
 
+def paper_goal_likelihood(building: Building) -> tuple[tuple[tuple[float, ...], ...], ...]:
+    """
+    Return the paper's member goal likelihood: goal k certain at survivor k's block (Fig. 5).
+
+    The paper's member cases (Tables 7-9) are set in its own model, where each goal has
+    its place; the live team's members read the building's goal priors instead
+    (``MemberParams.goal_likelihood = None``).
+
+    :param building: the building (its true survivors: for reproducing the paper only).
+    :return: nested tuples of shape (q, r, x) for ``MemberParams.goal_likelihood``.
+    """
+    return tuple(
+        tuple(tuple(1.0 if (p, b) == survivor else 0.0
+                    for b in range(1, building.blocks_per_partition + 1))
+              for p in range(1, building.n_partitions + 1))
+        for survivor in building.survivors)
+
+
 def member_case_details(params: MemberParams | None = None, gamma: float = DEFAULT_GAMMA,
                         cache_dir: Path | None = None, seed: int = 0,
                         q_steps: int = 2000, q_envs: int = 600) -> list[MemberCase]:
@@ -162,13 +180,7 @@ def member_case_details(params: MemberParams | None = None, gamma: float = DEFAU
     building = load_building()
     params = params if params is not None else MemberParams()
     if params.goal_likelihood is None:
-        # The paper's cases place goal k at survivor k's block of Fig. 5 (its own model);
-        # the live team's members read the building's goal priors instead.
-        params = replace(params, goal_likelihood=tuple(
-            tuple(tuple(1.0 if (p, b) == survivor else 0.0
-                        for b in range(1, building.blocks_per_partition + 1))
-                  for p in range(1, building.n_partitions + 1))
-            for survivor in building.survivors))
+        params = replace(params, goal_likelihood=paper_goal_likelihood(building))
     mdp = MemberMDP(building, params)
     values, _ = member_values(mdp, gamma, cache_dir=cache_dir)
     q_mdp = mdp.q_backup(values, gamma)

@@ -78,3 +78,18 @@ def test_a_robot_keeps_a_policy_order_for_the_dwell_time() -> None:
     assert policy.decide(team, 10.0)[0] == 0
     with pytest.raises(ValueError, match='dwell_s'):
         LeaderPolicy(MDP, q, dwell_s=-1.0)
+
+
+def test_a_failure_or_a_goal_lifts_the_dwell() -> None:
+    team = team_heard()
+    policy = LeaderPolicy(MDP, policy_preferring(1).q, dwell_s=10.0)
+    assert policy.decide(team, 0.0)[0] == 1  # agent 1 -> partition 2
+    assert not policy.possible(team, 1.0)[0]  # dwelling
+    team.heartbeat('member_1', 2.0, Health.OK, 1.0, (1, 1))
+    team.heartbeat('member_2', 2.0, Health.OK, 1.0, (1, 2))
+    team.check_timeouts(2.5)  # member_3 fails: A changed
+    assert policy.possible(team, 2.5)[0]
+    assert policy.decide(team, 2.5)[0] == 0  # agent 1 back to partition 1
+    assert not policy.possible(team, 3.0)[1]  # dwelling again
+    team.block_report((2, 4), BlockStatus.FRIENDLY, 0.9, True)  # G changed
+    assert policy.possible(team, 3.0)[1]

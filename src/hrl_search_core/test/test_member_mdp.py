@@ -6,6 +6,7 @@ from hrl_search_core.mdp import greedy_actions
 from hrl_search_core.member_mdp import MemberMDP
 from hrl_search_core.member_mdp import MemberParams
 from hrl_search_core.member_mdp import MemberState
+from hrl_search_core.member_paper_cases import paper_goal_likelihood
 from hrl_search_core.solvers import split_backup, value_iteration
 import numpy as np
 import pytest
@@ -39,7 +40,9 @@ LEFT, RIGHT, STRAIGHT, BACK, STAY = range(5)
 
 @pytest.fixture(scope='module')
 def paper() -> MemberMDP:
-    return MemberMDP(load_building())
+    # The paper's member model: goal k at survivor k's block (the live team reads priors).
+    building = load_building()
+    return MemberMDP(building, MemberParams(goal_likelihood=paper_goal_likelihood(building)))
 
 
 def row(text: str) -> MemberState:
