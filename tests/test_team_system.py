@@ -4,7 +4,7 @@ System tests of the live team: real sim, leader and member processes over DDS.
 They check the mechanisms behind the issue's targets on short runs: frames flow and are
 classified correctly; heartbeats reach the leader; a SIGKILLed member is put on standby
 within the heartbeat timeout plus one heartbeat period (sim time) and its partition is given
-to another robot; a restarted member reloads its Q-table.
+to another robot by the leader's policy; a restarted member reloads its Q-table.
 """
 
 from __future__ import annotations
@@ -179,8 +179,8 @@ def test_a_killed_member_is_put_on_standby_in_time_and_replaced(
     flagged_at = order.header.stamp.sec + order.header.stamp.nanosec * 1e-9
     assert order.reason == Assignment.REASON_HEARTBEAT_LOST
     assert 0.0 < flagged_at - killed_at <= HEARTBEAT_TIMEOUT_S + HEARTBEAT_PERIOD_S + CLOCK_SKEW_S
-    # Partition 2 has a working searcher again: given by the leader's reassignment rule, or
-    # already by its policy if that moved a robot there first.
+    # Partition 2 (goal 1's likely partition) has a working searcher again: the leader's
+    # policy sends one (the goal-cover term of leader_extension), no rule does.
     assert wait_for(lambda: node.team is not None and any(
         r.partition == 2 and r.state == RobotState.STATE_WORKING and r.robot_name != 'member_3'
         for r in node.team.robots), 10.0), processes.log(started['leader'])
