@@ -2,8 +2,8 @@
 
 from hrl_search_core.building import load_building
 from hrl_search_msgs.msg import GroundTruth
-from hrl_search_tools.mission import truth_of
 from hrl_search_tools.mission_log import BadTruth, make_truth, MissionLog
+from hrl_search_tools.mission_run import truth_of
 import pytest
 
 BUILDING = load_building()
