@@ -6,8 +6,9 @@ from functools import partial
 import sys
 
 from builtin_interfaces.msg import Time
-from hrl_search_core.building import Building, load_building, Move
+from hrl_search_core.building import Building, load_building
 from hrl_search_core.node_help import node_help, wants_help
+from hrl_search_core.vocabulary import Move
 from hrl_search_msgs.msg import GroundTruth, MoveCommand
 from hrl_search_msgs.srv import InjectFault
 from hrl_search_sim.conversions import (

@@ -39,7 +39,8 @@ from dataclasses import dataclass, field
 import enum
 import math
 
-from hrl_search_core.building import BlockId, Building, Move
+from hrl_search_core.building import BlockId, Building
+from hrl_search_core.vocabulary import Move
 import numpy as np
 from numpy.typing import NDArray
 import pybullet as p

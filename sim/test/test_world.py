@@ -3,7 +3,8 @@
 from collections.abc import Iterator
 import time
 
-from hrl_search_core.building import Building, embedded_building_path, load_building, Move
+from hrl_search_core.building import Building, embedded_building_path, load_building
+from hrl_search_core.vocabulary import Move
 from hrl_search_sim.world import (BurningBuildingWorld, Distractor, RobotDestroyedError,
                                   SensorFault, WorldParams)
 import numpy as np

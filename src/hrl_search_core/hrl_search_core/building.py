@@ -10,12 +10,12 @@ complete, checked :class:`Building` or raises :class:`BuildingError`.
 from __future__ import annotations
 
 from dataclasses import dataclass
-import enum
 import functools
 from importlib import resources
 from pathlib import Path
 import re
 
+from hrl_search_core.vocabulary import Move
 import yaml
 
 BlockId = tuple[int, int]
@@ -28,21 +28,6 @@ DEFAULT_FIRE_SPREAD_PER_STEP = 0.01
 
 class BuildingError(ValueError):
     """A building file that cannot be used; the message names the line and the reason."""
-
-
-class Move(enum.IntEnum):
-    """
-    The member's five actions, eq. (5), numbered 1-5 as in the paper's results.
-
-    Member case D of Table 9 ("action no. 2 moves to partition 2" from block 7)
-    and case A ("move right ... to block 2" from block 1) fix Right = 2.
-    """
-
-    LEFT = 1
-    RIGHT = 2
-    STRAIGHT = 3
-    BACK = 4
-    STAY = 5
 
 
 @dataclass(frozen=True)

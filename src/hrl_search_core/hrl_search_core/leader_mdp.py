@@ -18,6 +18,7 @@ import threading
 from typing import Any, TYPE_CHECKING
 
 from hrl_search_core.mdp import bit_thresholds, tie_floor, uniform_bits
+from hrl_search_core.vocabulary import BlockStatus
 import numpy as np
 from numpy.typing import NDArray
 
@@ -31,9 +32,9 @@ _Plan = list[list[tuple[list[int], NDArray[np.float64]]]]
 _Call = tuple[Any, tuple[Any, ...], dict[str, Any]]
 """One prepared numpy call: function, positional and keyword arguments."""
 
-UNKNOWN = 0
-FRIENDLY = 1
-HOSTILE = 2
+# The partition status digits b_j of vocabulary.BlockStatus as plain ints (the paper's
+# "hostile" is HAZARDOUS): numpy takes an IntEnum as a strong int64.
+_UNKNOWN, _FRIENDLY, _HOSTILE = (s.value for s in BlockStatus)
 
 
 @dataclass(frozen=True)
@@ -446,8 +447,8 @@ class LeaderMDP:
         alpha = (cb <= 2).sum(axis=0)
         b_c = np.indices((3,) * r + (r,) * p)
         cb_bc = np.stack([(b_c[r:] == j).sum(axis=0) for j in range(r)])
-        beta = ((cb_bc > 1) & (b_c[:r] == HOSTILE)).sum(axis=0)
-        unknown = (np.indices((3,) * r) == UNKNOWN).sum(axis=0)
+        beta = ((cb_bc > 1) & (b_c[:r] == _HOSTILE)).sum(axis=0)
+        unknown = (np.indices((3,) * r) == _UNKNOWN).sum(axis=0)
         total = np.zeros(self.dims)
         total += place(prm.lambda_goals * np.exp(g), g_axes) if q else prm.lambda_goals
         total += place(prm.lambda_working * np.exp(a), a_axes)
@@ -785,7 +786,7 @@ class LeaderMDP:
         b = np.stack(np.unravel_index(grid[2], (3,) * r))
         thresholds = []
         for j in range(r):
-            disc = np.where(b[j] == UNKNOWN, self._discover_prob(j, a, c, sb), 0.0)
+            disc = np.where(b[j] == _UNKNOWN, self._discover_prob(j, a, c, sb), 0.0)
             thresholds += [disc, disc * self.params.p_friendly]
         thresholds += [self._goal_prob(k, a, c, sb) for k in range(q)]
         fail = [np.where(a[i] == 1, self._fail_prob(b[c[i], np.arange(b.shape[1])], sb[i]),
@@ -870,9 +871,9 @@ class LeaderMDP:
             a_n, b_n, g_n = outcome[:p], outcome[p:p + r], outcome[p + r:]
             pr = np.ones(n)
             for j, bj in enumerate(b_n):
-                unknown = b[j] == UNKNOWN
-                p_unknown = {UNKNOWN: 1.0 - disc[j], FRIENDLY: disc[j] * prm.p_friendly,
-                             HOSTILE: disc[j] * (1.0 - prm.p_friendly)}[bj]
+                unknown = b[j] == _UNKNOWN
+                p_unknown = {_UNKNOWN: 1.0 - disc[j], _FRIENDLY: disc[j] * prm.p_friendly,
+                             _HOSTILE: disc[j] * (1.0 - prm.p_friendly)}[bj]
                 pr *= np.where(unknown, p_unknown, (b[j] == bj).astype(np.float64))
             b_next = np.array(b_n)
             for i, ai in enumerate(a_n):

@@ -21,7 +21,8 @@ import math
 
 from hrl_search_core.leader_mdp import LeaderMDP, LeaderState
 from hrl_search_core.mdp import greedy_actions
-from hrl_search_core.team import Order, Reason, RobotMode, Team
+from hrl_search_core.team import Order, Team
+from hrl_search_core.vocabulary import Reason, RobotMode
 import numpy as np
 from numpy.typing import NDArray
 

@@ -14,11 +14,10 @@ from dataclasses import dataclass
 from dataclasses import replace
 
 from hrl_search_core.building import BlockId
-from hrl_search_core.building import Move
 from hrl_search_core.mdp import tie_floor
 from hrl_search_core.member_mdp import MemberMDP
 from hrl_search_core.member_mdp import MemberState
-from hrl_search_core.member_mdp import UNKNOWN
+from hrl_search_core.vocabulary import BlockStatus, Move
 import numpy as np
 from numpy.typing import NDArray
 
@@ -124,7 +123,7 @@ class MemberAgent:
             companion = s.partition if s.partition in others else (others[0] if others else 0)
         if obs.assignment is not None:
             self.assignment = int(obs.assignment)
-        explored = int(s.partition_explored or all(b != UNKNOWN for b in status))
+        explored = int(s.partition_explored or all(b != BlockStatus.UNKNOWN for b in status))
         self.state = replace(s, partition_explored=explored, goals=tuple(goals), energy=energy,
                              companion=companion, block_status=tuple(status), fault=fault)
         return self.index
@@ -141,7 +140,7 @@ class MemberAgent:
         s = self.state
         dest = self.mdp.building.move(self.position, move)
         if dest[0] != s.partition:
-            s = replace(s, partition_explored=0, block_status=(UNKNOWN,) * self.mdp.x)
+            s = replace(s, partition_explored=0, block_status=(BlockStatus.UNKNOWN,) * self.mdp.x)
         self.state = replace(s, partition=dest[0], block=dest[1])
         return dest
 

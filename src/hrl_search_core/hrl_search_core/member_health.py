@@ -15,19 +15,9 @@ returns. A robot reports (paper section 1, "Error Detection"):
 from __future__ import annotations
 
 from dataclasses import dataclass
-import enum
 import math
 
-from hrl_search_core.team import Health
-
-
-class Fault(enum.IntEnum):
-    """Kind of fault, as Heartbeat.FAULT_*."""
-
-    NONE = 0
-    SENSOR = 1
-    ACTUATOR = 2
-    OTHER = 3
+from hrl_search_core.vocabulary import Fault, Health
 
 
 @dataclass(frozen=True)

@@ -29,17 +29,14 @@ from dataclasses import dataclass
 import math
 
 from hrl_search_core.building import Building
-from hrl_search_core.building import Move
 from hrl_search_core.mdp import tie_floor
+from hrl_search_core.vocabulary import BlockStatus, Move
 import numpy as np
 from numpy.typing import NDArray
 
-UNKNOWN = 0
-"""Block status: not observed yet (``bc_j = 0``)."""
-FRIENDLY = 1
-"""Block status: observed, safe (``bc_j = 1``)."""
-HAZARDOUS = 2
-"""Block status: observed, on fire or otherwise dangerous (``bc_j = 2``)."""
+# The block status digits bc_j of vocabulary.BlockStatus as plain ints: numpy takes an
+# IntEnum as a strong int64, which would widen the small-integer arrays it meets.
+_UNKNOWN, _FRIENDLY, _HAZARDOUS = (s.value for s in BlockStatus)
 
 N_ACTIONS = len(Move)
 
@@ -397,7 +394,7 @@ class MemberMDP:
         :return: nothing known, no goal, full energy, no fault.
         """
         return MemberState(0, start[0], (0,) * self.q, self.levels - 1, companion, start[1],
-                           (UNKNOWN,) * self.x, 0)
+                           (_UNKNOWN,) * self.x, 0)
 
     # Rewards -----------------------------------------------------------------
 
@@ -412,7 +409,7 @@ class MemberMDP:
         r1 = sum(b >= p.explored_threshold for b in status) + p.beta_1 * state.partition_explored
         r2 = float(state.partition != state.companion)
         r3 = float(state.energy)
-        r4 = float(status[state.block - 1] != HAZARDOUS)
+        r4 = float(status[state.block - 1] != _HAZARDOUS)
         r5 = float(1 - state.fault)
         return float(r1), r2, r3, r4, r5
 
@@ -430,7 +427,7 @@ class MemberMDP:
         return (p.alpha_1 * (self._explored_count[status_code] + p.beta_1 * ps)
                 + p.alpha_2 * (cp + 1 != cs)
                 + p.alpha_3 * energy
-                + p.alpha_4 * (self._status_at[block, status_code] != HAZARDOUS)
+                + p.alpha_4 * (self._status_at[block, status_code] != _HAZARDOUS)
                 + p.alpha_5 * (1 - fault))
 
     def state_rewards(self) -> NDArray[np.float64]:
@@ -466,12 +463,12 @@ class MemberMDP:
         status = list(state.block_status)
         ps = state.partition_explored
         if cp != state.partition:
-            status = [UNKNOWN] * self.x
+            status = [_UNKNOWN] * self.x
             ps = 0
         reveal: list[tuple[int, float]] = [(status[block - 1], 1.0)]
-        if status[block - 1] == UNKNOWN:
+        if status[block - 1] == _UNKNOWN:
             o, h = p.observe_probability, p.hazard_prior
-            reveal = [(UNKNOWN, 1.0 - o), (FRIENDLY, o * (1.0 - h)), (HAZARDOUS, o * h)]
+            reveal = [(_UNKNOWN, 1.0 - o), (_FRIENDLY, o * (1.0 - h)), (_HAZARDOUS, o * h)]
         goal_branches: list[list[tuple[int, float]]] = []
         for k, g in enumerate(state.goals):
             chance = p.goal_probability * self.goal_likelihood[k, cp - 1, block - 1]
@@ -480,7 +477,7 @@ class MemberMDP:
         for seen, p_seen in reveal:
             new_status = status.copy()
             new_status[block - 1] = seen
-            new_ps = 1 if ps or all(b != UNKNOWN for b in new_status) else 0
+            new_ps = 1 if ps or all(b != _UNKNOWN for b in new_status) else 0
             p_fault = 1.0 if state.fault else float(self._fault_by_status[seen])
             for fault, p_f in ((0, 1.0 - p_fault), (1, p_fault)):
                 goal_sets: list[tuple[tuple[int, ...], float]] = [((), 1.0)]
@@ -589,7 +586,7 @@ class MemberMDP:
             ps, cp, goals, _, _, block, status, fault = np.ix_(
                 *(np.arange(n) for n in self.shape))
             seen = self._status_at[block, status]
-            stay = (np.where(seen == UNKNOWN, 1.0 - p.observe_probability, 1.0)
+            stay = (np.where(seen == _UNKNOWN, 1.0 - p.observe_probability, 1.0)
                     * np.where(fault == 1, 1.0, 1.0 - self._fault_by_status[seen])
                     * np.where((ps == 0) & self._all_known[status], 0.0, 1.0))
             for k in range(self.q):
@@ -657,9 +654,9 @@ class MemberMDP:
             # Bc's digit for this block is the middle axis of (3**(j-1), 3, 3**(x-j)).
             digits = u.reshape(lead, self.x, 3 ** block, 3, 3 ** (self.x - 1 - block), 2)[
                 :, block]
-            digits[:, :, UNKNOWN] = ((1.0 - o) * digits[:, :, UNKNOWN]
-                                     + (o * (1.0 - h)) * digits[:, :, FRIENDLY]
-                                     + (o * h) * digits[:, :, HAZARDOUS])
+            digits[:, :, _UNKNOWN] = ((1.0 - o) * digits[:, :, _UNKNOWN]
+                                     + (o * (1.0 - h)) * digits[:, :, _FRIENDLY]
+                                     + (o * h) * digits[:, :, _HAZARDOUS])
 
     def sample_step(
         self,
@@ -692,8 +689,8 @@ class MemberMDP:
         draws = rng.random((states.shape[0], 3 + self.q))
         status = self._status_at[block2, code].astype(np.int64)
         seen = np.where(draws[:, 0] < p.observe_probability,
-                        np.where(draws[:, 1] < p.hazard_prior, HAZARDOUS, FRIENDLY), UNKNOWN)
-        status2 = np.where(status == UNKNOWN, seen, status)
+                        np.where(draws[:, 1] < p.hazard_prior, _HAZARDOUS, _FRIENDLY), _UNKNOWN)
+        status2 = np.where(status == _UNKNOWN, seen, status)
         code2 = code + (status2 - status) * self._pow3[block2]
         fault2 = fault | (draws[:, 2] < self._fault_by_status[status2])
         for k in range(self.q):

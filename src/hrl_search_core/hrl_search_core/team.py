@@ -14,48 +14,10 @@ healthy heartbeat arrives after the failure.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-import enum
 import math
 
 from hrl_search_core.building import BlockId, Building
-
-
-class Health(enum.IntEnum):
-    """A member's self-reported health (Heartbeat.HEALTH_*)."""
-
-    UNKNOWN = 0
-    OK = 1
-    LOW_FUEL = 2
-    FAULT = 3
-
-
-class RobotMode(enum.IntEnum):
-    """The leader's view of a robot (RobotState.STATE_*)."""
-
-    UNKNOWN = 0
-    WORKING = 1
-    STANDBY = 2
-
-
-class Reason(enum.IntEnum):
-    """Why an order was given (Assignment.REASON_*)."""
-
-    UNKNOWN = 0
-    INITIAL = 1
-    POLICY = 2
-    HEARTBEAT_LOST = 3
-    FAULT = 4
-    LOW_FUEL = 5
-    RECOVERED = 6
-    REASSIGNED = 7
-
-
-class BlockStatus(enum.IntEnum):
-    """Status of a block or partition, as in the paper (Bc, B)."""
-
-    UNKNOWN = 0
-    FRIENDLY = 1
-    HAZARDOUS = 2
+from hrl_search_core.vocabulary import BlockStatus, Health, Reason, RobotMode
 
 
 @dataclass(frozen=True)

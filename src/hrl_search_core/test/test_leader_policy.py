@@ -3,7 +3,8 @@
 from hrl_search_core.building import load_building
 from hrl_search_core.leader_mdp import LeaderMDP
 from hrl_search_core.leader_policy import LeaderPolicy
-from hrl_search_core.team import BlockStatus, Health, Reason, RobotMode, Team
+from hrl_search_core.team import Team
+from hrl_search_core.vocabulary import BlockStatus, Health, Reason, RobotMode
 import numpy as np
 import pytest
 

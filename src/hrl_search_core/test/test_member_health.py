@@ -2,8 +2,8 @@
 
 import math
 
-from hrl_search_core.member_health import Fault, HealthConfig, HealthMonitor
-from hrl_search_core.team import Health
+from hrl_search_core.member_health import HealthConfig, HealthMonitor
+from hrl_search_core.vocabulary import Fault, Health
 import pytest
 
 CONFIG = HealthConfig(low_fuel_threshold=0.1, bad_frames_for_fault=3, camera_timeout_s=5.0)

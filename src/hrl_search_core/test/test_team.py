@@ -3,7 +3,8 @@
 import math
 
 from hrl_search_core.building import load_building
-from hrl_search_core.team import BlockStatus, Health, Reason, RobotMode, Team, TeamConfig
+from hrl_search_core.team import Team, TeamConfig
+from hrl_search_core.vocabulary import BlockStatus, Health, Reason, RobotMode
 import pytest
 
 BUILDING = load_building()

@@ -13,9 +13,6 @@ from typing import Any
 
 from hrl_search_core.building import BlockId, Building
 
-FRIENDLY = 1
-HAZARDOUS = 2
-
 
 @dataclass(frozen=True)
 class Truth:

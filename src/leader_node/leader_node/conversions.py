@@ -6,7 +6,8 @@ import math
 
 from builtin_interfaces.msg import Time
 from hrl_search_core.building import BlockId, Building
-from hrl_search_core.team import BlockStatus, Health, Order, RobotMode, Team
+from hrl_search_core.team import Order, Team
+from hrl_search_core.vocabulary import BlockStatus, Health, RobotMode
 from hrl_search_msgs.msg import Assignment, BlockStatus as BlockStatusMsg, Heartbeat
 from hrl_search_msgs.msg import RobotState, TeamState
 from std_msgs.msg import Header

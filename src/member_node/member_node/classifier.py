@@ -45,11 +45,9 @@ from dataclasses import dataclass
 import math
 
 import cv2
+from hrl_search_core.vocabulary import BlockStatus
 import numpy as np
 from numpy.typing import NDArray
-
-STATUS_FRIENDLY = 1
-STATUS_HAZARDOUS = 2
 
 FIRE_THRESHOLD = 0.002
 """Fire score (fraction of the frame) above which a frame is HAZARDOUS."""
@@ -63,8 +61,8 @@ REFERENCE_AREA = 160 * 120
 class Classification:
     """What one camera frame shows."""
 
-    status: int
-    """STATUS_FRIENDLY (1) or STATUS_HAZARDOUS (2), as the BlockStatus message constants."""
+    status: BlockStatus
+    """FRIENDLY or HAZARDOUS."""
     survivor_seen: bool
     """True when a survivor is in view."""
     confidence: float
@@ -79,7 +77,7 @@ class Classification:
     @property
     def hazardous(self) -> bool:
         """Return True when the status is HAZARDOUS."""
-        return self.status == STATUS_HAZARDOUS
+        return self.status is BlockStatus.HAZARDOUS
 
 
 def classify(rgb: NDArray[np.uint8]) -> Classification:
@@ -107,7 +105,7 @@ def classify(rgb: NDArray[np.uint8]) -> Classification:
     confidence = quality * min(_margin_confidence(fire, FIRE_THRESHOLD),
                                _margin_confidence(survivor, SURVIVOR_THRESHOLD))
     return Classification(
-        status=STATUS_HAZARDOUS if hazardous else STATUS_FRIENDLY, survivor_seen=seen,
+        status=BlockStatus.HAZARDOUS if hazardous else BlockStatus.FRIENDLY, survivor_seen=seen,
         confidence=float(np.clip(confidence, 0.0, 1.0)), fire_score=fire,
         survivor_score=survivor, quality=quality)
 

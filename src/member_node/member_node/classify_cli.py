@@ -14,7 +14,7 @@ import argparse
 import sys
 
 import cv2
-from member_node.classifier import classify, STATUS_HAZARDOUS
+from member_node.classifier import classify
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -43,7 +43,7 @@ def main(argv: list[str] | None = None) -> int:
             failed += 1
             continue
         result = classify(cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB))
-        status = 'hazardous' if result.status == STATUS_HAZARDOUS else 'friendly'
+        status = 'hazardous' if result.hazardous else 'friendly'
         survivor = 'yes' if result.survivor_seen else 'no'
         sys.stdout.write(f'{path}  {status}  survivor={survivor}  '
                          f'confidence={result.confidence:.2f}\n')

@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 from builtin_interfaces.msg import Time
-from hrl_search_core.building import BlockId, Move
+from hrl_search_core.building import BlockId
+from hrl_search_core.vocabulary import Move
 from hrl_search_msgs.msg import BlockStatus, MoveCommand, TeamState
 from member_node.classifier import Classification
 import numpy as np

@@ -7,7 +7,7 @@ import sys
 import threading
 
 from builtin_interfaces.msg import Time
-from hrl_search_core.building import load_building, Move
+from hrl_search_core.building import load_building
 from hrl_search_core.learners import EpsilonSchedule, LearnerConfig, QLearner
 from hrl_search_core.member_agent import MemberAgent, MemberObservation
 from hrl_search_core.member_health import HealthConfig, HealthMonitor
@@ -15,7 +15,7 @@ from hrl_search_core.member_mdp import MemberMDP
 from hrl_search_core.node_help import node_help, wants_help
 from hrl_search_core.policy_cache import default_cache_dir, member_values
 from hrl_search_core.qtable_io import load_qtable, QTableError, save_qtable
-from hrl_search_core.team import Health
+from hrl_search_core.vocabulary import Health, Move
 from hrl_search_msgs.msg import Assignment, BlockStatus, Heartbeat, MoveCommand, TeamState
 from member_node.classifier import classify
 from member_node.conversions import (

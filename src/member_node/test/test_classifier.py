@@ -12,9 +12,9 @@ from pathlib import Path
 
 import cv2
 from hrl_search_core.building import Building, embedded_building_path, load_building
+from hrl_search_core.vocabulary import BlockStatus
 from hrl_search_sim.world import BurningBuildingWorld, Distractor, SensorFault, WorldParams
-from member_node.classifier import (Classification, classify, STATUS_FRIENDLY,
-                                    STATUS_HAZARDOUS)
+from member_node.classifier import Classification, classify
 from member_node.classify_cli import main
 import numpy as np
 import pytest
@@ -97,7 +97,7 @@ def test_coloured_objects_in_friendly_block_are_friendly(
     world.set_light(FRIENDLY_BLOCK, light)
     frame = world.render('member_1')
     result = classify(frame)
-    assert result.status == STATUS_FRIENDLY, result
+    assert result.status is BlockStatus.FRIENDLY, result
     assert not result.survivor_seen
     assert result.confidence > 0.8
     if kind is not Distractor.YELLOW_CRATE:
@@ -109,7 +109,7 @@ def test_orange_box_and_drum_together_are_friendly(
     _, world = bare
     for kind in Distractor:
         world.add_distractor(FRIENDLY_BLOCK, kind)
-    assert classify(world.render('member_1')).status == STATUS_FRIENDLY
+    assert classify(world.render('member_1')).status is BlockStatus.FRIENDLY
 
 
 @pytest.mark.parametrize('light', [0.35, 1.0, 1.6])
@@ -119,7 +119,7 @@ def test_smoke_without_flame_is_friendly(
     world.add_distractor(FRIENDLY_BLOCK, Distractor.SMOKE)
     world.set_light(FRIENDLY_BLOCK, light)
     assert world.ground_truth().blocks[FRIENDLY_BLOCK].smoke
-    assert classify(world.render('member_1')).status == STATUS_FRIENDLY
+    assert classify(world.render('member_1')).status is BlockStatus.FRIENDLY
 
 
 @pytest.mark.parametrize('light', [1.0, 1.6])
@@ -128,7 +128,7 @@ def test_fire_is_hazardous(bare: tuple[Building, BurningBuildingWorld], light: f
     world.ignite(FRIENDLY_BLOCK)
     world.set_light(FRIENDLY_BLOCK, light)
     result = classify(world.render('member_1'))
-    assert result.status == STATUS_HAZARDOUS
+    assert result.status is BlockStatus.HAZARDOUS
     assert result.hazardous and result.confidence > 0.8
 
 
@@ -139,7 +139,7 @@ def test_fire_in_dim_light_is_hazardous() -> None:
         world.ignite(FRIENDLY_BLOCK)
         world.set_light(FRIENDLY_BLOCK, 0.35)
         world.place('member_1', FRIENDLY_BLOCK)
-        assert classify(world.render('member_1')).status == STATUS_HAZARDOUS
+        assert classify(world.render('member_1')).status is BlockStatus.HAZARDOUS
 
 
 def test_fire_with_distractors_and_survivor(bare: tuple[Building, BurningBuildingWorld]) -> None:
@@ -149,7 +149,7 @@ def test_fire_with_distractors_and_survivor(bare: tuple[Building, BurningBuildin
     world.ignite((1, 6))
     world.place('member_1', (1, 6))
     result = classify(world.render('member_1'))
-    assert result.status == STATUS_HAZARDOUS
+    assert result.status is BlockStatus.HAZARDOUS
     assert result.survivor_seen
 
 
@@ -160,7 +160,7 @@ def test_survivor_seen_in_any_light(bare: tuple[Building, BurningBuildingWorld],
     world.set_light((2, 4), light)
     world.place('member_1', (2, 4))
     result = classify(world.render('member_1'))
-    assert result.survivor_seen and result.status == STATUS_FRIENDLY
+    assert result.survivor_seen and result.status is BlockStatus.FRIENDLY
 
 
 def test_any_image_size(bare: tuple[Building, BurningBuildingWorld]) -> None:
