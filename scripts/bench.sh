@@ -3,4 +3,4 @@
 set -euo pipefail
 source "$(dirname "$0")/lib/env.sh"
 pip install -q -r "$(dirname "$0")/../ros_ws/requirements-bench.txt"
-exec python -m hrl_search_core.bench "$@"
+exec python -m hrl_search_tools.bench "$@"

@@ -3,12 +3,15 @@
 <package format="3">
   <name>hrl_search_tools</name>
   <version>0.1.0</version>
-  <description>Command-line tools of hrl_search built on plain rclpy: a topic echo that finds the topic type from the graph, and the mission runner behind scripts/demo.sh.</description>
+  <description>Command-line tools of hrl_search: a topic echo that finds the topic type from the graph, the mission runner behind scripts/demo.sh and its map picture, the paper's tables (scripts/paper_tables.sh) and the benchmarks (scripts/bench.sh).</description>
   <maintainer email="maintainers@hrl-search.org">hrl_search maintainers</maintainer>
   <license>Apache-2.0</license>
 
   <exec_depend>rclpy</exec_depend>
   <exec_depend>hrl_search_msgs</exec_depend>
+  <exec_depend>hrl_search_core</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-opencv</exec_depend>
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>

@@ -15,13 +15,16 @@ setup(
     maintainer='hrl_search maintainers',
     maintainer_email='maintainers@hrl-search.org',
     description=(
-        'Command-line tools of hrl_search built on plain rclpy: a topic echo that finds'
-        ' the topic type from the graph, and the mission runner behind scripts/demo.sh.'),
+        'Command-line tools of hrl_search: a topic echo that finds the topic type from the'
+        ' graph, the mission runner behind scripts/demo.sh and its map picture, the'
+        " paper's tables (scripts/paper_tables.sh) and the benchmarks (scripts/bench.sh)."),
     license='Apache-2.0',
     entry_points={
         'console_scripts': [
             'echo = hrl_search_tools.echo:main',
             'mission = hrl_search_tools.mission:main',
+            'paper_tables = hrl_search_tools.paper_tables:main',
+            'bench = hrl_search_tools.bench:main',
         ],
     },
 )

@@ -655,8 +655,8 @@ class MemberMDP:
             digits = u.reshape(lead, self.x, 3 ** block, 3, 3 ** (self.x - 1 - block), 2)[
                 :, block]
             digits[:, :, _UNKNOWN] = ((1.0 - o) * digits[:, :, _UNKNOWN]
-                                     + (o * (1.0 - h)) * digits[:, :, _FRIENDLY]
-                                     + (o * h) * digits[:, :, _HAZARDOUS])
+                                      + (o * (1.0 - h)) * digits[:, :, _FRIENDLY]
+                                      + (o * h) * digits[:, :, _HAZARDOUS])
 
     def sample_step(
         self,

@@ -1,9 +1,8 @@
 """
-The terms the whole system shares, defined once: block status, health, fault, robot mode,
-order reason, move.
+The terms the whole system shares, defined once.
 
-Every value is the number of its ``hrl_search_msgs`` constant (named in each class's
-docstring), so a node converts by ``int()`` and by the enum's constructor;
+Block status, health, fault, robot mode, order reason, move. Every value is the
+number of its ``hrl_search_msgs`` constant (named in each class's docstring), so a node converts by ``int()`` and by the enum's constructor;
 ``tests/test_vocabulary_msgs.py`` checks each value against its ``.msg`` constant. This
 module imports nothing of the project: every other module may import it.
 """
@@ -67,7 +66,7 @@ class Reason(enum.IntEnum):
 
 class Move(enum.IntEnum):
     """
-    The member's five actions, eq. (5), numbered 1-5 as in the paper's results, MoveCommand.ACTION_*.
+    The member's five actions, eq. (5), numbered 1-5 as in the paper, MoveCommand.ACTION_*.
 
     Member case D of Table 9 ("action no. 2 moves to partition 2" from block 7)
     and case A ("move right ... to block 2" from block 1) fix Right = 2. The member

@@ -29,7 +29,7 @@ from hrl_search_core.leader_mdp import LeaderMDP
 from hrl_search_core.member_mdp import MemberMDP
 from hrl_search_core.policy_cache import default_cache_dir, leader_q, member_values
 from hrl_search_msgs.msg import Assignment, BlockStatus, GroundTruth
-from hrl_search_sim.map_picture import draw_map
+from hrl_search_tools.map_picture import draw_map
 from hrl_search_tools.mission_log import MissionLog, Truth
 import rclpy
 from rclpy.context import Context

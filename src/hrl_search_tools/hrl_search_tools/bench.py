@@ -1,5 +1,5 @@
 """
-Solver and learner benchmarks: ``python -m hrl_search_core.bench solver``.
+Solver and learner benchmarks: ``python -m hrl_search_tools.bench solver``.
 
 Prints one JSON object per line: per model and size ``model``, ``states``,
 ``actions``, ``transitions`` (nonzero successor entries (s, a, s') the model
@@ -208,7 +208,7 @@ def _run_case(args: list[str]) -> None:
 
 
 def _subprocess(args: list[str]) -> None:
-    cmd = [sys.executable, '-m', 'hrl_search_core.bench', '_case', *args]
+    cmd = [sys.executable, '-m', 'hrl_search_tools.bench', '_case', *args]
     try:
         done = subprocess.run(cmd, capture_output=True, text=True, timeout=CASE_TIMEOUT_S,
                               check=False)
@@ -241,7 +241,7 @@ def main(argv: list[str] | None = None) -> int:
         _run_case(args[1:])
         return 0
     if not args or args[0] != 'solver':
-        print('usage: python -m hrl_search_core.bench solver [--quick]', file=sys.stderr)
+        print('usage: python -m hrl_search_tools.bench solver [--quick]', file=sys.stderr)
         return 2
     quick = '--quick' in args[1:]
     sizes = LEADER_SIZES[:1] if quick else LEADER_SIZES

@@ -1,10 +1,11 @@
 """Pin the agreement of our policies with the paper's Tables 4-5 and 8-9 (docs/paper_tables.md)."""
 
 import json
+from pathlib import Path
 import subprocess
 import sys
 
-from hrl_search_core import paper_tables
+from hrl_search_tools import paper_tables
 import pytest
 
 
@@ -49,8 +50,13 @@ def test_member_agreement_pinned(member):
     assert [c.case for c in member if c.agree_q] == ['B', 'C', 'E']
 
 
+PINNED_OUTPUT = Path(__file__).with_name('paper_tables_output.txt')
+"""The command's whole output, recorded before the core was split into its packages
+(issue 9); a change of it is a change of behaviour, to be explained and re-recorded."""
+
+
 def test_cli_last_line_is_json():
-    done = subprocess.run([sys.executable, '-m', 'hrl_search_core.paper_tables'],
+    done = subprocess.run([sys.executable, '-m', 'hrl_search_tools.paper_tables'],
                           capture_output=True, text=True, check=True, timeout=120)
     summary = json.loads(done.stdout.strip().splitlines()[-1])
     for key in ('leader_cases', 'leader_agree_mdp', 'leader_agree_q', 'member_cases',
@@ -58,3 +64,4 @@ def test_cli_last_line_is_json():
         assert key in summary
     assert (summary['leader_agree_mdp'], summary['leader_agree_q']) == (5, 3)
     assert (summary['member_agree_mdp'], summary['member_agree_q']) == (2, 3)
+    assert done.stdout == PINNED_OUTPUT.read_text()

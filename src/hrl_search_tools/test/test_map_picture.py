@@ -4,7 +4,7 @@ from pathlib import Path
 
 import cv2
 from hrl_search_core.building import embedded_building_path, load_building
-from hrl_search_sim.map_picture import draw_map, map_size
+from hrl_search_tools.map_picture import draw_map, map_size
 import pytest
 
 

@@ -38,6 +38,7 @@ from hrl_search_core.member_mdp import MemberParams
 from hrl_search_core.member_mdp import MemberState
 from hrl_search_core.policy_cache import default_cache_dir, member_values
 from hrl_search_core.solvers import DEFAULT_GAMMA
+from hrl_search_tools.paper_case import CaseResult
 import numpy as np
 from numpy.typing import NDArray
 
@@ -193,15 +194,14 @@ def member_case_details(params: MemberParams | None = None, gamma: float = DEFAU
     return results
 
 
-def member_cases(**kwargs: Any) -> list[Any]:
+def member_cases(**kwargs: Any) -> list[CaseResult]:
     """
-    Return the six member cases as ``paper_tables.CaseResult`` rows.
+    Return the six member cases as :class:`~hrl_search_tools.paper_case.CaseResult` rows.
 
     :param kwargs: passed to :func:`member_case_details`; the value-iteration
         solution is cached in :func:`default_cache_dir` unless ``cache_dir`` is given.
     :return: one row per case, A-F.
     """
-    from hrl_search_core.paper_tables import CaseResult
     kwargs.setdefault('cache_dir', default_cache_dir())
     return [CaseResult(**_case_fields(case)) for case in member_case_details(**kwargs)]
 

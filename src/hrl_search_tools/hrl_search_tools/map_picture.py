@@ -17,6 +17,7 @@ from pathlib import Path
 
 import cv2
 from hrl_search_core.building import BlockId, Building
+from hrl_search_core.vocabulary import BlockStatus
 import numpy as np
 from numpy.typing import NDArray
 
@@ -29,11 +30,10 @@ LEGEND_FIXED_LINES = 8
 
 # BGR colours (OpenCV order).
 STATUS_COLOURS: dict[int, tuple[int, int, int]] = {
-    0: (170, 170, 170),  # unknown
-    1: (90, 180, 70),  # friendly
-    2: (60, 60, 210),  # hazardous
+    BlockStatus.UNKNOWN: (170, 170, 170),
+    BlockStatus.FRIENDLY: (90, 180, 70),
+    BlockStatus.HAZARDOUS: (60, 60, 210),
 }
-STATUS_NAMES = {0: 'unknown', 1: 'friendly', 2: 'hazardous'}
 TRACK_COLOURS: tuple[tuple[int, int, int], ...] = (
     (200, 110, 20), (20, 140, 230), (150, 40, 160), (40, 160, 160),
     (30, 30, 30), (160, 90, 200), (0, 110, 60), (120, 60, 0))
@@ -204,7 +204,7 @@ def _draw_legend(image: NDArray[np.uint8], building: Building, names: list[str])
     y += line
     for status, colour in STATUS_COLOURS.items():
         cv2.rectangle(image, (x, y - 12), (x + 18, y + 4), colour, -1)
-        text(STATUS_NAMES[status], (x + 26, y))
+        text(BlockStatus(status).name.lower(), (x + 26, y))
         y += line
     _draw_star(image, (x + 9, y - 5), 9, True)
     text('survivor found', (x + 26, y))

@@ -1,11 +1,11 @@
 """
-The paper's Tables 2-9 as a command: ``python -m hrl_search_core.paper_tables``.
+The paper's Tables 2-9 as a command: ``python -m hrl_search_tools.paper_tables``.
 
 For the 9 leader cases A-I (Tables 2-3) it prints the initial state, the
 action and next state chosen by our MDP policy and by our Q-learning policy,
 next to the paper's (Table 4 for the MDP, Table 5 and the bullet list after it
 for Q-learning), and whether ours agrees; then the 6 member cases from
-``hrl_search_core.member_paper_cases`` (another module). The last line is one
+:mod:`hrl_search_tools.member_paper_cases`. The last line is one
 JSON object with the counts.
 
 What "agrees" means (``docs/paper_tables.md`` explains every disagreement):
@@ -35,10 +35,7 @@ bootstrapping on the MDP's V, epsilon 1 -> 0.1, seeded.
 from __future__ import annotations
 
 import argparse
-from dataclasses import dataclass
-import importlib
 import json
-import logging
 import sys
 
 from hrl_search_core.building import load_building
@@ -46,44 +43,9 @@ from hrl_search_core.leader_mdp import LeaderMDP, LeaderState
 from hrl_search_core.learners import EpsilonSchedule, LearnerConfig, train_batch
 from hrl_search_core.mdp import greedy_actions, tie_floor
 from hrl_search_core.solvers import DEFAULT_GAMMA, value_iteration
+from hrl_search_tools.member_paper_cases import member_cases
+from hrl_search_tools.paper_case import CaseResult
 import numpy as np
-
-
-_LOG = logging.getLogger(__name__)
-
-
-@dataclass(frozen=True)
-class CaseResult:
-    """One paper case, ours next to the paper's, for the leader or a member."""
-
-    model: str
-    """``'leader'`` or ``'member'``."""
-    case: str
-    """Case letter, A-I for the leader, A-F for members."""
-    initial: str
-    """Initial state as printed (Tables 3 / 7)."""
-    paper_mdp_action: str
-    """The paper's MDP action (stated or inferred from its next state)."""
-    paper_mdp_next: str
-    """The paper's next state after the MDP policy (Tables 4 / 8)."""
-    mdp_action: str
-    """Our MDP policy's action, paper numbering."""
-    mdp_next: str
-    """Our most likely next state after that action."""
-    agree_mdp: bool
-    """Whether our MDP action agrees with the paper's (see the module docstring)."""
-    paper_q_action: str
-    """The paper's Q-learning action (bullet lists)."""
-    paper_q_next: str
-    """The paper's next state after Q-learning (Tables 5 / 9)."""
-    q_action: str
-    """Our Q-learning policy's action, paper numbering."""
-    q_next: str
-    """Our most likely next state after that action."""
-    agree_q: bool
-    """Whether our Q-learning action agrees with the paper's."""
-    note: str = ''
-    """Why ours differs, or what the comparison assumes."""
 
 
 # Table 3 columns: agent state A, goal status G, assigned C, partition status B, standby Sb.
@@ -231,18 +193,11 @@ def leader_cases(seed: int = Q_TRAINING['seed']) -> list[CaseResult]:
 
 def member_results() -> list[CaseResult]:
     """
-    Return the member cases from ``hrl_search_core.member_paper_cases``, if it exists.
+    Return the six member cases of :mod:`hrl_search_tools.member_paper_cases`.
 
-    :return: its ``member_cases()``, or an empty list while that module is not written.
+    :return: one row per case, A-F.
     """
-    try:
-        module = importlib.import_module('hrl_search_core.member_paper_cases')
-    except ModuleNotFoundError as exc:
-        if exc.name != 'hrl_search_core.member_paper_cases':
-            raise
-        _LOG.warning('hrl_search_core.member_paper_cases not found; no member cases')
-        return []
-    return list(module.member_cases())
+    return member_cases()
 
 
 def summarise(leader: list[CaseResult], member: list[CaseResult]) -> dict[str, int]:
