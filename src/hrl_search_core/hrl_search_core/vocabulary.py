@@ -2,8 +2,9 @@
 The terms the whole system shares, defined once.
 
 Block status, health, fault, robot mode, order reason, move. Every value is the
-number of its ``hrl_search_msgs`` constant (named in each class's docstring), so a node converts by ``int()`` and by the enum's constructor;
-``tests/test_vocabulary_msgs.py`` checks each value against its ``.msg`` constant. This
+number of its ``hrl_search_msgs`` constant (named in each class's docstring), so a
+node converts by ``int()`` and by the enum's constructor; ``tests/test_vocabulary_msgs.py``
+checks each value against its ``.msg`` constant. This
 module imports nothing of the project: every other module may import it.
 """
 
