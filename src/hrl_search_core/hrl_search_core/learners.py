@@ -38,15 +38,18 @@ RULES = ('eq7', 'eq8')
 
 
 def q_learning_update(q: NDArray[np.float64], s: Index, a: Index, r: Scalars, s_next: Index,
-                      terminated: Flags, alpha: float, gamma: float) -> NDArray[np.float64]:
+                      terminated: Flags, alpha: float, gamma: float,
+                      next_max: NDArray[np.float64] | None = None) -> Scalars:
     """
     Apply eq. (7) in place: ``Q(s,a) += alpha [R(t+1) + gamma max_a' Q(s',a') - Q(s,a)]``.
 
     Works on one transition (ints) or a batch (arrays of equal shape); in a batch
     every target reads Q before the batch's writes, and if one (s, a) appears
     twice only its last write is kept. A terminated transition bootstraps on 0.
+    :class:`QLearner` and :func:`train_batch` both apply eq. (7) through this function.
 
-    :param q: Q, shape (S, A), updated in place.
+    :param q: Q, shape (S, A) (any layout, e.g. the transposed view of an action-major
+        table), updated in place.
     :param s: state(s).
     :param a: action(s).
     :param r: reward(s) R(t+1).
@@ -54,22 +57,23 @@ def q_learning_update(q: NDArray[np.float64], s: Index, a: Index, r: Scalars, s_
     :param terminated: True where s_next is terminal (truncation is not termination).
     :param alpha: learning rate in (0, 1].
     :param gamma: discount factor in [0, 1].
-    :return: q.
+    :param next_max: ``max_a' Q(s', a')`` of every state, shape (S,), if the caller has
+        it from the same Q (the batch trainer's snapshot); else taken from ``q``.
+    :return: the TD error(s) before the update.
     """
-    bootstrap = np.max(q[s_next], axis=-1)
-    target = np.asarray(r) + gamma * np.where(terminated, 0.0, bootstrap)
-    q[s, a] += alpha * (target - q[s, a])
-    return q
+    bootstrap = q[s_next].max(axis=-1) if next_max is None else next_max[s_next]
+    return _td_step(q, s, a, r, bootstrap, terminated, alpha, gamma)
 
 
 def value_update(q: NDArray[np.float64], s: Index, a: Index, r: Scalars, s_next: Index,
                  terminated: Flags, alpha: float, gamma: float,
-                 values: NDArray[np.float64]) -> NDArray[np.float64]:
+                 values: NDArray[np.float64]) -> Scalars:
     """
     Apply eq. (8) in place: ``Q(s,a) += alpha [R(t+1) + gamma V(s') - Q(s,a)]``.
 
     Same conventions as :func:`q_learning_update`; ``values`` is the fixed V of the
     module docstring's reading (by default the MDP solution's values).
+    :class:`QLearner` and :func:`train_batch` both apply eq. (8) through this function.
 
     :param q: Q, shape (S, A), updated in place.
     :param s: state(s).
@@ -80,11 +84,23 @@ def value_update(q: NDArray[np.float64], s: Index, a: Index, r: Scalars, s_next:
     :param alpha: learning rate in (0, 1].
     :param gamma: discount factor in [0, 1].
     :param values: V, shape (S,).
-    :return: q.
+    :return: the TD error(s) before the update.
     """
-    target = np.asarray(r) + gamma * np.where(terminated, 0.0, values[s_next])
-    q[s, a] += alpha * (target - q[s, a])
-    return q
+    return _td_step(q, s, a, r, values[s_next], terminated, alpha, gamma)
+
+
+def _td_step(q: NDArray[np.float64], s: Index, a: Index, r: Scalars, bootstrap: Scalars,
+             terminated: Flags, alpha: float, gamma: float) -> Scalars:
+    """Move Q(s, a) a step alpha towards ``r + gamma * bootstrap`` (0 if terminated)."""
+    if isinstance(terminated, bool):
+        # One flag for all: no np.where, which costs a microsecond on one transition.
+        target = r + gamma * (0.0 if terminated else bootstrap)
+    else:
+        target = np.asarray(r) + gamma * np.where(terminated, 0.0, bootstrap)
+    current = q[s, a]
+    td = target - current
+    q[s, a] = current + alpha * td
+    return td
 
 
 @dataclass(frozen=True)
@@ -236,17 +252,13 @@ class QLearner:
         :return: the TD error before the update.
         """
         cfg = self.config
-        q = self.q
-        if terminated:
-            bootstrap = 0.0
-        elif self._values is not None:
-            bootstrap = float(self._values[s_next])
+        if self._values is not None:
+            td = value_update(self.q, s, a, r, s_next, terminated, cfg.alpha, cfg.gamma,
+                              self._values)
         else:
-            bootstrap = float(q[s_next].max())
-        td = r + cfg.gamma * bootstrap - float(q[s, a])
-        q[s, a] += cfg.alpha * td
+            td = q_learning_update(self.q, s, a, r, s_next, terminated, cfg.alpha, cfg.gamma)
         self.steps += 1
-        return td
+        return float(td)
 
 
 def _argmax_rows(table: NDArray[np.float64]) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
@@ -312,7 +324,7 @@ def train_batch(mdp: FactoredMDP, config: LearnerConfig, *, n_envs: int, n_steps
     # Action-major copy: a column gather per action is contiguous, and the full-table
     # max/argmax over actions is a cheap reduction over the outer axis.
     qt = np.ascontiguousarray(q.T)
-    flat = qt.reshape(-1)
+    q_view = qt.T  # the same table as (S, A), as the update functions index it
     # With fewer table entries than environments, max/argmax of the whole snapshot
     # costs less than gathering rows; both are exact for the step.
     whole_table = n_s * n_a <= 4 * n_envs
@@ -338,17 +350,13 @@ def train_batch(mdp: FactoredMDP, config: LearnerConfig, *, n_envs: int, n_steps
         explore = rng.random(n_envs) < eps
         actions = np.where(explore, rng.integers(0, n_a, size=n_envs), greedy)
         nxt, rewards = mdp.sample_step(states, actions, rng)
-        if v is not None:
-            bootstrap = v[nxt]
-        elif whole_table:
-            bootstrap = max_table[nxt]
-        else:
-            bootstrap = np.take(qt, nxt, axis=1).max(axis=0)
         # Episodes are truncated, never terminated, so every target bootstraps.
-        target = rewards + config.gamma * bootstrap
-        idx = actions * n_s + states
-        current = flat[idx]
-        flat[idx] = current + config.alpha * (target - current)
+        if v is not None:
+            value_update(q_view, states, actions, rewards, nxt, False, config.alpha,
+                         config.gamma, v)
+        else:
+            q_learning_update(q_view, states, actions, rewards, nxt, False, config.alpha,
+                              config.gamma, max_table if whole_table else None)
         states = nxt
     return BatchResult(q=np.ascontiguousarray(qt.T), updates=n_envs * n_steps,
                        episodes=episodes)

@@ -3,7 +3,7 @@
 from hrl_search_core.leader_mdp import LeaderMDP
 from hrl_search_core.learners import (_argmax_rows, EpsilonSchedule, LearnerConfig,
                                       q_learning_update, QLearner, train_batch, value_update)
-from hrl_search_core.solvers import value_iteration
+from hrl_search_core.solvers import TabularMDP, value_iteration
 import numpy as np
 import pytest
 
@@ -31,6 +31,56 @@ def test_per_step_learner_matches_update_function():
     td = learner.update(0, 1, 1.5, 1)
     assert td == pytest.approx(4.0) and learner.q[0, 1] == pytest.approx(4.0)
     assert learner.steps == 1
+
+
+def test_per_step_learner_eq8_by_hand():
+    # The member node's rule: bootstrap on the given V(s'), not on max_a Q(s', a).
+    learner = QLearner(2, 2, LearnerConfig(alpha=0.25, gamma=0.5, rule='eq8'),
+                       q_init=np.array([[1.0, 2.0], [3.0, 5.0]]),
+                       values=np.array([0.0, 10.0]))
+    td = learner.update(0, 0, 1.0, 1)
+    # td = 1 + 0.5 * 10 - 1 = 5; Q(0, 0) = 1 + 0.25 * 5 = 2.25
+    assert td == pytest.approx(5.0) and learner.q[0, 0] == pytest.approx(2.25)
+    assert learner.update(1, 1, 2.0, 0, terminated=True) == pytest.approx(2.0 - 5.0)
+    assert learner.q[1, 1] == pytest.approx(5.0 + 0.25 * (2.0 - 5.0))
+
+
+def _chain(n_states: int) -> TabularMDP:
+    """Every action leads from s to s + 1 (the last state keeps itself); R(s, a) = s + a / 2."""
+    transition = np.zeros((n_states, 2, n_states))
+    for s in range(n_states):
+        transition[s, :, min(s + 1, n_states - 1)] = 1.0
+    reward = np.arange(n_states)[:, None] + np.array([[0.0, 0.5]])
+    return TabularMDP(transition, reward)
+
+
+@pytest.mark.parametrize('n_states', [2, 3])
+def test_batch_trainer_eq7_by_hand(n_states):
+    # One environment, one greedy step from state 0; 2 states take the whole-table
+    # max path of the trainer, 3 the row-gather path.
+    q_init = np.array([[1.0, 2.0], [3.0, 5.0], [0.0, 0.0]])[:n_states]
+    config = LearnerConfig(alpha=0.5, gamma=0.9, epsilon=EpsilonSchedule(0.0, 0.0, 0))
+    result = train_batch(_chain(n_states), config, n_envs=1, n_steps=1,
+                         rng=np.random.default_rng(0), q_init=q_init,
+                         start_states=np.array([0]))
+    # Greedy in 0 is action 1 (Q 2 > 1), reward 0.5, next state 1 with max Q 5:
+    # 2 + 0.5 * (0.5 + 0.9 * 5 - 2) = 3.5.
+    expected = q_init.copy()
+    expected[0, 1] = 3.5
+    np.testing.assert_allclose(result.q, expected)
+
+
+def test_batch_trainer_eq8_by_hand():
+    q_init = np.array([[1.0, 2.0], [3.0, 5.0]])
+    config = LearnerConfig(alpha=0.25, gamma=0.5, rule='eq8',
+                           epsilon=EpsilonSchedule(0.0, 0.0, 0))
+    result = train_batch(_chain(2), config, n_envs=1, n_steps=1,
+                         rng=np.random.default_rng(0), q_init=q_init,
+                         values=np.array([0.0, 10.0]), start_states=np.array([0]))
+    # Action 1, reward 0.5, V(1) = 10: 2 + 0.25 * (0.5 + 0.5 * 10 - 2) = 2.875.
+    expected = q_init.copy()
+    expected[0, 1] = 2.875
+    np.testing.assert_allclose(result.q, expected)
 
 
 def test_eq8_needs_values():
