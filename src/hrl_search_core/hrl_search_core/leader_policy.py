@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import math
 
-from hrl_search_core.leader_mdp import LeaderMDP, LeaderState
+from hrl_search_core.leader import ActionKind, LeaderMDP, LeaderState
 from hrl_search_core.mdp import greedy_actions
 from hrl_search_core.team import Order, Team
 from hrl_search_core.vocabulary import Reason, RobotMode
@@ -67,7 +67,7 @@ class LeaderPolicy:
 
     def possible(self, team: Team, now_s: float) -> NDArray[np.bool_]:
         """Return which actions can be carried out at sim time ``now_s`` [s], shape (A,)."""
-        p, r = self.mdp.n_agents, self.mdp.n_partitions
+        r = self.mdp.n_partitions
         mask = np.zeros(self.mdp.n_actions, dtype=bool)
         mask[self.mdp.noop] = True
         searching = not all(team.goal_achieved)
@@ -78,9 +78,10 @@ class LeaderPolicy:
                 continue
             working = robot.mode is RobotMode.WORKING
             needed = searching and working and team.working_in(robot.partition) == [robot.name]
-            for j in range(1, r + 1):
-                mask[i * r + j - 1] = (not working or robot.partition != j) and not needed
-            mask[p * r + i] = working and not needed
+            for j in range(r):
+                mask[self.mdp.assign_actions[i, j]] = ((not working or robot.partition != j + 1)
+                                                       and not needed)
+            mask[self.mdp.standby_actions[i]] = working and not needed
         return mask
 
     def decide(self, team: Team, now_s: float) -> tuple[int, list[Order]]:
@@ -95,16 +96,16 @@ class LeaderPolicy:
         values = np.where(self.possible(team, now_s),
                           self.q[self.mdp.encode(self.state(team))], -np.inf)
         action = int(greedy_actions(values[np.newaxis, :])[0])
-        p, r = self.mdp.n_agents, self.mdp.n_partitions
+        kind, agent, partition = self.mdp.decode_action(action)
         names = list(team.robots)
         detail = f'policy action {self.mdp.action_name(action)}'
-        if action < p * r:
-            name, partition = names[action // r], action % r + 1
-            team.assign(name, partition)
+        if kind is ActionKind.ASSIGN:
+            name = names[agent]
+            team.assign(name, partition + 1)
             self._ordered_at[name] = now_s
-            return action, [Order(name, partition, False, Reason.POLICY, detail)]
-        if action < p * r + p:
-            name = names[action - p * r]
+            return action, [Order(name, partition + 1, False, Reason.POLICY, detail)]
+        if kind is ActionKind.STANDBY:
+            name = names[agent]
             self._ordered_at[name] = now_s
             return action, [team.stand_by(name, detail)]
         return action, []

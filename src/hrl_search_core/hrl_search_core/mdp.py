@@ -1,5 +1,13 @@
 """
-The interface every MDP model of the core offers to the solvers and learners.
+The contract of the core's MDP models, and the helpers they share.
+
+:class:`FactoredMDP` is what the solvers and learners need of any MDP (the
+:class:`~hrl_search_core.solvers.TabularMDP` of the tests has no more);
+:class:`MDPModel` is what the paper's two models, leader and member, offer on top,
+under the same names, for the caches, the tables and the benchmarks. Faster forms
+of a backup are optional: the ``runtime_checkable`` protocols :class:`GreedyBackup`,
+:class:`ValueBackup`, :class:`SplitValueBackup`, :class:`SelfLoops` and
+:class:`SparseTransitions`, which callers test with ``isinstance``.
 
 The paper's models are too large for dense ``P[s, a, s']`` arrays (18,432
 leader states, about 4.4 million member states for Fig. 3), so a model never
@@ -25,7 +33,7 @@ of a sampled step's cost. A probability is then rounded to a multiple of
 
 from __future__ import annotations
 
-from typing import Protocol
+from typing import Protocol, runtime_checkable, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -60,6 +68,30 @@ def greedy_actions(q: NDArray[np.float64]) -> NDArray[np.int64]:
     """
     floor = tie_floor(q.max(axis=1))
     return np.asarray((q >= floor[:, None]).argmax(axis=1), dtype=np.int64)
+
+
+def unravel(states: NDArray[np.int64] | int, shape: tuple[int, ...]) -> NDArray[np.int64]:
+    """
+    Return the mixed-radix digits of state indices (C order, first digit most significant).
+
+    :param states: state index or indices, shape (N,).
+    :param shape: radix of each digit.
+    :return: shape (len(shape), N), or (len(shape),) for one index.
+    """
+    return np.stack(np.unravel_index(np.asarray(states, dtype=np.int64), shape))
+
+
+def ravel(digits: NDArray[np.int64] | tuple[int, ...],
+          shape: tuple[int, ...]) -> NDArray[np.int64]:
+    """
+    Return the state indices of mixed-radix digits, the inverse of :func:`unravel`.
+
+    :param digits: shape (len(shape), N) or (len(shape),).
+    :param shape: radix of each digit.
+    :return: shape (N,), or a 0-d array for one state.
+    :raises ValueError: if a digit is outside its radix.
+    """
+    return np.asarray(np.ravel_multi_index(tuple(digits), shape), dtype=np.int64)
 
 
 UNIFORM_BITS = 32
@@ -133,4 +165,103 @@ class FactoredMDP(Protocol):
         :param rng: source of randomness; the same seed gives the same samples.
         :return: (next states, shape (N,); rewards R(t+1), shape (N,)).
         """
+        ...
+
+
+StateT = TypeVar('StateT')
+"""A model's readable state (``LeaderState``, ``MemberState``)."""
+
+
+class MDPModel(FactoredMDP, Protocol[StateT]):
+    """
+    A paper model: a :class:`FactoredMDP` with readable states, rewards R(s) and names.
+
+    Rewards are those of the state reached, ``R(t+1) = R(s')``, so
+    ``Q(s, a) = E[R(s') + gamma V(s') | s, a]``.
+    """
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """Return the radix of each digit of the state encoding (:func:`ravel`)."""
+        ...
+
+    def encode(self, state: StateT) -> int:
+        """Return the index of a readable state."""
+        ...
+
+    def decode(self, index: int) -> StateT:
+        """Return the readable state of an index."""
+        ...
+
+    def state_rewards(self) -> NDArray[np.float64]:
+        """Return R(s) of every state, shape (S,)."""
+        ...
+
+    def state_reward(self, state: StateT) -> float:
+        """Return R(s) of one readable state."""
+        ...
+
+    def transition(self, state: StateT, action: int) -> list[tuple[StateT, float]]:
+        """Return the next states with their probabilities (the reference, not fast)."""
+        ...
+
+    def initial_state(self) -> StateT:
+        """Return the model's default starting state."""
+        ...
+
+    def action_name(self, action: int) -> str:
+        """Return an action's name, with the paper's 1-based number."""
+        ...
+
+
+@runtime_checkable
+class GreedyBackup(Protocol):
+    """A model that returns ``(max_a Q, greedy action)`` without storing Q."""
+
+    def greedy_backup(self, values: NDArray[np.float64], gamma: float
+                      ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+        """Return ``(max_a Q, lowest greedy action)``, ties by :data:`TIE_RTOL`."""
+        ...
+
+
+@runtime_checkable
+class ValueBackup(Protocol):
+    """A model that returns ``max_a Q`` alone, into a given array."""
+
+    def value_backup(self, values: NDArray[np.float64], gamma: float,
+                     out: NDArray[np.float64] | None = None) -> NDArray[np.float64]:
+        """Return ``max_a Q`` per state (written into ``out`` if given)."""
+        ...
+
+
+@runtime_checkable
+class SplitValueBackup(Protocol):
+    """A model that computes the split (Jacobi) backup itself, see ``solvers.split_backup``."""
+
+    def split_value_backup(self, values: NDArray[np.float64], gamma: float,
+                           out: NDArray[np.float64] | None = None) -> NDArray[np.float64]:
+        """Return the split backup of ``values`` (written into ``out`` if given)."""
+        ...
+
+
+@runtime_checkable
+class SelfLoops(Protocol):
+    """A model that gives ``P(s | s, a)``, from which a solver makes the split backup."""
+
+    def self_loop_probabilities(self) -> NDArray[np.float64]:
+        """Return ``P(s | s, a)``, shape (S, A)."""
+        ...
+
+
+@runtime_checkable
+class SparseTransitions(Protocol):
+    """A model that lists its nonzero T(s, a, s') (small sizes) and counts them (any size)."""
+
+    def transition_entries(self, action: int, states: NDArray[np.int64] | None = None
+                           ) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.float64]]:
+        """Return ``(s, s', T(s, action, s'))`` over ``states`` (all if None)."""
+        ...
+
+    def n_transitions(self) -> int:
+        """Return the number of (s, a, s') with T > 0."""
         ...

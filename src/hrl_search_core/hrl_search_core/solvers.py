@@ -3,17 +3,18 @@ Dynamic-programming solvers for any :class:`~hrl_search_core.mdp.FactoredMDP`.
 
 Both solvers only call the model's backup, so they never see a transition
 matrix: the model computes ``Q = R + gamma * E[V(s')]`` from its own factored
-structure. A model that also offers ``greedy_backup(values, gamma) -> (V, policy)``
-(the leader and member MDPs do) is swept without storing Q, which keeps memory at
-a few vectors of length S for the large sizes; one that offers
-``value_backup(values, gamma, out) -> V`` (the leader MDP does) is swept without
+structure. A model that is also a :class:`~hrl_search_core.mdp.GreedyBackup`
+(the leader and member MDPs) is swept without storing Q, which keeps memory at
+a few vectors of length S for the large sizes; one that is a
+:class:`~hrl_search_core.mdp.ValueBackup` (the leader MDP) is swept without
 computing the policy either, which is then found once from the final values,
 and writes each sweep into the array the sweep before last used.
 
 Value iteration splits self-loops (the Jacobi form, Puterman 1994, section 6.3.3)
-when the model says how: ``split_value_backup(values, gamma, out) -> V`` (the
-leader and member MDPs) or ``self_loop_probabilities() -> P(s | s, a)``, shape
-(S, A) (:class:`TabularMDP`); see :func:`split_backup`. The paper's models keep
+when the model says how: a :class:`~hrl_search_core.mdp.SplitValueBackup` (the
+leader and member MDPs, through :class:`JacobiGain`) or a
+:class:`~hrl_search_core.mdp.SelfLoops` (:class:`TabularMDP`); see
+:func:`split_backup`. The paper's models keep
 most states as they are under some action (the leader's that change no
 assignment, the member's Stay), so this takes 16-25 sweeps where the plain form
 takes 175-210.
@@ -25,9 +26,9 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from functools import partial
 import logging
-from typing import Any
 
-from hrl_search_core.mdp import FactoredMDP, greedy_actions, tie_floor
+from hrl_search_core.mdp import (FactoredMDP, greedy_actions, GreedyBackup, SelfLoops,
+                                 SplitValueBackup, tie_floor, ValueBackup)
 import numpy as np
 from numpy.typing import NDArray
 
@@ -61,9 +62,8 @@ class Solution:
 
 def _greedy(mdp: FactoredMDP, values: NDArray[np.float64], gamma: float
             ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
-    fast: Any = getattr(mdp, 'greedy_backup', None)
-    if fast is not None:
-        new, policy = fast(values, gamma)
+    if isinstance(mdp, GreedyBackup):
+        new, policy = mdp.greedy_backup(values, gamma)
         return np.asarray(new, dtype=np.float64), np.asarray(policy, dtype=np.int64)
     q = mdp.q_backup(values, gamma)
     return q.max(axis=1), greedy_actions(q)
@@ -71,9 +71,8 @@ def _greedy(mdp: FactoredMDP, values: NDArray[np.float64], gamma: float
 
 def _value_backup(mdp: FactoredMDP, values: NDArray[np.float64],
                   out: NDArray[np.float64], gamma: float) -> NDArray[np.float64]:
-    fast: Any = getattr(mdp, 'value_backup', None)
-    if fast is not None:
-        return np.asarray(fast(values, gamma, out=out), dtype=np.float64)
+    if isinstance(mdp, ValueBackup):
+        return np.asarray(mdp.value_backup(values, gamma, out=out), dtype=np.float64)
     return _greedy(mdp, values, gamma)[0]
 
 
@@ -103,15 +102,53 @@ def split_backup(q: NDArray[np.float64], values: NDArray[np.float64],
     return np.maximum(q.max(axis=1), jacobi.max(axis=1))
 
 
+class JacobiGain:
+    """
+    The Jacobi form of a backup for a model whose in-place actions lead to s itself.
+
+    Where an action's post-action state is s, which chance keeps with probability
+    ``stay(s)``, its Jacobi value (:func:`split_backup`) is
+    ``V + (U(s) - V) / (1 - gamma stay(s))`` with U the expectation of ``R + gamma V``
+    over chance. The leader's and the member's split backups both take it from here;
+    the gain ``1 / (1 - gamma stay)`` is kept for the last gamma.
+    """
+
+    def __init__(self, stay: Callable[[], NDArray[np.float64]]) -> None:
+        """
+        Keep the source of the stay probabilities, called on first use.
+
+        :param stay: returns ``stay(s)``, shape (S,).
+        """
+        self._stay = stay
+        self._gain: tuple[float, NDArray[np.float64]] | None = None
+
+    def values(self, post: NDArray[np.float64], values: NDArray[np.float64], gamma: float,
+               out: NDArray[np.float64]) -> NDArray[np.float64]:
+        """
+        Write ``V + (U - V) / (1 - gamma stay)`` into ``out``.
+
+        :param post: U, shape (S,).
+        :param values: V, shape (S,).
+        :param gamma: discount factor in [0, 1).
+        :param out: shape (S,), neither ``post`` nor ``values``.
+        :return: out.
+        """
+        if self._gain is None or self._gain[0] != gamma:
+            self._gain = (gamma, 1.0 / (1.0 - gamma * self._stay()))
+        np.subtract(post, values, out=out)
+        np.multiply(out, self._gain[1], out=out)
+        np.add(out, values, out=out)
+        return out
+
+
 def _split_sweep(mdp: FactoredMDP, gamma: float) -> _Sweep | None:
     """Return ``sweep(values, out) -> V`` in the split form if the model offers it, else None."""
-    fast: Any = getattr(mdp, 'split_value_backup', None)
-    if fast is not None:
-        return lambda values, out: fast(values, gamma, out=out)
-    loops: Any = getattr(mdp, 'self_loop_probabilities', None)
-    if loops is None:
+    if isinstance(mdp, SplitValueBackup):
+        split = mdp
+        return lambda values, out: split.split_value_backup(values, gamma, out=out)
+    if not isinstance(mdp, SelfLoops):
         return None
-    self_loops = np.asarray(loops(), dtype=np.float64)
+    self_loops = np.asarray(mdp.self_loop_probabilities(), dtype=np.float64)
     return lambda values, out: split_backup(mdp.q_backup(values, gamma), values, self_loops,
                                             gamma)
 

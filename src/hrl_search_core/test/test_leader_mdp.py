@@ -41,10 +41,10 @@ def test_reward_by_hand():
     state = LeaderState.from_strings('111', '20', '111', '10', '011')
     expected = (1 * math.e ** 1 + 2 * math.e ** 3 - 3 * math.e ** 1 + 4 * math.e ** 1
                 - 5 * math.e ** 1 - 6 * math.e ** 1)
-    assert mdp.reward(state) == pytest.approx(expected)
+    assert mdp.state_reward(state) == pytest.approx(expected)
     # A failed agent on standby is not penalised (reading of the standby term).
     failed = LeaderState.from_strings('011', '20', '111', '10', '011')
-    assert mdp.reward(failed) == pytest.approx(
+    assert mdp.state_reward(failed) == pytest.approx(
         math.e + 2 * math.e ** 2 - 3 + 4 * math.e - 5 * math.e - 6 * math.e)
 
 
@@ -52,7 +52,7 @@ def test_transition_rows_sum_to_one_and_match_backup(small):
     rng = np.random.default_rng(0)
     values = rng.normal(size=small.n_states)
     q = small.q_backup(values, 0.9)
-    target = small.reward_table + 0.9 * values
+    target = small.state_rewards() + 0.9 * values
     for action in range(small.n_actions):
         src, dst, prob = small.transition_entries(action)
         rows = np.bincount(src, weights=prob, minlength=small.n_states)
@@ -91,7 +91,7 @@ def test_sample_step_matches_transition_entries(small):
     np.add.at(exact, dst, prob)
     empirical = np.bincount(nxt, minlength=small.n_states) / n
     assert np.abs(empirical - exact).max() < 0.005
-    np.testing.assert_array_equal(rewards, small.reward_table[nxt])
+    np.testing.assert_array_equal(rewards, small.state_rewards()[nxt])
 
 
 def test_sample_step_deterministic_for_seed(small):

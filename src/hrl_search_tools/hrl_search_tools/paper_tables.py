@@ -108,27 +108,21 @@ def _table3(state: LeaderState) -> str:
 
 def _effect(state: LeaderState, action: int, mdp: LeaderMDP) -> tuple[tuple[int, ...], ...]:
     """Return the (C, Sb) an action sets, 1-based C."""
-    p, r = mdp.n_agents, mdp.n_partitions
-    c, sb = list(state.assigned), list(state.standby)
-    if action < p * r:
-        c[action // r], sb[action // r] = action % r + 1, 1
-    elif action < p * r + p:
-        sb[action - p * r] = 0
-    return tuple(c), tuple(sb)
+    after = mdp.after_action(state, action)
+    return after.assigned, after.standby
 
 
 def _steps_of_change(start: LeaderState, end: LeaderState, mdp: LeaderMDP) -> set[int]:
     """Single actions that are one step of the change start -> end of (C, Sb)."""
-    p, r = mdp.n_agents, mdp.n_partitions
     here = (start.assigned, start.standby)
     if (end.assigned, end.standby) == here:
         return {a for a in range(mdp.n_actions) if _effect(start, a, mdp) == here}
     steps = set()
-    for i in range(p):
+    for i in range(mdp.n_agents):
         if end.assigned[i] != start.assigned[i]:
-            steps.add(i * r + end.assigned[i] - 1)
+            steps.add(int(mdp.assign_actions[i, end.assigned[i] - 1]))
         if start.standby[i] == 1 and end.standby[i] == 0:
-            steps.add(p * r + i)
+            steps.add(int(mdp.standby_actions[i]))
     return steps
 
 
@@ -138,8 +132,8 @@ def _name(mdp: LeaderMDP, state: LeaderState, action: int) -> str:
 
 
 def _most_likely_next(mdp: LeaderMDP, index: int, action: int) -> LeaderState:
-    src, dst, prob = mdp.transition_entries(action, np.array([index]))
-    return mdp.decode(int(dst[int(np.argmax(prob))]))
+    outcomes = mdp.transition(mdp.decode(index), action)
+    return max(outcomes, key=lambda outcome: outcome[1])[0]
 
 
 def leader_cases(seed: int = Q_TRAINING['seed']) -> list[CaseResult]:
