@@ -62,7 +62,7 @@ class LeaderMDP(LeaderModel):
         return self.kernel.split_value_backup(values, gamma, out)
 
     def stay_probabilities(self) -> NDArray[np.float64]:
-        """Return ``P(s' = x | x)`` per post-action state (:meth:`LeaderKernel.stay_probabilities`)."""
+        """Return ``P(s' = x | x)`` per post-action state, see :class:`LeaderKernel`."""
         return self.kernel.stay_probabilities()
 
     def expect(self, next_values: NDArray[np.float64], support: bool = False

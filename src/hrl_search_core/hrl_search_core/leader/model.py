@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import enum
 import itertools
 import math
-from typing import NamedTuple, TYPE_CHECKING
+from typing import NamedTuple, Self, TYPE_CHECKING
 
 from hrl_search_core.mdp import ravel, unravel
 from hrl_search_core.vocabulary import BlockStatus
@@ -305,7 +305,7 @@ class LeaderModel:
         """Index of mu_sb_i (agent i on standby), 0-based [i]."""
 
     @classmethod
-    def for_building(cls, building: Building, params: LeaderParams | None = None) -> LeaderModel:
+    def for_building(cls, building: Building, params: LeaderParams | None = None) -> Self:
         """
         Build the model for a building: p robots, r partitions, q survivors.
 
