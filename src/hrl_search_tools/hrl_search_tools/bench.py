@@ -31,7 +31,8 @@ import sys
 import time
 from typing import Any
 
-from hrl_search_core.mdp import greedy_actions
+from hrl_search_core.leader import LeaderMDP
+from hrl_search_core.mdp import greedy_actions, SparseTransitions
 from hrl_search_core.solvers import DEFAULT_GAMMA, value_iteration
 import numpy as np
 
@@ -60,8 +61,6 @@ def _peak_mb() -> float:
 
 
 def _leader_case(p: int, r: int, q: int, with_toolbox: bool) -> dict[str, Any]:
-    from hrl_search_core.leader_mdp import LeaderMDP
-
     mdp = LeaderMDP(p, r, q)
     # Counted first: its buffers are freed before the solve's, so peak_mb is the larger
     # of the two, not their sum.
@@ -86,7 +85,7 @@ def _leader_case(p: int, r: int, q: int, with_toolbox: bool) -> dict[str, Any]:
     return row
 
 
-def _toolbox(mdp: Any, policy: np.ndarray, plain_policy: np.ndarray, solver_s: float,
+def _toolbox(mdp: LeaderMDP, policy: np.ndarray, plain_policy: np.ndarray, solver_s: float,
              plain_s: float) -> dict[str, Any]:
     import mdptoolbox.mdp
     import scipy.sparse
@@ -137,13 +136,13 @@ def _toolbox(mdp: Any, policy: np.ndarray, plain_policy: np.ndarray, solver_s: f
 
 def _member_case() -> dict[str, Any]:
     from hrl_search_core.building import load_building
-    from hrl_search_core.member_mdp import MemberMDP
+    from hrl_search_core.member import MemberMDP
 
-    mdp: Any = MemberMDP(load_building())
+    mdp = MemberMDP(load_building())
     start = time.perf_counter()
     sol = value_iteration(mdp, DEFAULT_GAMMA, tol=1e-6, with_q=False)
     solver_s = time.perf_counter() - start
-    transitions = mdp.n_transitions() if hasattr(mdp, 'n_transitions') else None
+    transitions = mdp.n_transitions() if isinstance(mdp, SparseTransitions) else None
     return {'model': 'member', 'size': {'building': 'paper-fig3'}, 'states': mdp.n_states,
             'actions': mdp.n_actions, 'transitions': transitions,
             'solver_s': round(solver_s, 4), 'sweeps': sol.sweeps,
@@ -152,7 +151,6 @@ def _member_case() -> dict[str, Any]:
 
 
 def _learner_case() -> list[dict[str, Any]]:
-    from hrl_search_core.leader_mdp import LeaderMDP
     from hrl_search_core.learners import EpsilonSchedule, LearnerConfig, QLearner, train_batch
 
     mdp = LeaderMDP(3, 2, 2)
