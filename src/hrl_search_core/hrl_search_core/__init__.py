@@ -1,7 +1,10 @@
 """
 The hrl_search decision layer, pure numpy: no rclpy, no pybullet.
 
-Modules: ``building`` (building files and move rules), ``mdp`` (the interface of the
-models), ``leader_mdp`` and ``member_mdp`` (the paper's models), ``solvers`` (value and
-policy iteration), ``learners`` (Q-learning, eq. 7 and eq. 8), ``qtable_io`` (Q-table files).
+Modules (``docs/architecture.md`` has a paragraph on each): ``vocabulary`` (the shared
+terms), ``building`` (building files and move rules), ``mdp`` (the model contract),
+``leader`` and ``member`` (the paper's models, each a package: model, kernel, sampler),
+``solvers`` (value and policy iteration), ``learners`` (Q-learning, eq. 7 and eq. 8),
+``team``, ``leader_policy``, ``member_agent``, ``member_health``, ``policy_cache``,
+``qtable_io`` (Q-table files).
 """

@@ -32,7 +32,7 @@ import time
 from typing import Any
 
 from hrl_search_core.leader import LeaderMDP
-from hrl_search_core.mdp import greedy_actions, SparseTransitions
+from hrl_search_core.mdp import greedy_actions, MDPModel, SparseTransitions
 from hrl_search_core.solvers import DEFAULT_GAMMA, value_iteration
 import numpy as np
 
@@ -56,6 +56,11 @@ def _fastest(run: Callable[[], Any], repeats: int) -> tuple[float, Any]:
     return best, result
 
 
+def _sizes(mdp: MDPModel[Any]) -> dict[str, int]:
+    """Return a row's sizes; typed on the contract, so mypy checks that both models meet it."""
+    return {'states': mdp.n_states, 'actions': mdp.n_actions}
+
+
 def _peak_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
@@ -70,8 +75,7 @@ def _leader_case(p: int, r: int, q: int, with_toolbox: bool) -> dict[str, Any]:
         lambda: value_iteration(mdp, DEFAULT_GAMMA, tol=1e-6, with_q=False), repeats)
     row: dict[str, Any] = {
         'model': 'leader', 'size': {'agents': p, 'partitions': r, 'goals': q},
-        'states': mdp.n_states, 'actions': mdp.n_actions,
-        'transitions': transitions, 'factor_entries': mdp.n_factor_entries,
+        **_sizes(mdp), 'transitions': transitions, 'factor_entries': mdp.n_factor_entries,
         'solver_s': round(solver_s, 4), 'sweeps': sol.sweeps, 'converged': sol.converged,
         'split_self_loops': sol.split_self_loops, 'runs': repeats}
     if with_toolbox:
@@ -143,8 +147,8 @@ def _member_case() -> dict[str, Any]:
     sol = value_iteration(mdp, DEFAULT_GAMMA, tol=1e-6, with_q=False)
     solver_s = time.perf_counter() - start
     transitions = mdp.n_transitions() if isinstance(mdp, SparseTransitions) else None
-    return {'model': 'member', 'size': {'building': 'paper-fig3'}, 'states': mdp.n_states,
-            'actions': mdp.n_actions, 'transitions': transitions,
+    return {'model': 'member', 'size': {'building': 'paper-fig3'}, **_sizes(mdp),
+            'transitions': transitions,
             'solver_s': round(solver_s, 4), 'sweeps': sol.sweeps,
             'converged': sol.converged, 'split_self_loops': sol.split_self_loops,
             'peak_mb': round(_peak_mb(), 1)}
