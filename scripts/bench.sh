@@ -1,6 +1,15 @@
 #!/usr/bin/env bash
-# Solver and learner benchmarks (JSON lines); pymdptoolbox is installed for this only.
+# Benchmarks, one JSON object per line:
+#   scripts/bench.sh solver [--quick]   solvers (against pymdptoolbox) and learners
 set -euo pipefail
 source "$(dirname "$0")/lib/env.sh"
-pip install -q -r "$(dirname "$0")/../ros_ws/requirements-bench.txt"
-exec python -m hrl_search_tools.bench "$@"
+command=${1:-}
+case "$command" in
+  solver)
+    # pymdptoolbox is installed for this benchmark only.
+    pip install -q -r "$(dirname "$0")/../ros_ws/requirements-bench.txt"
+    exec python -m hrl_search_tools.bench "$@" ;;
+  *)
+    sed -n '2,3p' "$0" | sed 's/^# \{0,1\}//' >&2
+    exit 2 ;;
+esac
