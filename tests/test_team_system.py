@@ -17,7 +17,7 @@ import time
 
 from harness import executable, Processes
 from hrl_search_core.building import load_building
-from hrl_search_core.member_mdp import MemberMDP
+from hrl_search_core.member import MemberMDP
 from hrl_search_core.policy_cache import default_cache_dir, member_values
 from hrl_search_core.qtable_io import load_qtable, save_qtable
 from hrl_search_msgs.msg import Assignment, BlockStatus, GroundTruth, RobotState, TeamState

@@ -15,8 +15,8 @@ from dataclasses import replace
 
 from hrl_search_core.building import BlockId
 from hrl_search_core.mdp import tie_floor
-from hrl_search_core.member_mdp import MemberMDP
-from hrl_search_core.member_mdp import MemberState
+from hrl_search_core.member import MemberMDP
+from hrl_search_core.member import MemberState
 from hrl_search_core.vocabulary import BlockStatus, Move
 import numpy as np
 from numpy.typing import NDArray

@@ -17,9 +17,9 @@ from pathlib import Path
 import tempfile
 
 from hrl_search_core.building import Building
-from hrl_search_core.leader_mdp import LeaderMDP
+from hrl_search_core.leader import LeaderMDP
 from hrl_search_core.learners import EpsilonSchedule, LearnerConfig, train_batch
-from hrl_search_core.member_mdp import MemberMDP
+from hrl_search_core.member import MemberMDP
 from hrl_search_core.solvers import DEFAULT_GAMMA, value_iteration
 import numpy as np
 from numpy.typing import NDArray

@@ -2,7 +2,7 @@
 
 import math
 
-from hrl_search_core.leader_mdp import LeaderMDP, LeaderParams, LeaderState
+from hrl_search_core.leader import LeaderMDP, LeaderParams, LeaderState
 from hrl_search_core.mdp import greedy_actions
 from hrl_search_core.solvers import split_backup, value_iteration
 import numpy as np

@@ -1,7 +1,7 @@
 """The leader's decisions: MDP state from the team, only actions that can be carried out."""
 
 from hrl_search_core.building import load_building
-from hrl_search_core.leader_mdp import LeaderMDP
+from hrl_search_core.leader import LeaderMDP
 from hrl_search_core.leader_policy import LeaderPolicy
 from hrl_search_core.team import Team
 from hrl_search_core.vocabulary import BlockStatus, Health, Reason, RobotMode

@@ -1,6 +1,6 @@
 """Tests of eq. (7), eq. (8), the per-step learner and the batch trainer."""
 
-from hrl_search_core.leader_mdp import LeaderMDP
+from hrl_search_core.leader import LeaderMDP
 from hrl_search_core.learners import (_argmax_rows, EpsilonSchedule, LearnerConfig,
                                       q_learning_update, QLearner, train_batch, value_update)
 from hrl_search_core.solvers import TabularMDP, value_iteration

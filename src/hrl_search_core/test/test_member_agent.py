@@ -1,11 +1,11 @@
 """Tests of the member agent helper: folding observations and choosing moves."""
 
 from hrl_search_core.building import load_building
+from hrl_search_core.member import MemberMDP
+from hrl_search_core.member import MemberState
 from hrl_search_core.member_agent import MemberAgent
 from hrl_search_core.member_agent import MemberObservation
 from hrl_search_core.member_agent import preferred_action
-from hrl_search_core.member_mdp import MemberMDP
-from hrl_search_core.member_mdp import MemberState
 from hrl_search_core.vocabulary import Move
 import numpy as np
 import pytest

@@ -3,9 +3,9 @@
 from hrl_search_core.building import load_building
 from hrl_search_core.building import parse_building
 from hrl_search_core.mdp import greedy_actions
-from hrl_search_core.member_mdp import MemberMDP
-from hrl_search_core.member_mdp import MemberParams
-from hrl_search_core.member_mdp import MemberState
+from hrl_search_core.member import MemberMDP
+from hrl_search_core.member import MemberParams
+from hrl_search_core.member import MemberState
 from hrl_search_core.solvers import split_backup, value_iteration
 import numpy as np
 import pytest

@@ -1,6 +1,6 @@
 """Tests of value and policy iteration."""
 
-from hrl_search_core.leader_mdp import LeaderMDP
+from hrl_search_core.leader import LeaderMDP
 from hrl_search_core.solvers import (policy_iteration, split_backup, TabularMDP,
                                      value_iteration)
 import numpy as np

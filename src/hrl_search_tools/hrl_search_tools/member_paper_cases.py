@@ -31,11 +31,11 @@ from hrl_search_core.building import load_building
 from hrl_search_core.learners import EpsilonSchedule
 from hrl_search_core.learners import LearnerConfig
 from hrl_search_core.learners import train_batch
+from hrl_search_core.member import MemberMDP
+from hrl_search_core.member import MemberParams
+from hrl_search_core.member import MemberState
 from hrl_search_core.member_agent import preferred_action
 from hrl_search_core.member_agent import STAY
-from hrl_search_core.member_mdp import MemberMDP
-from hrl_search_core.member_mdp import MemberParams
-from hrl_search_core.member_mdp import MemberState
 from hrl_search_core.policy_cache import default_cache_dir, member_values
 from hrl_search_core.solvers import DEFAULT_GAMMA
 from hrl_search_tools.paper_case import CaseResult

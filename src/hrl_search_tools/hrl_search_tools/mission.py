@@ -25,8 +25,8 @@ import time
 from ament_index_python.packages import get_package_prefix
 from hrl_search_core.building import Building, BuildingError, default_building_path
 from hrl_search_core.building import load_building
-from hrl_search_core.leader_mdp import LeaderMDP
-from hrl_search_core.member_mdp import MemberMDP
+from hrl_search_core.leader import LeaderMDP
+from hrl_search_core.member import MemberMDP
 from hrl_search_core.policy_cache import default_cache_dir, leader_q, member_values
 from hrl_search_msgs.msg import Assignment, BlockStatus, GroundTruth
 from hrl_search_tools.map_picture import draw_map

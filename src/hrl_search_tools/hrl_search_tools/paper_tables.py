@@ -39,7 +39,7 @@ import json
 import sys
 
 from hrl_search_core.building import load_building
-from hrl_search_core.leader_mdp import LeaderMDP, LeaderState
+from hrl_search_core.leader import LeaderMDP, LeaderState
 from hrl_search_core.learners import EpsilonSchedule, LearnerConfig, train_batch
 from hrl_search_core.mdp import greedy_actions, tie_floor
 from hrl_search_core.solvers import DEFAULT_GAMMA, value_iteration

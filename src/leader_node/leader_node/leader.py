@@ -7,7 +7,7 @@ from pathlib import Path
 import sys
 
 from hrl_search_core.building import Building, load_building
-from hrl_search_core.leader_mdp import LeaderMDP
+from hrl_search_core.leader import LeaderMDP
 from hrl_search_core.leader_policy import LeaderPolicy
 from hrl_search_core.node_help import node_help, wants_help
 from hrl_search_core.policy_cache import default_cache_dir, LEADER_POLICIES, leader_q

@@ -9,9 +9,9 @@ import threading
 from builtin_interfaces.msg import Time
 from hrl_search_core.building import load_building
 from hrl_search_core.learners import EpsilonSchedule, LearnerConfig, QLearner
+from hrl_search_core.member import MemberMDP
 from hrl_search_core.member_agent import MemberAgent, MemberObservation
 from hrl_search_core.member_health import HealthConfig, HealthMonitor
-from hrl_search_core.member_mdp import MemberMDP
 from hrl_search_core.node_help import node_help, wants_help
 from hrl_search_core.policy_cache import default_cache_dir, member_values
 from hrl_search_core.qtable_io import load_qtable, QTableError, save_qtable
