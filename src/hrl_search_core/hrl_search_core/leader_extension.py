@@ -19,7 +19,7 @@ and a standby one (``sb_i = 0``) search nothing, "a lost robot's partition needs
 searcher" when an open goal is likely there. ``e^n - 1`` is 0 when every open goal is
 covered, in the exponential form of the paper's other terms. The transitions are the
 paper's Fig. 2 unchanged; the paper tables (``scripts/paper_tables.sh``) keep the
-paper's own :class:`~hrl_search_core.leader_mdp.LeaderMDP`.
+paper's own :class:`~hrl_search_core.leader.LeaderMDP`.
 
 The weight: an uncovered goal costs ``lambda_7 (e - 1)`` per step, which must outweigh
 what the paper's terms gain by keeping every robot out of a hostile partition
@@ -34,7 +34,7 @@ from dataclasses import dataclass
 import math
 
 from hrl_search_core.building import Building
-from hrl_search_core.leader_mdp import LeaderMDP, LeaderParams
+from hrl_search_core.leader import LeaderMDP, LeaderParams
 import numpy as np
 from numpy.typing import NDArray
 
@@ -110,9 +110,9 @@ class TeamLeaderMDP(LeaderMDP):
         p, r, q = self.n_agents, self.n_partitions, self.n_goals
         ctx = np.indices((2,) * p + (2,) * p + (r,) * p + (2,) * q)
         n = self.uncovered_goals(ctx[:p], ctx[p:2 * p], ctx[2 * p:3 * p], ctx[3 * p:])
-        penalty = self._placed(weight * (np.exp(n) - 1.0),
-                               self._a_ax + self._sb_ax + self._c_ax + self._g_ax)
-        return (table.reshape(self.dims) - penalty).reshape(-1)
+        penalty = self.placed(weight * (np.exp(n) - 1.0),
+                               self.a_axes + self.sb_axes + self.c_axes + self.g_axes)
+        return (table.reshape(self.shape) - penalty).reshape(-1)
 
 
 def team_leader_mdp(building: Building, params: TeamLeaderParams | None = None

@@ -21,9 +21,10 @@ from __future__ import annotations
 
 import math
 
-from hrl_search_core.leader_mdp import LeaderMDP, LeaderState
+from hrl_search_core.leader import ActionKind, LeaderMDP, LeaderState
 from hrl_search_core.mdp import greedy_actions
-from hrl_search_core.team import Order, Reason, RobotMode, Team
+from hrl_search_core.team import Order, Team
+from hrl_search_core.vocabulary import Reason, RobotMode
 import numpy as np
 from numpy.typing import NDArray
 
@@ -68,7 +69,7 @@ class LeaderPolicy:
 
     def possible(self, team: Team, now_s: float) -> NDArray[np.bool_]:
         """Return which actions can be carried out at sim time ``now_s`` [s], shape (A,)."""
-        p, r = self.mdp.n_agents, self.mdp.n_partitions
+        r = self.mdp.n_partitions
         mask = np.zeros(self.mdp.n_actions, dtype=bool)
         mask[self.mdp.noop] = True
         state = self.state(team)
@@ -78,9 +79,9 @@ class LeaderPolicy:
             if self._dwelling(robot.name, now_s, state):
                 continue
             working = robot.mode is RobotMode.WORKING
-            for j in range(1, r + 1):
-                mask[i * r + j - 1] = not working or robot.partition != j
-            mask[p * r + i] = working
+            for j in range(r):
+                mask[self.mdp.assign_actions[i, j]] = not working or robot.partition != j + 1
+            mask[self.mdp.standby_actions[i]] = working
         return mask
 
     def _dwelling(self, name: str, now_s: float, state: LeaderState) -> bool:
@@ -101,16 +102,16 @@ class LeaderPolicy:
         state = self.state(team)
         values = np.where(self.possible(team, now_s), self.q[self.mdp.encode(state)], -np.inf)
         action = int(greedy_actions(values[np.newaxis, :])[0])
-        p, r = self.mdp.n_agents, self.mdp.n_partitions
+        kind, agent, partition = self.mdp.decode_action(action)
         names = list(team.robots)
         detail = f'policy action {self.mdp.action_name(action)}'
-        if action < p * r:
-            name, partition = names[action // r], action % r + 1
-            team.assign(name, partition)
+        if kind is ActionKind.ASSIGN:
+            name = names[agent]
+            team.assign(name, partition + 1)
             self._ordered_at[name] = (now_s, state.working, state.goals)
-            return action, [Order(name, partition, False, Reason.POLICY, detail)]
-        if action < p * r + p:
-            name = names[action - p * r]
+            return action, [Order(name, partition + 1, False, Reason.POLICY, detail)]
+        if kind is ActionKind.STANDBY:
+            name = names[agent]
             self._ordered_at[name] = (now_s, state.working, state.goals)
             return action, [team.stand_by(name, detail)]
         return action, []

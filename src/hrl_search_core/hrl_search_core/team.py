@@ -17,49 +17,22 @@ healthy heartbeat arrives after the failure. These are the only rules: every oth
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-import enum
 import math
 
 from hrl_search_core.building import BlockId, Building, goal_found_at
-
-
-class Health(enum.IntEnum):
-    """A member's self-reported health (Heartbeat.HEALTH_*)."""
-
-    UNKNOWN = 0
-    OK = 1
-    LOW_FUEL = 2
-    FAULT = 3
-
-
-class RobotMode(enum.IntEnum):
-    """The leader's view of a robot (RobotState.STATE_*)."""
-
-    UNKNOWN = 0
-    WORKING = 1
-    STANDBY = 2
-
-
-class Reason(enum.IntEnum):
-    """Why an order was given (Assignment.REASON_*)."""
-
-    UNKNOWN = 0
-    INITIAL = 1
-    POLICY = 2
-    HEARTBEAT_LOST = 3
-    FAULT = 4
-    LOW_FUEL = 5
-    RECOVERED = 6
-    REASSIGNED = 7
-    """Not given any more (the policy covers a lost robot's partition); kept for the message."""
-
+from hrl_search_core.vocabulary import BlockStatus, Health, Reason, RobotMode
 
 ORDER_SOURCES = {
     Reason.UNKNOWN: 'unknown', Reason.INITIAL: 'rule-initial', Reason.POLICY: 'policy',
     Reason.HEARTBEAT_LOST: 'rule-heartbeat', Reason.FAULT: 'rule-fault',
     Reason.LOW_FUEL: 'rule-low-fuel', Reason.RECOVERED: 'rule-recovered',
     Reason.REASSIGNED: 'rule-reassigned'}
-"""Source of an order by its reason: the leader's policy, or which rule of the paper."""
+"""
+Source of an order by its reason: the leader's policy, or which rule of the paper.
+
+``REASSIGNED`` is not given any more (the policy covers a lost robot's partition); it
+stays in the message definition.
+"""
 
 
 def order_source(reason: Reason | int) -> str:
@@ -73,14 +46,6 @@ def order_source(reason: Reason | int) -> str:
         return ORDER_SOURCES[Reason(reason)]
     except ValueError:
         return 'unknown'
-
-
-class BlockStatus(enum.IntEnum):
-    """Status of a block or partition, as in the paper (Bc, B)."""
-
-    UNKNOWN = 0
-    FRIENDLY = 1
-    HAZARDOUS = 2
 
 
 @dataclass(frozen=True)

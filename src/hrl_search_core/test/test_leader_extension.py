@@ -4,7 +4,7 @@ import functools
 
 from hrl_search_core.building import load_building
 from hrl_search_core.leader_extension import team_leader_mdp, TeamLeaderMDP, TeamLeaderParams
-from hrl_search_core.leader_mdp import LeaderMDP, LeaderParams, LeaderState
+from hrl_search_core.leader import LeaderMDP, LeaderParams, LeaderState
 from hrl_search_core.leader_policy import LeaderPolicy
 from hrl_search_core.policy_cache import leader_q
 from hrl_search_core.team import BlockStatus, Health, Reason, Team
@@ -22,7 +22,7 @@ def live_policy_q(kind: str) -> np.ndarray:
 def test_the_weight_zero_model_is_the_papers() -> None:
     paper = LeaderMDP.for_building(BUILDING)
     zero = team_leader_mdp(BUILDING, TeamLeaderParams(lambda_goal_cover=0.0))
-    assert np.array_equal(paper.reward_table, zero.reward_table)
+    assert np.array_equal(paper.state_rewards(), zero.state_rewards())
     assert paper.goal_partitions == zero.goal_partitions == (1, 0)  # goal 1 in partition 2
 
 
@@ -33,7 +33,7 @@ def test_goal_cover_penalises_open_goals_without_a_searcher() -> None:
 
     def extra(*digits: str) -> float:
         state = LeaderState.from_strings(*digits)
-        return mdp.reward(state) - paper.reward(state)
+        return mdp.state_reward(state) - paper.state_reward(state)
 
     assert extra('111', '00', '112', '00', '111') == pytest.approx(0.0)
     # member_3 (partition 2) lost: goal 1, likely in partition 2, has no searcher.

@@ -3,10 +3,9 @@
 from hrl_search_core.building import load_building
 from hrl_search_core.building import parse_building
 from hrl_search_core.mdp import greedy_actions
-from hrl_search_core.member_mdp import MemberMDP
-from hrl_search_core.member_mdp import MemberParams
-from hrl_search_core.member_mdp import MemberState
-from hrl_search_core.member_paper_cases import paper_goal_likelihood
+from hrl_search_core.member import MemberMDP
+from hrl_search_core.member import MemberParams
+from hrl_search_core.member import MemberState
 from hrl_search_core.solvers import split_backup, value_iteration
 import numpy as np
 import pytest
@@ -40,9 +39,15 @@ LEFT, RIGHT, STRAIGHT, BACK, STAY = range(5)
 
 @pytest.fixture(scope='module')
 def paper() -> MemberMDP:
-    # The paper's member model: goal k at survivor k's block (the live team reads priors).
+    # The paper's member model (as hrl_search_tools.member_paper_cases.paper_goal_likelihood):
+    # goal k at survivor k's block; the live team reads priors.
     building = load_building()
-    return MemberMDP(building, MemberParams(goal_likelihood=paper_goal_likelihood(building)))
+    likelihood = tuple(
+        tuple(tuple(1.0 if (p, b) == survivor else 0.0
+                    for b in range(1, building.blocks_per_partition + 1))
+              for p in range(1, building.n_partitions + 1))
+        for survivor in building.survivors)
+    return MemberMDP(building, MemberParams(goal_likelihood=likelihood))
 
 
 def row(text: str) -> MemberState:

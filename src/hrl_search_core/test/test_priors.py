@@ -5,8 +5,8 @@ from pathlib import Path
 from hrl_search_core.building import (
     embedded_building_path, goal_found_at, likely_partition, load_building, parse_building)
 from hrl_search_core.leader_extension import team_leader_mdp
-from hrl_search_core.leader_mdp import LeaderMDP
-from hrl_search_core.member_mdp import MemberMDP
+from hrl_search_core.leader import LeaderMDP
+from hrl_search_core.member import MemberMDP
 from hrl_search_core.policy_cache import building_key
 import numpy as np
 import pytest
@@ -27,7 +27,7 @@ def test_the_models_do_not_change_when_only_the_truth_does() -> None:
     for make in (LeaderMDP.for_building, team_leader_mdp):
         a, b = make(paper), make(moved)
         assert a.goal_partitions == b.goal_partitions
-        assert np.array_equal(a.reward_table, b.reward_table)
+        assert np.array_equal(a.state_rewards(), b.state_rewards())
     assert np.array_equal(MemberMDP(paper).goal_likelihood, MemberMDP(moved).goal_likelihood)
 
 

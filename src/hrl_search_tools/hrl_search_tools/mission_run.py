@@ -36,11 +36,11 @@ from ament_index_python.packages import get_package_prefix
 from hrl_search_core.building import Building, BuildingError, default_building_path
 from hrl_search_core.building import load_building
 from hrl_search_core.leader_extension import team_leader_mdp
-from hrl_search_core.member_mdp import MemberMDP
+from hrl_search_core.member import MemberMDP
 from hrl_search_core.policy_cache import default_cache_dir, leader_q, member_values
 from hrl_search_core.team import order_source
 from hrl_search_msgs.msg import Assignment, BlockStatus, GroundTruth
-from hrl_search_sim.map_picture import draw_map
+from hrl_search_tools.map_picture import draw_map
 from hrl_search_tools.mission import Interrupts
 from hrl_search_tools.mission_log import BadTruth, make_truth, MissionLog, Truth
 import rclpy
