@@ -111,7 +111,7 @@ class TeamLeaderMDP(LeaderMDP):
         ctx = np.indices((2,) * p + (2,) * p + (r,) * p + (2,) * q)
         n = self.uncovered_goals(ctx[:p], ctx[p:2 * p], ctx[2 * p:3 * p], ctx[3 * p:])
         penalty = self.placed(weight * (np.exp(n) - 1.0),
-                               self.a_axes + self.sb_axes + self.c_axes + self.g_axes)
+                              self.a_axes + self.sb_axes + self.c_axes + self.g_axes)
         return (table.reshape(self.shape) - penalty).reshape(-1)
 
 

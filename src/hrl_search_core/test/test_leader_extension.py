@@ -3,8 +3,8 @@
 import functools
 
 from hrl_search_core.building import load_building
-from hrl_search_core.leader_extension import team_leader_mdp, TeamLeaderMDP, TeamLeaderParams
 from hrl_search_core.leader import LeaderMDP, LeaderParams, LeaderState
+from hrl_search_core.leader_extension import team_leader_mdp, TeamLeaderMDP, TeamLeaderParams
 from hrl_search_core.leader_policy import LeaderPolicy
 from hrl_search_core.policy_cache import leader_q
 from hrl_search_core.team import BlockStatus, Health, Reason, Team

@@ -4,8 +4,8 @@ from pathlib import Path
 
 from hrl_search_core.building import (
     embedded_building_path, goal_found_at, likely_partition, load_building, parse_building)
-from hrl_search_core.leader_extension import team_leader_mdp
 from hrl_search_core.leader import LeaderMDP
+from hrl_search_core.leader_extension import team_leader_mdp
 from hrl_search_core.member import MemberMDP
 from hrl_search_core.policy_cache import building_key
 import numpy as np
