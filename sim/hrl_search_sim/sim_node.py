@@ -97,7 +97,6 @@ class SimNode(Node):
         self._sim_time_s = 0.0
         self._next_frame_s = self._next_step_s = self._next_battery_s = 0.0
         self._moves = dict.fromkeys(self._names, 0)
-        self._hung: set[str] = set()
         self._in_transit: dict[str, tuple[float, Move]] = {}
         """Robot -> (sim time it arrives, the move it is making)."""
         self._awaiting: dict[str, float] = {}
@@ -169,8 +168,7 @@ class SimNode(Node):
             sent = self._awaiting.get(name)
             if sent is not None and self._sim_time_s - sent < self._reply_timeout_s:
                 continue  # a frame a robot answers after its next one would be ambiguous
-            if (self._world.robot_state(name).alive and name not in self._hung
-                    and name not in self._in_transit):
+            if self._world.model.sees(name) and name not in self._in_transit:
                 self._awaiting[name] = self._sim_time_s
                 self._image_pubs[name].publish(
                     image_to_msg(self._world.render(name), stamp, f'{name}/camera'))
@@ -189,7 +187,7 @@ class SimNode(Node):
                 f'{message.robot_name!r}, action {message.action}); '
                 f'{self.dropped_messages} dropped so far', throttle_duration_sec=WARN_THROTTLE_S)
             return
-        if robot in self._hung or robot in self._in_transit:
+        if not self._world.model.sees(robot) or robot in self._in_transit:
             return  # a hung robot executes nothing; one on its way finishes its move first
         self._awaiting.pop(robot, None)
         self._moves[robot] += 1
@@ -210,7 +208,6 @@ class SimNode(Node):
             self._world.destroy(robot)
         elif fault == InjectFault.Request.FAULT_FREEZE:
             self._world.freeze(robot)
-            self._hung.add(robot)
         elif fault == InjectFault.Request.FAULT_DRAIN_BATTERY:
             self._world.drain_battery(robot)
         elif fault == InjectFault.Request.FAULT_SENSOR:

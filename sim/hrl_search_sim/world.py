@@ -16,6 +16,11 @@ Robots do not drive: a move is a jump of one block, following
 stepping; :meth:`BurningBuildingWorld.step` advances time (fire spread and
 destruction) and the sim node decides how many steps a second of sim time is.
 
+The dynamics and the block truth are not this module's: they are
+:class:`hrl_search_core.world_model.WorldModel`'s, which this world steps and
+renders (flames where it burns, wrecks where it destroyed a robot, bodies
+where its robots are), so the headless missions run the very same world.
+
 Layout of a block (seen from above, +y is Straight, one block is
 ``block_size`` metres square)::
 
@@ -40,6 +45,8 @@ import enum
 import math
 
 from hrl_search_core.building import BlockId, Building, Move
+from hrl_search_core.world_model import (
+    DynamicsParams, RobotState, SensorFault, StepResult, world_seeds, WorldModel)
 import numpy as np
 from numpy.typing import NDArray
 import pybullet as p
@@ -69,14 +76,6 @@ WALL_HEIGHT = 1.2
 WALL_THICKNESS = 0.12
 DOOR_WIDTH = 1.6
 LIGHT_DIRECTION = (0.4, -0.6, 1.0)
-
-
-class SensorFault(enum.IntEnum):
-    """What a robot's camera returns; falsy when the camera works."""
-
-    NONE = 0  # the camera renders the scene
-    NOISE = 1  # frames are uniform random noise, as from a broken cable or sensor
-    BLACK = 2  # frames are black, as from a covered or dead lens
 
 
 class Distractor(enum.Enum):
@@ -153,24 +152,6 @@ class WorldParams:
 
 
 @dataclass(frozen=True)
-class RobotState:
-    """What the world knows about one robot."""
-
-    name: str
-    """Robot name from the building file."""
-    position: BlockId
-    """Block the robot is in, ``(partition, block)``."""
-    energy: float
-    """Battery left [fraction of full, 0..1]."""
-    alive: bool
-    """False once the robot has been destroyed (by fire or by fault injection)."""
-    frozen: bool
-    """True while the robot ignores move commands (fault injection)."""
-    sensor_fault: SensorFault
-    """What its camera returns; ``SensorFault.NONE`` (falsy) when it works."""
-
-
-@dataclass(frozen=True)
 class BlockTruth:
     """The true state of one block."""
 
@@ -198,16 +179,6 @@ class GroundTruth:
     """Every robot's state."""
 
 
-@dataclass(frozen=True)
-class StepResult:
-    """What changed in one :meth:`BurningBuildingWorld.step`."""
-
-    ignited: tuple[BlockId, ...]
-    """Blocks that caught fire in this step, sorted."""
-    destroyed: tuple[str, ...]
-    """Robots the fire destroyed in this step, in building order."""
-
-
 @dataclass
 class _Part:
     """One visual primitive of a compound body, placed relative to the body's origin."""
@@ -223,14 +194,8 @@ class _Part:
 
 @dataclass
 class _Robot:
-    name: str
     index: int
-    position: BlockId
     body: int
-    energy: float = 1.0
-    alive: bool = True
-    frozen: bool = False
-    sensor_fault: SensorFault = SensorFault.NONE
 
 
 @dataclass
@@ -238,7 +203,6 @@ class _Block:
     centre: tuple[float, float]
     light: float
     fire_x: float
-    burning: bool = False
     survivor: bool = False
     distractors: set[Distractor] = field(default_factory=set)
     fire_body: int | None = None
@@ -265,13 +229,15 @@ class BurningBuildingWorld:
         """
         self._building = building
         self._params = params if params is not None else WorldParams()
-        layout_seq, dynamics_seq, noise_seq = np.random.SeedSequence(self._params.seed).spawn(3)
+        layout_seq, dynamics_seq, noise_seq = world_seeds(self._params.seed)
         self._layout_rng = np.random.default_rng(layout_seq)
         self._rng = np.random.default_rng(dynamics_seq)
         self._noise_rng = np.random.default_rng(noise_seq)
-        self._spread = (building.fire_spread_per_step if self._params.fire_spread_per_step is None
-                        else self._params.fire_spread_per_step)
-        self._step = 0
+        self._model = WorldModel(building, DynamicsParams(
+            destroy_probability=self._params.destroy_probability,
+            energy_per_move=self._params.energy_per_move,
+            energy_per_stay=self._params.energy_per_stay,
+            fire_spread_per_step=self._params.fire_spread_per_step), hazards=())
         self._client: bullet_client.BulletClient | None = bullet_client.BulletClient(
             connection_mode=p.DIRECT)
         self._projection = self._client.computeProjectionMatrixFOV(
@@ -288,9 +254,8 @@ class BurningBuildingWorld:
             self._add_survivor(block)
         self._robots: dict[str, _Robot] = {}
         for index, robot in enumerate(building.robots):
-            body = self._add_robot_body(index)
-            self._robots[robot.name] = _Robot(robot.name, index, robot.start, body)
-            self._place_robot(self._robots[robot.name])
+            self._robots[robot.name] = _Robot(index, self._add_robot_body(index))
+            self._place_robot(robot.name)
 
     # -- lifetime --------------------------------------------------------------------------
 
@@ -325,6 +290,11 @@ class BurningBuildingWorld:
         return self._params
 
     @property
+    def model(self) -> WorldModel:
+        """Return the dynamics this world renders (read it; change it through the world)."""
+        return self._model
+
+    @property
     def body_count(self) -> int:
         """Return the number of PyBullet bodies (a few dozen, so rendering stays cheap)."""
         return self._pb.getNumBodies()
@@ -341,17 +311,17 @@ class BurningBuildingWorld:
         :raises KeyError: if there is no such robot.
         :raises RobotDestroyedError: if the robot has been destroyed.
         """
-        robot = self._robot(robot_name)
-        if not robot.alive:
+        state = self._model.robot_state(robot_name)
+        if not state.alive:
             raise RobotDestroyedError(f'robot {robot_name!r} is destroyed and renders nothing')
         shape = (self._params.camera_height, self._params.camera_width, 3)
-        if robot.sensor_fault is SensorFault.BLACK:
+        if state.sensor_fault is SensorFault.BLACK:
             return np.zeros(shape, dtype=np.uint8)
-        if robot.sensor_fault is SensorFault.NOISE:
+        if state.sensor_fault is SensorFault.NOISE:
             return self._noise_rng.integers(0, 256, size=shape, dtype=np.uint8)
-        eye, target = self._camera_pose(robot)
+        eye, target = self._camera_pose(state.position)
         view = self._pb.computeViewMatrix(eye, target, (0.0, 0.0, 1.0))
-        light = self._blocks[robot.position].light
+        light = self._blocks[state.position].light
         _, _, rgba, _, _ = self._pb.getCameraImage(
             self._params.camera_width, self._params.camera_height, view, self._projection,
             renderer=p.ER_TINY_RENDERER, shadow=0, lightDirection=LIGHT_DIRECTION,
@@ -361,12 +331,7 @@ class BurningBuildingWorld:
 
     def move(self, robot_name: str, action: Move | int) -> BlockId:
         """
-        Execute one move command of a robot.
-
-        A move goes one block, by the building's move rules; a move into a wall
-        leaves the robot in place but still costs ``energy_per_move``. Stay
-        costs ``energy_per_stay``. A robot that is destroyed, frozen or out of
-        energy does not move and spends nothing.
+        Execute one move command of a robot in the model and show it.
 
         :param robot_name: a robot of the building.
         :param action: one of :class:`hrl_search_core.building.Move` (1-5).
@@ -374,18 +339,11 @@ class BurningBuildingWorld:
         :raises KeyError: if there is no such robot.
         :raises ValueError: if ``action`` is not 1-5.
         """
-        robot = self._robot(robot_name)
-        action = Move(action)
-        if not robot.alive or robot.frozen or robot.energy <= 0.0:
-            return robot.position
-        params = self._params
-        cost = params.energy_per_stay if action is Move.STAY else params.energy_per_move
-        robot.energy = max(0.0, robot.energy - cost)
-        target = self._building.move(robot.position, action)
-        if target != robot.position:
-            robot.position = target
-            self._place_robot(robot)
-        return robot.position
+        before = self._model.robot_state(robot_name).position
+        after = self._model.move(robot_name, action)
+        if after != before:
+            self._place_robot(robot_name)
+        return after
 
     def place(self, robot_name: str, block: BlockId) -> None:
         """
@@ -393,11 +351,8 @@ class BurningBuildingWorld:
 
         :raises KeyError: if there is no such robot or block.
         """
-        robot = self._robot(robot_name)
-        if block not in self._blocks:
-            raise KeyError(f'no block {block} in building {self._building.name!r}')
-        robot.position = block
-        self._place_robot(robot)
+        self._model.place(robot_name, block)
+        self._place_robot(robot_name)
 
     def robot_state(self, robot_name: str) -> RobotState:
         """
@@ -405,53 +360,35 @@ class BurningBuildingWorld:
 
         :raises KeyError: if there is no such robot.
         """
-        robot = self._robot(robot_name)
-        return RobotState(robot.name, robot.position, robot.energy, robot.alive, robot.frozen,
-                          robot.sensor_fault)
+        return self._model.robot_state(robot_name)
 
     # -- time ------------------------------------------------------------------------------
 
     def step(self) -> StepResult:
         """
-        Advance the world by one step: spread fire, then destroy robots in burning blocks.
-
-        Every block burning at the start of the step ignites each of its
-        not-yet-burning neighbours (``Building.neighbours``: fire passes doors,
-        not walls) with the fire-spread probability; blocks ignited in this
-        step spread only from the next step on. Then every live robot in a
-        burning block is destroyed with ``destroy_probability``.
+        Advance the model by one world step and render what changed.
 
         :return: the blocks ignited and robots destroyed in this step.
         """
-        self._step += 1
-        burning = [block for block in self._building.blocks if self._blocks[block].burning]
-        ignited: set[BlockId] = set()
-        for block in burning:
-            for neighbour in self._building.neighbours(block):
-                draw = self._rng.random()
-                if not self._blocks[neighbour].burning and draw < self._spread:
-                    ignited.add(neighbour)
-        for block in sorted(ignited):
-            self.ignite(block)
-        destroyed = []
-        for robot in self._robots.values():
-            if robot.alive and self._blocks[robot.position].burning:
-                if self._rng.random() < self._params.destroy_probability:
-                    self.destroy(robot.name)
-                    destroyed.append(robot.name)
-        return StepResult(tuple(sorted(ignited)), tuple(destroyed))
+        result = self._model.step(self._rng)
+        for block in result.ignited:
+            self._show_fire(block)
+        for name in result.destroyed:
+            self._show_wreck(name)
+        return result
 
     def ground_truth(self) -> GroundTruth:
         """Return the truth of every block and robot, for evaluation only."""
+        burning = self._model.burning
         blocks = {
             block: BlockTruth(
-                burning=state.burning, survivor=state.survivor,
-                smoke=state.burning or Distractor.SMOKE in state.distractors,
+                burning=block in burning, survivor=state.survivor,
+                smoke=block in burning or Distractor.SMOKE in state.distractors,
                 distractors=tuple(sorted(d.value for d in state.distractors)),
                 light=state.light)
             for block, state in self._blocks.items()}
-        robots = {name: self.robot_state(name) for name in self._robots}
-        return GroundTruth(self._step, blocks, robots)
+        robots = {name: self._model.robot_state(name) for name in self._robots}
+        return GroundTruth(self._model.steps, blocks, robots)
 
     # -- scene edits and fault injection ---------------------------------------------------
 
@@ -464,16 +401,18 @@ class BurningBuildingWorld:
 
         :raises KeyError: if the block is not in the building.
         """
-        state = self._blocks[block]
-        if state.burning:
-            return
-        state.burning = True
-        state.light = max(state.light, self._params.fire_light)
-        if state.smoke_body is not None:
-            self._pb.removeBody(state.smoke_body)
-            state.smoke_body = None
-            state.distractors.discard(Distractor.SMOKE)
-        state.fire_body = self._add_fire(block)
+        if self._model.ignite(block):
+            self._show_fire(block)
+
+    def add_survivor(self, block: BlockId) -> None:
+        """
+        Lay a survivor in a block (no-op if one lies there), for scenarios and measurements.
+
+        :raises KeyError: if the block is not in the building.
+        """
+        if not self._blocks[block].survivor:
+            self._model.survivors = self._model.survivors | {block}
+            self._add_survivor(block)
 
     def add_distractor(self, block: BlockId, kind: Distractor) -> None:
         """
@@ -484,7 +423,8 @@ class BurningBuildingWorld:
         :raises KeyError: if the block is not in the building.
         """
         state = self._blocks[block]
-        if kind in state.distractors or (kind is Distractor.SMOKE and state.burning):
+        if kind in state.distractors or (kind is Distractor.SMOKE
+                                         and block in self._model.burning):
             return
         state.distractors.add(kind)
         cx, cy = state.centre
@@ -525,7 +465,8 @@ class BurningBuildingWorld:
         if not 0.1 <= level <= 3.0:
             raise ValueError(f'light level must be in [0.1, 3], got {level}')
         state = self._blocks[block]
-        state.light = max(level, self._params.fire_light) if state.burning else level
+        state.light = (max(level, self._params.fire_light) if block in self._model.burning
+                       else level)
 
     def destroy(self, robot_name: str) -> None:
         """
@@ -533,20 +474,16 @@ class BurningBuildingWorld:
 
         :raises KeyError: if there is no such robot.
         """
-        robot = self._robot(robot_name)
-        if not robot.alive:
-            return
-        robot.alive = False
-        for link in range(-1, self._pb.getNumJoints(robot.body)):
-            self._pb.changeVisualShape(robot.body, link, rgbaColor=(*WRECK, 1.0))
+        if self._model.destroy(robot_name):
+            self._show_wreck(robot_name)
 
     def freeze(self, robot_name: str, frozen: bool = True) -> None:
         """
-        Freeze a robot (it ignores move commands) or, with ``frozen=False``, thaw it.
+        Hang a robot (it ignores moves and sends no frames) or, with ``frozen=False``, thaw it.
 
         :raises KeyError: if there is no such robot.
         """
-        self._robot(robot_name).frozen = frozen
+        self._model.freeze(robot_name, frozen)
 
     def drain_battery(self, robot_name: str, energy: float = 0.0) -> None:
         """
@@ -555,10 +492,7 @@ class BurningBuildingWorld:
         :raises KeyError: if there is no such robot.
         :raises ValueError: if ``energy`` is outside [0, 1].
         """
-        if not 0.0 <= energy <= 1.0:
-            raise ValueError(f'energy must be in [0, 1], got {energy}')
-        robot = self._robot(robot_name)
-        robot.energy = min(robot.energy, energy)
+        self._model.drain_battery(robot_name, energy)
 
     def sensor_fault(self, robot_name: str, kind: SensorFault = SensorFault.NOISE) -> None:
         """
@@ -566,7 +500,7 @@ class BurningBuildingWorld:
 
         :raises KeyError: if there is no such robot.
         """
-        self._robot(robot_name).sensor_fault = SensorFault(kind)
+        self._model.sensor_fault(robot_name, kind)
 
     def clear_faults(self, robot_name: str) -> None:
         """
@@ -574,17 +508,24 @@ class BurningBuildingWorld:
 
         :raises KeyError: if there is no such robot.
         """
-        robot = self._robot(robot_name)
-        robot.frozen = False
-        robot.sensor_fault = SensorFault.NONE
+        self._model.clear_faults(robot_name)
+
+    def _show_fire(self, block: BlockId) -> None:
+        """Render a block the model has set burning: flames, light, smoke replaces smoke."""
+        state = self._blocks[block]
+        state.light = max(state.light, self._params.fire_light)
+        if state.smoke_body is not None:
+            self._pb.removeBody(state.smoke_body)
+            state.smoke_body = None
+            state.distractors.discard(Distractor.SMOKE)
+        state.fire_body = self._add_fire(block)
+
+    def _show_wreck(self, robot_name: str) -> None:
+        body = self._robots[robot_name].body
+        for link in range(-1, self._pb.getNumJoints(body)):
+            self._pb.changeVisualShape(body, link, rgbaColor=(*WRECK, 1.0))
 
     # -- scene construction ----------------------------------------------------------------
-
-    def _robot(self, name: str) -> _Robot:
-        try:
-            return self._robots[name]
-        except KeyError:
-            raise KeyError(f'no robot {name!r}; robots: {", ".join(self._robots)}') from None
 
     def _centre(self, block: BlockId) -> tuple[float, float]:
         row, col = self._building.cells[block]
@@ -678,7 +619,7 @@ class BurningBuildingWorld:
         self._blocks[block] = _Block(self._centre(block), light, fire_x)
         kinds = [kind for kind in Distractor
                  if self._layout_rng.random() < self._params.distractor_density]
-        if block not in self._building.hazards:
+        if block not in self._building.hazards:  # the fire's own smoke takes SMOKE's place
             for kind in kinds:
                 self.add_distractor(block, kind)
 
@@ -749,26 +690,23 @@ class BurningBuildingWorld:
         ]
         return self._compound((0.0, 0.0, 0.0), parts)
 
-    def _stand(self, robot: _Robot) -> tuple[float, float]:
-        """Return where a robot stands in its block: near the back edge, side by side."""
-        cx, cy = self._blocks[robot.position].centre
+    def _place_robot(self, robot_name: str) -> None:
+        """Stand a robot's body in its block: near the back edge, side by side."""
+        index, body = self._robots[robot_name].index, self._robots[robot_name].body
+        cx, cy = self._blocks[self._model.robot_state(robot_name).position].centre
         s = self._params.block_size
         n = len(self._building.robots)
-        offset = (robot.index - (n - 1) / 2) * 0.08 * s
-        return (cx + offset, cy - 0.44 * s)
+        x, y = cx + (index - (n - 1) / 2) * 0.08 * s, cy - 0.44 * s
+        self._pb.resetBasePositionAndOrientation(body, (x, y, 0.15), (0.0, 0.0, 0.0, 1.0))
 
-    def _place_robot(self, robot: _Robot) -> None:
-        x, y = self._stand(robot)
-        self._pb.resetBasePositionAndOrientation(robot.body, (x, y, 0.15), (0.0, 0.0, 0.0, 1.0))
-
-    def _camera_pose(self, robot: _Robot) -> tuple[tuple[float, float, float],
-                                                   tuple[float, float, float]]:
+    def _camera_pose(self, block: BlockId) -> tuple[tuple[float, float, float],
+                                                    tuple[float, float, float]]:
         """
         Mast camera pose: above the block's near side, looking down at its centre.
 
         Every robot in a block sees it from the same pose (it is the block's
         observation point), so where a robot stands never changes what it sees.
         """
-        cx, cy = self._blocks[robot.position].centre
+        cx, cy = self._blocks[block].centre
         s = self._params.block_size
         return (cx, cy - 0.2 * s, 0.96 * s), (cx, cy + 0.02 * s, 0.0)
