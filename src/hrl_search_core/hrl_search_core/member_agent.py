@@ -1,10 +1,20 @@
 """
-The member robot's decision state: folds observations into a member MDP state and picks moves.
+The member robot's decisions: one step per camera frame, from the frame to the move.
 
-Pure code for the member node: the node turns messages into a
-:class:`MemberObservation`, calls :meth:`MemberAgent.observe`, and sends the
-move :meth:`MemberAgent.select_move` returns; after the sim has executed it the
-node calls :meth:`MemberAgent.moved`.
+Pure code for the member node and the headless missions. The caller hands the agent
+the news as it arrives (:meth:`MemberAgent.battery`, :meth:`MemberAgent.order`,
+:meth:`MemberAgent.team`) and, per classified camera frame, calls
+:meth:`MemberAgent.step`, which feeds the health monitor, folds the frame into the
+member MDP state, applies the learner's update for the last move, and returns the next
+move (Stay on standby, on a fault, or for a frame not to act on).
+
+Revisit (issue 10): the world changes while a robot searches (fire spreads), so what a
+robot knows of a block ages. A friendly block last seen more than ``knowledge_ttl_s``
+ago (sim seconds) counts as unknown again, and its partition as unexplored (``ps = 0``),
+so the MDP's exploration reward (r1) sends the robot to look again. Hazardous knowledge
+does not age: in this world fire never goes out. The default, 60 s, is about one sweep
+of a seven-block partition at 8 s a move: fresh enough that a block next to a fire
+(1 - 0.99**60, about 45% to have caught) is looked at again before it is trusted.
 """
 
 from __future__ import annotations
@@ -12,10 +22,14 @@ from __future__ import annotations
 from collections import deque
 from dataclasses import dataclass
 from dataclasses import replace
+import math
+from typing import Protocol
 
 from hrl_search_core.building import BlockId
 from hrl_search_core.building import Move
 from hrl_search_core.mdp import tie_floor
+from hrl_search_core.member_health import HealthMonitor
+from hrl_search_core.member_mdp import FRIENDLY
 from hrl_search_core.member_mdp import MemberMDP
 from hrl_search_core.member_mdp import MemberState
 from hrl_search_core.member_mdp import UNKNOWN
@@ -24,6 +38,8 @@ from numpy.typing import NDArray
 
 STAY = int(Move.STAY) - 1
 """Action index of Stay (paper's action 5)."""
+DEFAULT_KNOWLEDGE_TTL_S = 60.0
+"""Sim time after which a friendly block counts as unknown again [s] (module docstring)."""
 
 
 def preferred_action(q_values: NDArray[np.float64]) -> int:
@@ -60,20 +76,173 @@ class MemberObservation:
     """Partition assigned by the leader, 1-based; 0 = none."""
 
 
+@dataclass(frozen=True)
+class Frame:
+    """One classified camera frame (the classifier's result, without its scores)."""
+
+    status: int
+    """Block status the frame shows: 1 friendly, 2 hazardous."""
+    survivor_seen: bool
+    """True when a survivor is in view."""
+    confidence: float
+    """Confidence of the classification [0, 1]."""
+    quality: float = 1.0
+    """Frame quality: near 0 for black or noise frames [0, 1]."""
+
+
+@dataclass(frozen=True)
+class StepOutcome:
+    """What one :meth:`MemberAgent.step` decided."""
+
+    move: Move
+    """The move to send (Stay included: every frame is answered)."""
+    report: bool
+    """True when the frame was acted on: the caller reports it as the block's status."""
+    block: BlockId
+    """The block the frame showed (the robot's block before the move)."""
+
+
+class Table(Protocol):
+    """Rows of a Q-table by state index (an array, or a copy-on-write view of one)."""
+
+    def __getitem__(self, s: int, /) -> NDArray[np.float64]:
+        """Return Q(s, .), shape (5,)."""
+        ...
+
+
+class Learner(Protocol):
+    """What the agent needs of its learner (``learners.QLearner`` is one)."""
+
+    @property
+    def q(self) -> Table:
+        """Return the Q-table the moves are chosen from."""
+        ...
+
+    @property
+    def epsilon(self) -> float:
+        """Return the exploration probability now."""
+        ...
+
+    def update(self, s: int, a: int, r: float, s_next: int, terminated: bool = False) -> float:
+        """Apply one eq. (7) or eq. (8) update; return the TD error."""
+        ...
+
+
 class MemberAgent:
     """
-    One robot's member MDP state, kept up to date from observations.
+    One robot's member MDP state, kept up to date from observations, and its moves.
 
     :param mdp: the member MDP of the building.
     :param start: the robot's start block ``(partition, block)``.
+    :param learner: the robot's Q-learner; needed by :meth:`step`.
+    :param health: the robot's self-diagnosis; needed by :meth:`step`.
+    :param rng: source of exploration; needed by :meth:`step` when epsilon > 0.
+    :param min_confidence: frames classified below this confidence are not acted on [0, 1].
+    :param knowledge_ttl_s: a friendly block seen longer ago than this is unknown again
+        [s, sim time]; ``math.inf`` never forgets.
     """
 
-    def __init__(self, mdp: MemberMDP, start: BlockId) -> None:
+    def __init__(self, mdp: MemberMDP, start: BlockId, learner: Learner | None = None,
+                 health: HealthMonitor | None = None, rng: np.random.Generator | None = None,
+                 min_confidence: float = 0.5,
+                 knowledge_ttl_s: float = DEFAULT_KNOWLEDGE_TTL_S) -> None:
         """Start with nothing known, full energy, no companion (``MemberMDP.initial_state``)."""
+        if not knowledge_ttl_s > 0.0:
+            raise ValueError(f'knowledge_ttl_s must be > 0, got {knowledge_ttl_s}')
         self.mdp = mdp
         self.state: MemberState = mdp.initial_state(start)
         self.assignment = 0
         """Partition the leader assigned (0 = none)."""
+        self.standby = True
+        """True until the leader's first order, and while on standby by order."""
+        self.learner = learner
+        self.health = health
+        self.rng = rng
+        self.min_confidence = min_confidence
+        self.knowledge_ttl_s = knowledge_ttl_s
+        self._seen_at: dict[int, float] = {}
+        """Block (of the current partition) -> sim time its status was last observed [s]."""
+        self._previous: tuple[int, int] | None = None
+        """(state, action) of the last move, until the next frame gives its reward."""
+
+    # -- news as it arrives ----------------------------------------------------------------
+
+    def battery(self, fraction: float) -> None:
+        """Record a battery reading, a fraction of full charge [0, 1]."""
+        if self.health is not None:
+            self.health.battery(fraction)
+
+    def order(self, partition: int, standby: bool) -> None:
+        """Record a leader's order: search ``partition`` (1-based), or stand by."""
+        self.standby = standby
+        self.observe(MemberObservation(assignment=0 if standby else partition))
+
+    def team(self, companion_partitions: tuple[int, ...]) -> None:
+        """Record the partitions (1-based) of the other working members."""
+        self.observe(MemberObservation(companion_partitions=companion_partitions))
+
+    # -- the step --------------------------------------------------------------------------
+
+    def step(self, frame: Frame, now_s: float) -> StepOutcome:
+        """
+        Act on one classified frame of the robot's current block; return the move.
+
+        A frame that is unusable (low quality) or not confident enough is answered with
+        Stay and not reported. Otherwise the frame is folded into the state, the learner
+        updates the last move's (s, a) with this state's reward (6), and on standby or a
+        diagnosed fault the robot stays; else it moves by :meth:`choose_move`.
+
+        :param frame: the classification of the frame.
+        :param now_s: sim time of the frame [s].
+        :return: the move, whether to report the frame, and the block it showed.
+        :raises ValueError: if the agent was built without a learner or health monitor.
+        """
+        if self.learner is None or self.health is None:
+            raise ValueError('MemberAgent.step needs a learner and a health monitor')
+        block = self.position
+        usable = self.health.frame(now_s, frame.quality)
+        if not usable or frame.confidence < self.min_confidence:
+            return StepOutcome(Move.STAY, False, block)
+        self.forget_stale(now_s)
+        energy = self.health.energy
+        state = self.observe(MemberObservation(
+            block_status=frame.status, survivor_seen=frame.survivor_seen,
+            energy_fraction=None if math.isnan(energy) else energy,
+            fault=self.health.faulty))
+        self._seen_at[self.state.block] = now_s
+        if self._previous is not None:
+            self.learner.update(*self._previous, self.mdp.state_reward(self.state), state)
+        self._previous = None
+        if self.standby or self.health.faulty:
+            return StepOutcome(Move.STAY, True, block)
+        move = self.choose_move()
+        self.moved(move)
+        self._previous = (state, int(move) - 1)
+        return StepOutcome(move, True, block)
+
+    def choose_move(self) -> Move:
+        """Return the next move of a working robot (the learner's Q-table, epsilon-greedy)."""
+        assert self.learner is not None
+        return self.select_move(self.learner.q, self.learner.epsilon, self.rng)
+
+    def forget_stale(self, now_s: float) -> None:
+        """
+        Make friendly blocks seen longer than ``knowledge_ttl_s`` ago unknown again.
+
+        The partition then counts as unexplored (``ps = 0``) until every block is known
+        again. Hazardous blocks do not age (fire never goes out).
+
+        :param now_s: sim time now [s].
+        """
+        s = self.state
+        stale = {b for b, seen in self._seen_at.items()
+                 if now_s - seen > self.knowledge_ttl_s and s.block_status[b - 1] == FRIENDLY}
+        if not stale:
+            return
+        for b in stale:
+            del self._seen_at[b]
+        status = tuple(UNKNOWN if b in stale else v for b, v in enumerate(s.block_status, 1))
+        self.state = replace(s, block_status=status, partition_explored=0)
 
     @property
     def position(self) -> BlockId:
@@ -142,6 +311,7 @@ class MemberAgent:
         dest = self.mdp.building.move(self.position, move)
         if dest[0] != s.partition:
             s = replace(s, partition_explored=0, block_status=(UNKNOWN,) * self.mdp.x)
+            self._seen_at.clear()
         self.state = replace(s, partition=dest[0], block=dest[1])
         return dest
 
@@ -169,7 +339,7 @@ class MemberAgent:
                 queue.append(nxt)
         return None
 
-    def select_move(self, q_table: NDArray[np.float64], epsilon: float = 0.0,
+    def select_move(self, q_table: Table, epsilon: float = 0.0,
                     rng: np.random.Generator | None = None) -> Move:
         """
         Pick the next move: head for the assigned partition, else follow the Q-table.

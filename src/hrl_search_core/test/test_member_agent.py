@@ -1,10 +1,15 @@
-"""Tests of the member agent helper: folding observations and choosing moves."""
+"""Tests of the member agent: folding observations, choosing moves, the step, revisits."""
+
+from dataclasses import replace
 
 from hrl_search_core.building import load_building
 from hrl_search_core.building import Move
+from hrl_search_core.member_agent import Frame
 from hrl_search_core.member_agent import MemberAgent
 from hrl_search_core.member_agent import MemberObservation
 from hrl_search_core.member_agent import preferred_action
+from hrl_search_core.member_health import HealthConfig
+from hrl_search_core.member_health import HealthMonitor
 from hrl_search_core.member_mdp import MemberMDP
 from hrl_search_core.member_mdp import MemberState
 import numpy as np
@@ -80,3 +85,81 @@ def test_exploration_needs_and_uses_the_rng(mdp: MemberMDP) -> None:
     moves = [agent.select_move(q, 1.0, np.random.default_rng(5)) for _ in range(3)]
     again = [agent.select_move(q, 1.0, np.random.default_rng(5)) for _ in range(3)]
     assert moves == again
+
+
+class _Recorder:
+    """A learner whose table always prefers one action and that records its updates."""
+
+    def __init__(self, action: int) -> None:
+        self.row = np.zeros(5)
+        self.row[action] = 1.0
+        self.updates: list[tuple[int, int, float, int]] = []
+        self.epsilon = 0.0
+
+    @property
+    def q(self) -> '_Recorder':
+        return self
+
+    def __getitem__(self, s: int) -> np.ndarray:
+        return self.row
+
+    def update(self, s: int, a: int, r: float, s_next: int, terminated: bool = False) -> float:
+        self.updates.append((s, a, r, s_next))
+        return 0.0
+
+
+def _agent(mdp: MemberMDP, start: tuple[int, int], action: int,
+           ttl: float = 60.0) -> tuple[MemberAgent, _Recorder]:
+    learner = _Recorder(action)
+    return MemberAgent(mdp, start, learner, HealthMonitor(HealthConfig()),
+                       knowledge_ttl_s=ttl), learner
+
+
+def test_step_waits_for_an_order_then_moves_and_learns(mdp: MemberMDP) -> None:
+    agent, learner = _agent(mdp, (1, 1), int(Move.RIGHT) - 1)
+    agent.battery(1.0)
+    first = agent.step(Frame(1, False, 0.9), 0.0)
+    assert (first.move, first.report, first.block) == (Move.STAY, True, (1, 1))
+    assert agent.state.block_status[0] == 1 and learner.updates == []
+    agent.order(1, standby=False)
+    second = agent.step(Frame(1, False, 0.9), 0.5)
+    assert second.move is Move.RIGHT and agent.position == (1, 2)
+    before = mdp.encode(replace(agent.state, block=1))
+    third = agent.step(Frame(2, False, 0.9), 9.0)
+    assert third.block == (1, 2) and agent.state.block_status[:2] == (1, 2)
+    s_next = mdp.encode(replace(agent.state, block=2))
+    assert learner.updates == [(before, int(Move.RIGHT) - 1,
+                                mdp.state_reward(replace(agent.state, block=2)), s_next)]
+
+
+def test_step_ignores_frames_not_to_act_on(mdp: MemberMDP) -> None:
+    agent, learner = _agent(mdp, (1, 1), 0)
+    agent.order(1, standby=False)
+    state = agent.state
+    unsure = agent.step(Frame(2, True, 0.3), 0.0)
+    assert (unsure.move, unsure.report) == (Move.STAY, False) and agent.state == state
+    for t in range(5):
+        agent.step(Frame(1, False, 0.9, quality=0.0), 0.5 * (t + 1))
+    assert agent.health is not None and agent.health.faulty, '5 noise frames: a sensor fault'
+    assert agent.step(Frame(1, False, 0.9), 3.0).move is Move.STAY, 'a faulty robot stays'
+
+
+def test_friendly_knowledge_ages_and_the_partition_is_searched_again(mdp: MemberMDP) -> None:
+    agent, _ = _agent(mdp, (1, 1), int(Move.STAY) - 1, ttl=60.0)
+    agent.order(1, standby=False)
+    for block, move in ((1, Move.RIGHT), (2, Move.BACK), (4, Move.LEFT), (3, Move.BACK),
+                        (5, Move.RIGHT), (6, Move.BACK)):
+        agent.step(Frame(2 if block == 3 else 1, False, 0.9), 10.0 * block)
+        agent.moved(move)
+    agent.step(Frame(1, False, 0.9), 70.0)
+    assert agent.state.paper_row() == '1 1 00 2 0 7 1121111 0', 'all known: explored'
+    agent.step(Frame(1, False, 0.9), 75.0)
+    # Block 1.1 (seen at 10 s) is stale after 60 s; hazardous 1.3 does not age.
+    assert agent.state.paper_row() == '0 1 00 2 0 7 0121111 0'
+    agent.step(Frame(1, False, 0.9), 200.0)
+    assert agent.state.paper_row() == '0 1 00 2 0 7 0020001 0', 'only fresh 1.7 and fire left'
+
+
+def test_knowledge_ttl_is_checked(mdp: MemberMDP) -> None:
+    with pytest.raises(ValueError, match='knowledge_ttl_s'):
+        MemberAgent(mdp, (1, 1), knowledge_ttl_s=0.0)

@@ -13,6 +13,7 @@
     low_fuel_threshold: 0.1   # charge at or below which the robot reports low fuel [0, 1] (read-only)
     camera_timeout: 15.0      # no camera frame for this long is a fault [s, sim time] (read-only)
     min_confidence: 0.5       # frames classified below this confidence are not acted on [0, 1] (read-only)
+    knowledge_ttl: 60.0       # a friendly block seen longer ago counts as unknown again: the robot revisits it [s, sim time] (read-only)
     cache_dir: ""             # folder of the cached member MDP solution; "" = $XDG_CACHE_HOME/hrl_search (read-only)
     qtable_dir: ""            # folder of <robot>.npz; "" = <cache_dir>/qtables/<building name> (read-only)
     qtable_save_period: 30.0  # save the Q-table this often, and on shutdown [s, sim time] (read-only)

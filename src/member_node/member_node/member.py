@@ -9,7 +9,7 @@ import threading
 from builtin_interfaces.msg import Time
 from hrl_search_core.building import load_building, Move
 from hrl_search_core.learners import EpsilonSchedule, LearnerConfig, QLearner
-from hrl_search_core.member_agent import MemberAgent, MemberObservation
+from hrl_search_core.member_agent import DEFAULT_KNOWLEDGE_TTL_S, Frame, MemberAgent
 from hrl_search_core.member_health import HealthConfig, HealthMonitor
 from hrl_search_core.member_mdp import MemberMDP
 from hrl_search_core.node_help import node_help, wants_help
@@ -77,8 +77,11 @@ class MemberNode(Node):
                 0.0, 1.0, 'Charge at or below which the robot reports low fuel [0, 1]')).value,
             camera_timeout_s=declare('camera_timeout', 15.0, _float(
                 0.1, 600.0, 'No camera frame for this long is a fault [s, sim time]')).value)
-        self._min_confidence = declare('min_confidence', 0.5, _float(
+        min_confidence = declare('min_confidence', 0.5, _float(
             0.0, 1.0, 'Frames classified below this confidence are not acted on [0, 1]')).value
+        knowledge_ttl = declare('knowledge_ttl', DEFAULT_KNOWLEDGE_TTL_S, _float(
+            0.1, 1e6, 'A friendly block seen longer ago than this counts as unknown again, '
+            'so the robot revisits it [s, sim time]')).value
         cache_dir = declare('cache_dir', '', ParameterDescriptor(
             description='Folder of the cached member MDP solution; '
                         'empty = $XDG_CACHE_HOME/hrl_search', read_only=True)).value
@@ -99,11 +102,11 @@ class MemberNode(Node):
         self._qtable_path = (Path(qtable_dir) if qtable_dir else
                              cache / 'qtables' / building.name) / f'{self._name}.npz'
         self._learner = self._make_learner(config, cache)
-        self._agent = MemberAgent(self._mdp, start)
         self._health = HealthMonitor(health)
-        self._rng = np.random.default_rng([seed, building.robot_names.index(self._name)])
-        self._previous: tuple[int, int] | None = None
-        self._standby = True  # until the leader's first order arrives
+        self._agent = MemberAgent(
+            self._mdp, start, self._learner, self._health,
+            np.random.default_rng([seed, building.robot_names.index(self._name)]),
+            min_confidence, knowledge_ttl)
         self._destroyed = False
         self._sequence = 0
         self._moves = 0
@@ -158,31 +161,11 @@ class MemberNode(Node):
             self._drop('a camera frame', error)
             self._send_move(Move.STAY, stamp)
             return
-        usable = self._health.frame(self._now_s(), result.quality)
-        if not usable or result.confidence < self._min_confidence:
-            self._send_move(Move.STAY, stamp)
-            return
-        self._status_pub.publish(
-            block_status_msg(self._name, self._agent.position, result, stamp))
-        state = self._agent.observe(MemberObservation(
-            block_status=result.status, survivor_seen=result.survivor_seen,
-            energy_fraction=None if np.isnan(self._health.energy) else self._health.energy,
-            fault=self._health.faulty))
-        if self._previous is not None:
-            self._learner.update(*self._previous, self._mdp.state_reward(self._agent.state),
-                                 state)
-        self._previous = None
-        if self._standby or self._health.faulty:
-            self._send_move(Move.STAY, stamp)
-            return
-        move = self._agent.select_move(self._learner.q, self._learner.epsilon, self._rng)
-        self.get_logger().debug(
-            f'block {self._agent.position[0]}.{self._agent.position[1]}: status '
-            f'{result.status} ({result.confidence:.2f}), survivor {result.survivor_seen}; '
-            f'move {move.name.lower()}')
-        self._send_move(move, stamp)
-        self._agent.moved(move)
-        self._previous = (state, int(move) - 1)
+        outcome = self._agent.step(Frame(result.status, result.survivor_seen, result.confidence,
+                                         result.quality), self._now_s())
+        if outcome.report:
+            self._status_pub.publish(block_status_msg(self._name, outcome.block, result, stamp))
+        self._send_move(outcome.move, stamp)
 
     def _send_move(self, move: Move, stamp: Time) -> None:
         # Every frame gets an answer, Stay included: the sim renders a robot's next frame
@@ -197,21 +180,18 @@ class MemberNode(Node):
             self.destroy_timer(self._heartbeat_timer)
             self.get_logger().error(f'{self._name} is destroyed: no more heartbeats or moves')
             return
-        self._health.battery(message.percentage)
+        self._agent.battery(message.percentage)
 
     def _on_assignment(self, message: Assignment) -> None:
         if message.robot_name != self._name:
             self._drop('an assignment', ValueError(f'for {message.robot_name!r}'))
             return
-        self._standby = message.mode == Assignment.MODE_STANDBY
-        self._agent.observe(MemberObservation(assignment=0 if self._standby
-                                              else message.partition))
-        self.get_logger().info(f'order: {"standby" if self._standby else "search"} '
+        self._agent.order(message.partition, message.mode == Assignment.MODE_STANDBY)
+        self.get_logger().info(f'order: {"standby" if self._agent.standby else "search"} '
                                f'partition {message.partition} ({message.detail})')
 
     def _on_team_state(self, message: TeamState) -> None:
-        self._agent.observe(MemberObservation(
-            companion_partitions=working_partitions(message, self._name)))
+        self._agent.team(working_partitions(message, self._name))
 
     def _on_heartbeat_timer(self) -> None:
         report = self._health.report(self._now_s())
@@ -221,7 +201,7 @@ class MemberNode(Node):
             sequence=self._sequence, health=int(report.health), energy=report.energy,
             fault=int(report.fault), partition=position[0], block=position[1],
             assigned_partition=self._agent.assignment,
-            mode=Heartbeat.MODE_STANDBY if self._standby else Heartbeat.MODE_ACTIVE))
+            mode=Heartbeat.MODE_STANDBY if self._agent.standby else Heartbeat.MODE_ACTIVE))
         self._sequence += 1
         if report.health is not Health.OK:
             self.get_logger().warning(f'{report.health.name.lower()}: {report.detail}',
