@@ -46,7 +46,7 @@ import math
 
 from hrl_search_core.building import BlockId, Building, Move
 from hrl_search_core.world_model import (
-    DynamicsParams, RobotState, SensorFault, StepResult, world_seeds, WorldModel)
+    dynamics_rngs, DynamicsParams, RobotState, SensorFault, StepResult, world_seeds, WorldModel)
 import numpy as np
 from numpy.typing import NDArray
 import pybullet as p
@@ -231,7 +231,7 @@ class BurningBuildingWorld:
         self._params = params if params is not None else WorldParams()
         layout_seq, dynamics_seq, noise_seq = world_seeds(self._params.seed)
         self._layout_rng = np.random.default_rng(layout_seq)
-        self._rng = np.random.default_rng(dynamics_seq)
+        self._rngs = dynamics_rngs(dynamics_seq)
         self._noise_rng = np.random.default_rng(noise_seq)
         self._model = WorldModel(building, DynamicsParams(
             destroy_probability=self._params.destroy_probability,
@@ -370,7 +370,7 @@ class BurningBuildingWorld:
 
         :return: the blocks ignited and robots destroyed in this step.
         """
-        result = self._model.step(self._rng)
+        result = self._model.step(self._rngs)
         for block in result.ignited:
             self._show_fire(block)
         for name in result.destroyed:

@@ -4,7 +4,7 @@ from collections.abc import Iterator
 import time
 
 from hrl_search_core.building import Building, embedded_building_path, load_building, Move
-from hrl_search_core.world_model import dynamics_rng, DynamicsParams, WorldModel
+from hrl_search_core.world_model import dynamics_rngs, DynamicsParams, WorldModel
 from hrl_search_sim.world import (BurningBuildingWorld, Distractor, RobotDestroyedError,
                                   SensorFault, WorldParams)
 import numpy as np
@@ -216,7 +216,7 @@ def test_params_are_validated(field: str, value: object) -> None:
 def test_pure_model_steps_the_same_fire_as_the_rendered_world(paper: Building) -> None:
     params = WorldParams(seed=11, fire_spread_per_step=0.2, destroy_probability=0.3)
     model = WorldModel(paper, DynamicsParams(fire_spread_per_step=0.2, destroy_probability=0.3))
-    rng = dynamics_rng(11)
+    rng = dynamics_rngs(11)
     with BurningBuildingWorld(paper, params) as world:
         for step in range(25):
             for name in paper.robot_names:  # rendering draws layout and noise, not dynamics

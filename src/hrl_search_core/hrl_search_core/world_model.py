@@ -4,16 +4,18 @@ The burning building's dynamics as a pure model: fire, destruction, energy, move
 No rendering and no clock: :class:`WorldModel` holds the block truth (burning, survivor)
 and every robot's body state (block, battery, alive, frozen, sensor fault), and
 :meth:`WorldModel.step` advances it by one world step with the ``np.random.Generator``
-it is given, returning what changed (a FuncEnv-like ``step(rng) -> events``). The PyBullet
+it is given, returning what changed (a FuncEnv-like ``step(rngs) -> events``). The PyBullet
 world (``hrl_search_sim.world``) renders this model's state; the headless missions
 (``hrl_search_core.mission``) run it directly, thousands of times.
 
-The random stream: a world of seed ``s`` draws its dynamics from the second of the three
-streams of ``np.random.SeedSequence(s).spawn(3)`` (:func:`dynamics_rng`); the first lays the
-scene out and the third makes noise frames, so rendering or a sensor fault never changes
-where fire goes. :meth:`WorldModel.step` draws one uniform per (burning block, neighbour)
-pair, in block order, then one per live robot in a burning block, in building order; the
-same seed gives the same ignitions and destructions with and without rendering.
+The random streams: a world of seed ``s`` draws its dynamics from the second of the three
+streams of ``np.random.SeedSequence(s).spawn(3)``; the first lays the scene out and the
+third makes noise frames, so rendering or a sensor fault never changes where fire goes.
+The dynamics stream splits in two (:func:`dynamics_rngs`): the fire draws one uniform per
+(burning block, neighbour) pair, in block order; the harm draws one per live robot in a
+burning block, in building order. So the fire of a seed is the same whatever the robots
+do (missions of different team policies paired by seed share it), and the same seed
+gives the same ignitions and destructions with and without rendering.
 """
 
 from __future__ import annotations
@@ -104,9 +106,25 @@ def world_seeds(seed: int) -> tuple[np.random.SeedSequence, ...]:
     return tuple(np.random.SeedSequence(seed).spawn(3))
 
 
-def dynamics_rng(seed: int) -> np.random.Generator:
-    """Return the generator a world of seed ``seed`` steps its dynamics with."""
-    return np.random.default_rng(world_seeds(seed)[1])
+@dataclass(frozen=True)
+class DynamicsRngs:
+    """The two generators of a world's dynamics."""
+
+    fire: np.random.Generator
+    """Fire spread draws; they depend on the fire only."""
+    harm: np.random.Generator
+    """Destruction draws of robots in burning blocks."""
+
+
+def dynamics_rngs(dynamics: int | np.random.SeedSequence) -> DynamicsRngs:
+    """
+    Return the generators a world steps its dynamics with.
+
+    :param dynamics: the world's seed, or its dynamics seed sequence (``world_seeds(s)[1]``).
+    """
+    seq = world_seeds(dynamics)[1] if isinstance(dynamics, int) else dynamics
+    fire, harm = seq.spawn(2)
+    return DynamicsRngs(np.random.default_rng(fire), np.random.default_rng(harm))
 
 
 class WorldModel:
@@ -147,7 +165,7 @@ class WorldModel:
 
     # -- time ------------------------------------------------------------------------------
 
-    def step(self, rng: np.random.Generator) -> StepResult:
+    def step(self, rngs: DynamicsRngs) -> StepResult:
         """
         Advance the world by one step: spread fire, then destroy robots in burning blocks.
 
@@ -157,21 +175,21 @@ class WorldModel:
         step spread only from the next step on. Then every live robot in a
         burning block is destroyed with ``destroy_probability``.
 
-        :param rng: the world's dynamics stream (see the module docstring).
+        :param rngs: the world's dynamics streams (see the module docstring).
         :return: the blocks ignited and robots destroyed in this step.
         """
         self.steps += 1
         pairs = [(block, n) for block in self._blocks if block in self.burning
                  for n in self._neighbours[block]]
         # One vector draw gives the same numbers as one scalar draw per pair.
-        draws = rng.random(len(pairs))
+        draws = rngs.fire.random(len(pairs))
         ignited = sorted({n for (_, n), draw in zip(pairs, draws)
                           if draw < self.spread and n not in self.burning})
         self.burning.update(ignited)
         destroyed = []
         for body in self._bodies.values():
             if body.alive and body.position in self.burning:
-                if rng.random() < self.params.destroy_probability:
+                if rngs.harm.random() < self.params.destroy_probability:
                     body.alive = False
                     destroyed.append(body.name)
         return StepResult(tuple(ignited), tuple(destroyed))

@@ -2,7 +2,7 @@
 
 from hrl_search_core.building import Building, load_building, Move
 from hrl_search_core.world_model import (
-    draw_truth, dynamics_rng, DynamicsParams, SensorFault, WorldModel)
+    draw_truth, dynamics_rngs, DynamicsParams, SensorFault, WorldModel)
 import numpy as np
 import pytest
 
@@ -14,7 +14,7 @@ def paper() -> Building:
 
 def test_certain_fire_reaches_exactly_the_neighbours(paper: Building) -> None:
     model = WorldModel(paper, DynamicsParams(fire_spread_per_step=1.0, destroy_probability=0.0))
-    result = model.step(np.random.default_rng(0))
+    result = model.step(dynamics_rngs(0))
     # 1.3 reaches 1.1, 1.4, 1.5; 2.5 reaches 2.3, 2.6, 2.7 (Fig. 3 moves, no door between).
     assert result.ignited == ((1, 1), (1, 4), (1, 5), (2, 3), (2, 6), (2, 7))
     assert model.burning == {(1, 3), (2, 5), *result.ignited}
@@ -23,7 +23,7 @@ def test_certain_fire_reaches_exactly_the_neighbours(paper: Building) -> None:
 
 def test_certain_destruction_takes_the_robot_in_fire(paper: Building) -> None:
     model = WorldModel(paper, DynamicsParams(fire_spread_per_step=0.0, destroy_probability=1.0))
-    assert model.step(np.random.default_rng(0)).destroyed == ('member_2',)
+    assert model.step(dynamics_rngs(0)).destroyed == ('member_2',)
     assert not model.robot_state('member_2').alive and not model.sees('member_2')
     assert model.move('member_2', Move.RIGHT) == (1, 3), 'a wreck does not move'
 
@@ -45,7 +45,7 @@ def test_moves_cost_energy_and_faults_stop_them(paper: Building) -> None:
 def test_same_stream_same_fire(paper: Building) -> None:
     def history(seed: int) -> list[object]:
         model = WorldModel(paper, DynamicsParams(fire_spread_per_step=0.2))
-        rng = dynamics_rng(seed)
+        rng = dynamics_rngs(seed)
         return [model.step(rng) for _ in range(30)]
     assert history(4) == history(4)
     assert history(4) != history(5)
@@ -67,3 +67,13 @@ def test_given_truth_overrides_the_file(paper: Building) -> None:
     assert model.burning == {(2, 2)} and model.survivors == {(1, 1)}
     with pytest.raises(KeyError):
         WorldModel(paper, survivors=((9, 9),))
+
+
+def test_fire_does_not_depend_on_what_robots_do(paper: Building) -> None:
+    params = DynamicsParams(fire_spread_per_step=0.1, destroy_probability=0.5)
+    still, moved = WorldModel(paper, params), WorldModel(paper, params)
+    moved.place('member_2', (2, 2))
+    a, b = dynamics_rngs(8), dynamics_rngs(8)
+    fire_a = [still.step(a).ignited for _ in range(40)]
+    fire_b = [moved.step(b).ignited for _ in range(40)]
+    assert fire_a == fire_b and any(fire_a)
