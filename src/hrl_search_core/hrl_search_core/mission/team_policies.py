@@ -1,0 +1,363 @@
+"""
+The team policies a headless mission can run: who decides the leader's orders and the moves.
+
+A :class:`TeamPolicy` makes, per mission, one leader (anything with the
+:class:`~hrl_search_core.leader_policy.LeaderPolicy` ``decide`` method) and one
+:class:`~hrl_search_core.member_agent.MemberAgent` per robot. The live team is ``mdp``,
+``q_learning`` or ``proposed`` (the leader node's ``policy`` and the member node's
+``learning_rule``); ``random`` and ``greedy`` are baselines.
+
+- ``random``: the leader takes a uniformly random possible action each decision (the
+  same possible actions and dwell as the live leader); members move uniformly at random.
+- ``greedy``, a frontier baseline: while goals are open, the leader spreads the working
+  robots over the partitions that have blocks no report has classified yet (all
+  partitions once every block has a report): one reassignment per decision, a robot
+  from a partition outside that set, else from the busiest partition to the idlest when
+  they differ by two or more, to the idlest (ties to the lowest partition); a robot
+  keeps an order for the live leader's dwell. A member heads for its assigned partition
+  by the shortest route, then to the nearest block of its partition it does not know
+  (known blocks age as for every member), through blocks not known hazardous; with none
+  left it leaves a hazardous block for the nearest friendly one, else stays.
+- ``mdp``: value-iteration leader (``policy_cache.leader_q(..., 'mdp')``) and members on
+  the member MDP's Q, no learning, no exploration.
+- ``q_learning``: eq. (7) everywhere: the leader's Q trained with eq. (7) on the leader
+  MDP from its solution (the live ``q_learning`` leader's settings with the rule
+  changed), members learning online with eq. (7) from the member MDP's Q, exploring
+  with the live epsilon.
+- ``proposed``: eq. (8): the live default (``q_learning`` leader, trained with eq. (8);
+  members learning online with eq. (8)).
+
+Members learn within a mission only: every mission starts from the same tables (a
+mission is a pure function of building, seed and policy); the online updates go to a
+copy-on-write view of the shared table (:class:`OverlayLearner`), as the tables of the
+paper's building have millions of rows.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from collections.abc import Callable
+from dataclasses import dataclass
+import hashlib
+import math
+from pathlib import Path
+import time
+from typing import Protocol
+
+from hrl_search_core.building import BlockId, Building, Move, Robot
+from hrl_search_core.leader_mdp import LeaderMDP
+from hrl_search_core.leader_policy import LeaderPolicy
+from hrl_search_core.learners import (
+    EpsilonSchedule, LearnerConfig, q_learning_update, train_batch, value_update)
+from hrl_search_core.member_agent import DEFAULT_KNOWLEDGE_TTL_S, MemberAgent
+from hrl_search_core.member_health import HealthConfig, HealthMonitor
+from hrl_search_core.member_mdp import FRIENDLY, HAZARDOUS, MemberMDP, UNKNOWN
+from hrl_search_core.policy_cache import (
+    CACHE_REVISION, cached_array, LEADER_LEARNING_RATE, leader_q,
+    LEADER_TRAINING_ENVS, LEADER_TRAINING_STEPS, member_values)
+from hrl_search_core.solvers import DEFAULT_GAMMA, value_iteration
+from hrl_search_core.team import BlockStatus, Order, Reason, RobotMode, Team
+import numpy as np
+from numpy.typing import NDArray
+
+POLICIES = ('random', 'greedy', 'mdp', 'q_learning', 'proposed')
+"""Team policies, in the benchmark's order."""
+MEMBER_ALPHA = 0.1
+"""Members' online learning rate (member.yaml ``learning_rate``)."""
+MEMBER_EPSILON = 0.05
+"""Members' exploration while learning (member.yaml ``epsilon``)."""
+DWELL_S = 10.0
+"""A robot keeps a leader's policy order this long (leader.yaml ``policy_dwell``) [s]."""
+
+
+class Leader(Protocol):
+    """What a mission needs of a leader: one decision on the team at a sim time."""
+
+    def decide(self, team: Team, now_s: float) -> tuple[int, list[Order]]:
+        """Return (the action taken, 0-based; the orders it gives, already on ``team``)."""
+        ...
+
+
+MakeLeader = Callable[[np.random.Generator], Leader]
+MakeMember = Callable[[Robot, np.random.Generator], MemberAgent]
+
+
+@dataclass(frozen=True)
+class TeamPolicy:
+    """A prepared team policy: makes a mission's leader and members."""
+
+    name: str
+    make_leader: MakeLeader
+    """Leader of one mission, from the mission's leader stream."""
+    make_member: MakeMember
+    """Member agent of one robot of one mission, from its exploration stream."""
+    prepare_s: float
+    """Wall time spent preparing (solving, training, loading caches) [s]."""
+
+
+class FrozenLearner:
+    """A planned policy's 'learner': moves from a fixed Q-table, learns nothing."""
+
+    def __init__(self, q: NDArray[np.float64]) -> None:
+        """Keep the table (shared, never written)."""
+        self.q = q
+        self.epsilon = 0.0
+
+    def update(self, s: int, a: int, r: float, s_next: int, terminated: bool = False) -> float:
+        """Learn nothing; return 0."""
+        return 0.0
+
+
+class OverlayLearner:
+    """
+    Online eq. (7) or eq. (8) updates over a shared table, copying a row when it is written.
+
+    The updates are :func:`~hrl_search_core.learners.q_learning_update` and
+    :func:`~hrl_search_core.learners.value_update` applied to the two rows involved.
+
+    :param base: the shared Q, shape (S, A), never written.
+    :param config: alpha, gamma, rule, epsilon (by update count, as ``QLearner``).
+    :param values: V of eq. (8), shape (S,); needed for ``rule='eq8'``.
+    """
+
+    def __init__(self, base: NDArray[np.float64], config: LearnerConfig,
+                 values: NDArray[np.float64] | None = None) -> None:
+        """Start with no row of its own."""
+        if config.rule == 'eq8' and values is None:
+            raise ValueError('eq8 needs the values V')
+        self._base = base
+        self.config = config
+        self._values = values
+        self._rows: dict[int, NDArray[np.float64]] = {}
+        self.steps = 0
+
+    @property
+    def q(self) -> OverlayLearner:
+        """Return the table view (rows by state index)."""
+        return self
+
+    def __getitem__(self, s: int) -> NDArray[np.float64]:
+        """Return Q(s, .)."""
+        row = self._rows.get(s)
+        return self._base[s] if row is None else row
+
+    @property
+    def epsilon(self) -> float:
+        """Return the exploration probability now."""
+        return self.config.epsilon.value(self.steps)
+
+    def update(self, s: int, a: int, r: float, s_next: int, terminated: bool = False) -> float:
+        """Apply one update to row ``s``; return the TD error."""
+        cfg = self.config
+        pair = np.stack([self[s], self[s_next]])
+        before = float(pair[0, a])
+        if cfg.rule == 'eq7':
+            q_learning_update(pair, 0, a, r, 1, terminated, cfg.alpha, cfg.gamma)
+        else:
+            assert self._values is not None
+            value_update(pair, 0, a, r, 1, terminated, cfg.alpha, cfg.gamma,
+                         np.array([0.0, self._values[s_next]]))
+        self._rows[s] = pair[0]
+        self.steps += 1
+        return (float(pair[0, a]) - before) / cfg.alpha
+
+
+class RandomMember(MemberAgent):
+    """A member that moves uniformly at random (it still stays on standby and on faults)."""
+
+    def choose_move(self) -> Move:
+        """Return a uniformly random move."""
+        assert self.rng is not None
+        return Move(int(self.rng.integers(len(Move))) + 1)
+
+
+class GreedyMember(MemberAgent):
+    """The frontier member of the module docstring."""
+
+    def choose_move(self) -> Move:
+        """Head for the assignment, then for the nearest unknown block not through fire."""
+        if self.assignment:
+            toward = self.route_to(self.assignment)
+            if toward is not None:
+                return toward
+        status = self.state.block_status
+        here = self.position
+        move = self._first_move(here, lambda b: status[b[1] - 1] == UNKNOWN, status)
+        if move is None and status[here[1] - 1] == HAZARDOUS:
+            move = self._first_move(here, lambda b: status[b[1] - 1] == FRIENDLY, status)
+        return Move.STAY if move is None else move
+
+    def _first_move(self, start: BlockId, goal: Callable[[BlockId], bool],
+                    status: tuple[int, ...]) -> Move | None:
+        """Return the first move of a shortest path in the partition to a goal block."""
+        building = self.mdp.building
+        first: dict[BlockId, Move] = {start: Move.STAY}
+        queue = deque([start])
+        while queue:
+            block = queue.popleft()
+            for move in (Move.LEFT, Move.RIGHT, Move.STRAIGHT, Move.BACK):
+                nxt = building.move(block, move)
+                if nxt in first or nxt[0] != start[0] or status[nxt[1] - 1] == HAZARDOUS:
+                    continue  # known fire is never a goal, nor on the way to one
+                first[nxt] = move if block == start else first[block]
+                if goal(nxt):
+                    return first[nxt]
+                queue.append(nxt)
+        return None
+
+
+class GreedyLeader:
+    """The frontier leader of the module docstring."""
+
+    def __init__(self, building: Building, dwell_s: float = DWELL_S) -> None:
+        """Keep the building's sizes; no robot has been ordered yet."""
+        self.building = building
+        self.dwell_s = dwell_s
+        self._ordered_at: dict[str, float] = {}
+
+    def decide(self, team: Team, now_s: float) -> tuple[int, list[Order]]:
+        """Reassign at most one working robot; return (the leader MDP action, the orders)."""
+        p, r = len(self.building.robots), self.building.n_partitions
+        noop = p * r + p
+        if all(team.goal_achieved):
+            return noop, []
+        open_partitions = sorted({b[0] for b, s in team.block_status.items()
+                                  if s is BlockStatus.UNKNOWN}) or list(range(1, r + 1))
+        working = [robot for robot in team.robots.values()
+                   if not robot.failed and robot.mode is RobotMode.WORKING]
+        load = {j: sum(robot.partition == j for robot in working) for j in range(1, r + 1)}
+        idlest = min(open_partitions, key=lambda j: (load[j], j))
+        movable = [robot for robot in working
+                   if now_s - self._ordered_at.get(robot.name, -math.inf) >= self.dwell_s]
+        outside = [robot for robot in movable if robot.partition not in open_partitions]
+        busiest = max(open_partitions, key=lambda j: (load[j], -j))
+        crowded = [robot for robot in movable if robot.partition == busiest]
+        if outside:
+            robot = outside[0]
+        elif crowded and load[busiest] - load[idlest] >= 2:
+            robot = crowded[0]
+        else:
+            return noop, []
+        team.assign(robot.name, idlest)
+        self._ordered_at[robot.name] = now_s
+        index = list(team.robots).index(robot.name)
+        return index * r + idlest - 1, [Order(robot.name, idlest, False, Reason.POLICY,
+                                              f'greedy: partition {idlest} least covered')]
+
+
+class _RandomRows:
+    """A Q-table of fresh uniform draws: its greedy action is a uniformly random one."""
+
+    def __init__(self, shape: tuple[int, int], rng: np.random.Generator) -> None:
+        self.shape = shape
+        self._rng = rng
+
+    def __getitem__(self, s: int) -> NDArray[np.float64]:
+        return self._rng.random(self.shape[1])
+
+
+def _eq7_leader_q(mdp: LeaderMDP, cache_dir: Path | None) -> NDArray[np.float64]:
+    """Return the leader Q trained with eq. (7) like the live eq. (8) leader, cached."""
+    def compute() -> NDArray[np.float64]:
+        solution = value_iteration(mdp, DEFAULT_GAMMA, 1e-6)
+        assert solution.q is not None
+        config = LearnerConfig(alpha=LEADER_LEARNING_RATE, gamma=DEFAULT_GAMMA, rule='eq7',
+                               epsilon=EpsilonSchedule(start=0.2, end=0.05,
+                                                       decay_steps=LEADER_TRAINING_STEPS))
+        return train_batch(mdp, config, n_envs=LEADER_TRAINING_ENVS,
+                           n_steps=LEADER_TRAINING_STEPS, rng=np.random.default_rng(0),
+                           q_init=solution.q).q
+
+    key = hashlib.sha256(repr((
+        CACHE_REVISION, 'eq7', mdp.n_agents, mdp.n_partitions, mdp.n_goals, mdp.params,
+        DEFAULT_GAMMA, LEADER_TRAINING_STEPS, LEADER_TRAINING_ENVS,
+        LEADER_LEARNING_RATE)).encode()).hexdigest()[:16]
+    path = None if cache_dir is None else cache_dir / f'leader-eq7-{key}.npy'
+    return cached_array(path, compute, (mdp.n_states, mdp.n_actions))[0]
+
+
+@dataclass
+class Tables:
+    """The solved tables policies share; each computed on first use (and cached on disk)."""
+
+    building: Building
+    cache_dir: Path | None
+
+    def __post_init__(self) -> None:
+        """Build the models; solve nothing yet."""
+        self.leader_mdp = LeaderMDP.for_building(self.building)
+        self.member_mdp = MemberMDP(self.building)
+        self._member: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None
+
+    def member(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Return the member MDP's (Q, V) at the live discount."""
+        if self._member is None:
+            values, _ = member_values(self.member_mdp, DEFAULT_GAMMA, cache_dir=self.cache_dir)
+            self._member = (np.ascontiguousarray(self.member_mdp.q_backup(values, DEFAULT_GAMMA)),
+                            values)
+        return self._member
+
+
+def prepare(name: str, tables: Tables,
+            knowledge_ttl_s: float = DEFAULT_KNOWLEDGE_TTL_S) -> TeamPolicy:
+    """
+    Solve or load what a team policy needs; return its mission factories.
+
+    :param name: one of :data:`POLICIES`.
+    :param tables: the building's shared tables (and cache folder).
+    :param knowledge_ttl_s: members' block knowledge lifetime [s, sim time].
+    :raises ValueError: for an unknown name.
+    """
+    if name not in POLICIES:
+        raise ValueError(f'team policy must be one of {POLICIES}, got {name!r}')
+    start = time.perf_counter()
+    mdp, building, cache = tables.member_mdp, tables.building, tables.cache_dir
+    leader_mdp = tables.leader_mdp
+
+    def agent(kind: type[MemberAgent], learner: object, robot: Robot,
+              rng: np.random.Generator) -> MemberAgent:
+        return kind(mdp, robot.start, learner, HealthMonitor(HealthConfig()), rng,  # type: ignore
+                    knowledge_ttl_s=knowledge_ttl_s)
+
+    make_leader: MakeLeader
+    make_member: MakeMember
+    if name in ('random', 'greedy'):
+        kind = RandomMember if name == 'random' else GreedyMember
+        none = FrozenLearner(np.zeros((1, len(Move))))
+
+        def make_member(robot: Robot, rng: np.random.Generator) -> MemberAgent:
+            return agent(kind, none, robot, rng)
+
+        if name == 'random':
+            shape = (leader_mdp.n_states, leader_mdp.n_actions)
+
+            def make_leader(rng: np.random.Generator) -> Leader:
+                rows = _RandomRows(shape, rng)
+                return LeaderPolicy(leader_mdp, rows, DWELL_S)  # type: ignore[arg-type]
+        else:
+            def make_leader(rng: np.random.Generator) -> Leader:
+                return GreedyLeader(building)
+    else:
+        q, values = tables.member()
+        if name == 'mdp':
+            leader_table = leader_q(leader_mdp, 'mdp', cache_dir=cache)[0]
+            frozen = FrozenLearner(q)
+
+            def make_member(robot: Robot, rng: np.random.Generator) -> MemberAgent:
+                return agent(MemberAgent, frozen, robot, rng)
+        else:
+            rule = 'eq7' if name == 'q_learning' else 'eq8'
+            leader_table = (_eq7_leader_q(leader_mdp, cache) if rule == 'eq7'
+                            else leader_q(leader_mdp, 'q_learning', cache_dir=cache)[0])
+            config = LearnerConfig(alpha=MEMBER_ALPHA, gamma=DEFAULT_GAMMA, rule=rule,
+                                   epsilon=EpsilonSchedule(start=0.0, decay_steps=0,
+                                                           end=MEMBER_EPSILON))
+
+            def make_member(robot: Robot, rng: np.random.Generator) -> MemberAgent:
+                learner = OverlayLearner(q, config, values if rule == 'eq8' else None)
+                return agent(MemberAgent, learner, robot, rng)
+
+        def make_leader(rng: np.random.Generator) -> Leader:
+            return LeaderPolicy(leader_mdp, leader_table, DWELL_S)
+
+    return TeamPolicy(name, make_leader, make_member, time.perf_counter() - start)

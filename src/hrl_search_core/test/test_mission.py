@@ -1,0 +1,113 @@
+"""Tests of the headless missions: a hand-checked tiny mission, purity, pairing, learners."""
+
+from hrl_search_core.building import Building, load_building, parse_building
+from hrl_search_core.learners import EpsilonSchedule, LearnerConfig, QLearner
+from hrl_search_core.mission.runner import MissionConfig, run_mission
+from hrl_search_core.mission.sensor_model import CLASSES, SensorModel
+from hrl_search_core.mission.team_policies import (
+    GreedyLeader, OverlayLearner, prepare, Tables)
+from hrl_search_core.team import BlockStatus, Health, Team
+from hrl_search_core.world_model import DynamicsParams
+import numpy as np
+import pytest
+
+TINY = """
+name: tiny
+grid: |
+  1.1 1.2
+hazards: []
+survivors: [[1, 2]]
+robots:
+  - {name: member_1, start: [1, 1]}
+fire_spread_per_step: 0.0
+"""
+
+
+def perfect_sensor() -> SensorModel:
+    """Every frame right, confidence 0.9."""
+    return SensorModel({name: {'frames': 1, 'outcomes': [
+        [2 if name.startswith('hazardous') else 1, int(name.endswith('survivor')), 0.9, 1]]}
+        for name in CLASSES})
+
+
+@pytest.fixture(scope='module')
+def tiny() -> Building:
+    return parse_building(TINY, 'tiny.yaml')
+
+
+def test_tiny_mission_by_hand(tiny: Building) -> None:
+    result = run_mission(tiny, 0, prepare('greedy', Tables(tiny, None)), perfect_sensor())
+    # 0.0 s: first frame of 1.1, the robot waits for an order (Stay). 0.5 s: a second
+    # frame (Stay), then the first heartbeat and the leader's initial order. 1.0 s: the
+    # frame after the order; the greedy member goes for the unknown 1.2 (Right, 8 s).
+    # 9.0 s: it arrives; its frame shows the survivor. Energy: three Stays and a move.
+    assert result.events == [(0.5, 'order', 'member_1: partition 1 (initial)'),
+                             (9.0, 'found', '1.2 by member_1')]
+    assert (result.exit_reason, result.time_to_all_s, result.survivors_found) == (
+        'all survivors found', 9.0, 1)
+    assert result.energy_used == pytest.approx(3 * 0.002 + 0.01)
+    assert result.orders_by_source == {'initial': 1} and result.robots_lost == 0
+
+
+def test_tiny_mission_lost_to_fire(tiny: Building) -> None:
+    config = MissionConfig(dynamics=DynamicsParams(destroy_probability=1.0))
+    fire = parse_building(TINY.replace('hazards: []', 'hazards: [[1, 2]]'), 'fire.yaml')
+    result = run_mission(fire, 0, prepare('greedy', Tables(fire, None)), perfect_sensor(),
+                         config)
+    # It arrives in burning 1.2 at 9.0 s; the world step of that tick destroys it.
+    assert result.events[-1] == (9.0, 'destroyed', 'member_1')
+    assert (result.exit_reason, result.survivors_found, result.robots_lost) == (
+        'all robots lost', 0, 1)
+
+
+def test_missions_are_pure_and_paired_by_seed() -> None:
+    paper = load_building()
+    tables = Tables(paper, None)
+    sensor = SensorModel.load()
+    config = MissionConfig(time_limit_s=120.0, dynamics=DynamicsParams(
+        fire_spread_per_step=0.05))
+    greedy, random = prepare('greedy', tables), prepare('random', tables)
+    a, b = (run_mission(paper, 3, greedy, sensor, config) for _ in range(2))
+    assert a.events == b.events and a.energy_used == b.energy_used
+    other = run_mission(paper, 3, random, sensor, config)
+
+    def fires(events: list[tuple[float, str, str]], until: float) -> list[object]:
+        return [e for e in events if e[1] == 'fire' and e[0] <= until]
+
+    until = min(a.sim_time_s, other.sim_time_s)
+    assert fires(a.events, until) == fires(other.events, until), 'same seed, same fire'
+    assert run_mission(paper, 4, greedy, sensor, config).events != a.events
+
+
+@pytest.mark.parametrize('rule', ['eq7', 'eq8'])
+def test_overlay_learner_updates_as_the_q_learner(rule: str) -> None:
+    rng = np.random.default_rng(1)
+    base = rng.random((6, 5))
+    values = rng.random(6)
+    config = LearnerConfig(alpha=0.3, gamma=0.9, rule=rule, epsilon=EpsilonSchedule(0, 0, 0))
+    overlay = OverlayLearner(base, config, values)
+    reference = QLearner(6, 5, config, q_init=base, values=values)
+    for _ in range(50):
+        s, a, s2 = int(rng.integers(6)), int(rng.integers(5)), int(rng.integers(6))
+        r = float(rng.normal())
+        assert overlay.update(s, a, r, s2) == pytest.approx(reference.update(s, a, r, s2))
+    for s in range(6):
+        assert np.allclose(overlay[s], reference.q[s])
+    assert np.array_equal(base, np.random.default_rng(1).random((6, 5))), 'base untouched'
+
+
+def test_greedy_leader_sends_a_robot_to_the_unsearched_partition() -> None:
+    paper = load_building()
+    team = Team(paper)
+    for name in paper.robot_names:
+        team.heartbeat(name, 0.0, Health.OK, 1.0, None)
+    for block in paper.blocks:
+        if block[0] == 1:
+            team.block_report(block, BlockStatus.FRIENDLY, 0.9, False)
+    leader = GreedyLeader(paper)
+    _, orders = leader.decide(team, 1.0)
+    # Partition 1 is all known: its first robot goes to partition 2, the only open one.
+    assert [(o.robot, o.partition) for o in orders] == [('member_1', 2)]
+    _, orders = leader.decide(team, 2.0)
+    assert [(o.robot, o.partition) for o in orders] == [('member_2', 2)]
+    assert leader.decide(team, 3.0)[1] == [], 'all in the open partition'

@@ -1,0 +1,202 @@
+"""
+The mission benchmark: team policies on many headless missions, paired by seed.
+
+    scripts/bench.sh mission [--missions N] [--building FILE] [--policy NAME ...] [--draw]
+
+Every policy runs the missions of seeds ``first_seed .. first_seed + N - 1``; a seed fixes
+the world's fire (the fire's draws do not depend on what the robots do), the truth (the
+building file's, or drawn per seed with ``--draw``), the sensor's and the robots' streams,
+so the policies meet the same fires and survivors. Prints a table, progress on stderr,
+and as its last line one JSON object (see :func:`summarise` for the fields).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import multiprocessing
+from pathlib import Path
+import statistics
+import sys
+import time
+
+from hrl_search_core.building import Building, load_building
+from hrl_search_core.mission.runner import (
+    bin_us, LATENCY_BINS, MissionConfig, MissionResult, run_mission)
+from hrl_search_core.mission.sensor_model import SensorModel
+from hrl_search_core.mission.team_policies import POLICIES, prepare, Tables, TeamPolicy
+from hrl_search_core.policy_cache import default_cache_dir
+import numpy as np
+
+CHUNK = 25
+"""Missions per worker task."""
+
+_PREPARED: dict[str, TeamPolicy] = {}
+"""Prepared policies, set before the workers fork (they share the tables)."""
+_JOB: tuple[Building, SensorModel, MissionConfig] | None = None
+
+
+def wilson(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:
+    """Return the Wilson score interval of a binomial proportion (95% by default)."""
+    if n == 0:
+        return (0.0, 1.0)
+    p = successes / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return (max(0.0, centre - half), min(1.0, centre + half))
+
+
+def _percentile(histogram: np.ndarray, q: float) -> float | None:
+    total = int(histogram.sum())
+    if total == 0:
+        return None
+    index = int(np.searchsorted(np.cumsum(histogram), q * total))
+    return round(bin_us(index), 1)
+
+
+def summarise(results: list[MissionResult], prepare_s: float) -> dict[str, object]:
+    """
+    Return one policy's figures.
+
+    ``all_found_ci95`` is the Wilson interval; ``survivors_found_ci95`` the normal
+    interval of the mean; ``time_to_all_s_median`` over the missions that found all (sim
+    seconds, None if none did); ``orders_by_source`` the share of orders per source
+    (reason); decision times (leader decisions and member steps together, and each
+    alone) are from histograms with bins about 5% wide.
+    """
+    n = len(results)
+    found = [r.survivors_found for r in results]
+    all_found = sum(r.all_found for r in results)
+    mean = statistics.fmean(found)
+    sd = statistics.stdev(found) if n > 1 else 0.0
+    times = [r.time_to_all_s for r in results if r.time_to_all_s is not None]
+    orders: dict[str, int] = {}
+    for r in results:
+        for source, count in r.orders_by_source.items():
+            orders[source] = orders.get(source, 0) + count
+    total_orders = sum(orders.values()) or 1
+    leader = np.sum([r.leader_us for r in results], axis=0) if results else np.zeros(
+        LATENCY_BINS)
+    member = np.sum([r.member_us for r in results], axis=0) if results else np.zeros(
+        LATENCY_BINS)
+    low, high = wilson(all_found, n)
+    return {
+        'missions': n,
+        'all_found_rate': round(all_found / n, 4),
+        'all_found_ci95': [round(low, 4), round(high, 4)],
+        'survivors_found_mean': round(mean, 4),
+        'survivors_found_ci95': [round(mean - 1.96 * sd / math.sqrt(n), 4),
+                                 round(mean + 1.96 * sd / math.sqrt(n), 4)],
+        'time_to_all_s_median': statistics.median(times) if times else None,
+        'robots_lost_mean': round(statistics.fmean(r.robots_lost for r in results), 4),
+        'energy_used_mean': round(statistics.fmean(r.energy_used for r in results), 4),
+        'orders_by_source': {k: round(v / total_orders, 4) for k, v in sorted(orders.items())},
+        'decision_us_p50': _percentile(leader + member, 0.5),
+        'decision_us_p99': _percentile(leader + member, 0.99),
+        'leader_us_p99': _percentile(leader, 0.99),
+        'member_us_p99': _percentile(member, 0.99),
+        'prepare_s': round(prepare_s, 2),
+    }
+
+
+def _run_chunk(task: tuple[str, list[int]]) -> tuple[str, list[MissionResult]]:
+    name, seeds = task
+    assert _JOB is not None
+    building, sensor, config = _JOB
+    results = []
+    for seed in seeds:
+        result = run_mission(building, seed, _PREPARED[name], sensor, config)
+        result.events = []  # not needed here; keeps what the workers send back small
+        results.append(result)
+    return name, results
+
+
+def run(building: Building, names: list[str], seeds: range, config: MissionConfig,
+        jobs: int, cache_dir: Path | None) -> dict[str, dict[str, object]]:
+    """Prepare every policy, run its missions on ``jobs`` processes, return the figures."""
+    global _JOB
+    tables = Tables(building, cache_dir)
+    prepare_s: dict[str, float] = {}
+    for name in names:
+        start = time.perf_counter()
+        _PREPARED[name] = prepare(name, tables)
+        prepare_s[name] = time.perf_counter() - start
+        print(f'{name}: prepared in {prepare_s[name]:.1f} s', file=sys.stderr, flush=True)
+    _JOB = (building, SensorModel.load(), config)
+    tasks = [(name, list(seeds[i:i + CHUNK])) for name in names
+             for i in range(0, len(seeds), CHUNK)]
+    done: dict[str, list[MissionResult]] = {name: [] for name in names}
+    start = time.perf_counter()
+    context = multiprocessing.get_context('fork')  # workers share the prepared tables
+    with context.Pool(jobs) as pool:
+        for name, results in pool.imap_unordered(_run_chunk, tasks):
+            done[name].extend(results)
+            count = sum(map(len, done.values()))
+            print(f'{count}/{len(seeds) * len(names)} missions '
+                  f'({time.perf_counter() - start:.0f} s)', file=sys.stderr, flush=True)
+    return {name: summarise(sorted(done[name], key=lambda r: r.seed), prepare_s[name])
+            for name in names}
+
+
+def table(figures: dict[str, dict[str, object]]) -> str:
+    """Return the figures as a plain-text table."""
+    lines = [f'{"policy":<11} {"all found":>9} {"95% CI":>15} {"found":>6} {"t_all s":>8} '
+             f'{"lost":>5} {"energy":>7} {"p50 us":>7} {"p99 us":>7} {"prep s":>7}']
+    for name, f in figures.items():
+        ci = f['all_found_ci95']
+        assert isinstance(ci, list)
+        low, high = ci
+        t = f['time_to_all_s_median']
+        lines.append(
+            f'{name:<11} {f["all_found_rate"]:>9.3f} {f"[{low:.3f}, {high:.3f}]":>15} '
+            f'{f["survivors_found_mean"]:>6.2f} {"-" if t is None else f"{t:.1f}":>8} '
+            f'{f["robots_lost_mean"]:>5.2f} {f["energy_used_mean"]:>7.3f} '
+            f'{f["decision_us_p50"]!s:>7} {f["decision_us_p99"]!s:>7} {f["prepare_s"]:>7}')
+    return '\n'.join(lines)
+
+
+def main(args: list[str] | None = None) -> int:
+    """Run the benchmark; print the table and the JSON line."""
+    parser = argparse.ArgumentParser(
+        prog='bench.sh mission', description='Run headless missions of each team policy, '
+        'paired by seed, and report how often the team finds every survivor.')
+    parser.add_argument('--missions', type=int, default=1000, metavar='N',
+                        help='missions per policy (default 1000)')
+    parser.add_argument('--building', default='', metavar='FILE',
+                        help='building YAML (default: the embedded paper building)')
+    parser.add_argument('--policy', action='append', choices=POLICIES, metavar='NAME',
+                        help=f'team policy (repeatable; default all: {", ".join(POLICIES)})')
+    parser.add_argument('--draw', action='store_true',
+                        help='draw the initial fire and survivors per seed instead of taking '
+                             'them from the building file')
+    parser.add_argument('--first-seed', type=int, default=0, metavar='S',
+                        help='seed of the first mission (default 0)')
+    parser.add_argument('--jobs', type=int, default=2, metavar='J',
+                        help='worker processes (default 2)')
+    parser.add_argument('--time-limit', type=float, default=600.0, metavar='S',
+                        help='give a mission up after S sim seconds (default 600)')
+    parser.add_argument('--cache-dir', default='', metavar='DIR',
+                        help='policy cache (default: $XDG_CACHE_HOME/hrl_search)')
+    options = parser.parse_args(sys.argv[1:] if args is None else args)
+    if options.missions < 1 or options.jobs < 1:
+        parser.error('--missions and --jobs must be at least 1')
+    building = load_building(options.building or None)
+    names = options.policy or list(POLICIES)
+    seeds = range(options.first_seed, options.first_seed + options.missions)
+    config = MissionConfig(time_limit_s=options.time_limit, draw_truth=options.draw)
+    start = time.perf_counter()
+    figures = run(building, names, seeds, config, options.jobs,
+                  Path(options.cache_dir) if options.cache_dir else default_cache_dir())
+    print(table(figures))
+    print(json.dumps({
+        'bench': 'mission', 'building': building.name, 'missions': options.missions,
+        'seeds': [seeds.start, seeds.stop - 1],
+        'truth': 'drawn per seed' if options.draw else 'building file',
+        'time_limit_s': options.time_limit, 'jobs': options.jobs,
+        'wall_s': round(time.perf_counter() - start, 1), 'policies': figures}))
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
