@@ -22,6 +22,10 @@ graph's order within a tick is the executor's; this one is fixed):
 6. every ``decision_period_s`` (from the first period on): the leader's decision;
 7. every ``team_state_period_s``: the team state (companions' partitions) to members.
 
+Decision times (a leader decision, a member step) are CPU time of the running thread
+(``time.thread_time``): on a shared machine wall time would count the scheduler's
+preemptions, about one call in a hundred on a loaded two-core machine.
+
 As in the leader node, every order batch is followed by ``Team.cover_orphans``. Orders
 reach a member at once. The mission ends when every survivor has been found (a member
 reported seeing a survivor in a block that holds one), when every robot is lost, or at
@@ -175,9 +179,9 @@ class _Mission:
                 self._heartbeats(now)
             if tick and tick % decide == 0 and any(
                     r.last_heard_s is not None for r in self.team.robots.values()):
-                start = time.perf_counter()
+                start = time.thread_time()
                 _, orders = self.leader.decide(self.team, now)
-                result.leader_us[latency_bin(time.perf_counter() - start)] += 1
+                result.leader_us[latency_bin(time.thread_time() - start)] += 1
                 self._send(orders + self.team.cover_orphans(), now)
             if tick % state == 0:
                 self._team_state()
@@ -216,9 +220,9 @@ class _Mission:
             block = body.position
             frame = NOISE_FRAME if body.sensor_fault else self.sensor.draw(
                 block in world.burning, block in world.survivors, self.sensor_rng)
-            start = time.perf_counter()
+            start = time.thread_time()
             outcome = agent.step(frame, now)
-            result.member_us[latency_bin(time.perf_counter() - start)] += 1
+            result.member_us[latency_bin(time.thread_time() - start)] += 1
             if outcome.report:
                 self.team.block_report(outcome.block, BlockStatus(frame.status),
                                        frame.confidence, frame.survivor_seen)
