@@ -165,8 +165,9 @@ def main(args: list[str] | None = None) -> int:
                         help='missions per policy (default 1000)')
     parser.add_argument('--building', default='', metavar='FILE',
                         help='building YAML (default: the embedded paper building)')
-    parser.add_argument('--policy', action='append', choices=POLICIES, metavar='NAME',
-                        help=f'team policy (repeatable; default all: {", ".join(POLICIES)})')
+    parser.add_argument('--policy', action='extend', nargs='+', choices=POLICIES,
+                        metavar='NAME', help=f'team policies (default all: '
+                                             f'{", ".join(POLICIES)})')
     parser.add_argument('--draw', action='store_true',
                         help='draw the initial fire and survivors per seed instead of taking '
                              'them from the building file')
