@@ -111,3 +111,34 @@ def test_greedy_leader_sends_a_robot_to_the_unsearched_partition() -> None:
     _, orders = leader.decide(team, 2.0)
     assert [(o.robot, o.partition) for o in orders] == [('member_2', 2)]
     assert leader.decide(team, 3.0)[1] == [], 'all in the open partition'
+
+
+FOUR_WINGS = """
+name: four-wings
+grid: |
+  1.1 1.2 2.1 2.2
+  1.3 1.4 2.3 2.4
+  3.1 3.2 4.1 4.2
+  3.3 3.4 4.3 4.4
+doors: [[[1, 2], [2, 1]], [[1, 3], [3, 1]], [[2, 4], [4, 2]], [[3, 4], [4, 3]]]
+hazards: [[2, 3]]
+survivors: [[1, 4], [4, 4], [3, 2]]
+robots:
+  - {name: r1, start: [1, 1]}
+  - {name: r2, start: [2, 2]}
+  - {name: r3, start: [3, 3]}
+  - {name: r4, start: [4, 1]}
+"""
+
+
+def test_a_larger_team_runs_on_a_new_building() -> None:
+    building = parse_building(FOUR_WINGS, 'four_wings.yaml')
+    tables = Tables(building, None)
+    sensor = SensorModel.load()
+    config = MissionConfig(draw_truth=True)
+    results = [run_mission(building, seed, prepare('greedy', tables), sensor, config)
+               for seed in range(20)]
+    assert sum(r.all_found for r in results) >= 15, 'the frontier team finds them mostly'
+    assert all(r.survivors_total == 3 for r in results)
+    found = {e[2].split()[0] for r in results for e in r.events if e[1] == 'found'}
+    assert len(found) > 3, 'survivors drawn per seed, not the three of the file'
