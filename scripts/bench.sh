@@ -1,14 +1,21 @@
 #!/usr/bin/env bash
-# Benchmarks (JSON lines).
+# Benchmarks, one JSON object per line:
+#   scripts/bench.sh solver [--quick]   solvers (against pymdptoolbox) and learners
 #   scripts/bench.sh mission [--missions N] [--building FILE] [--policy NAME ...] [--draw]
-#       headless missions of each team policy, paired by seed (--help for all options)
-#   scripts/bench.sh [solver|learner ...]   solver and learner benchmarks (pymdptoolbox is
-#       installed for these only)
+#                                       headless missions of each team policy, paired by
+#                                       seed: a table, then one JSON line (--help)
 set -euo pipefail
 source "$(dirname "$0")/lib/env.sh"
-if [[ ${1:-} == mission ]]; then
-  shift
-  exec python -m hrl_search_tools.mission_bench "$@"
-fi
-pip install -q -r "$(dirname "$0")/../ros_ws/requirements-bench.txt"
-exec python -m hrl_search_core.bench "$@"
+command=${1:-}
+case "$command" in
+  solver)
+    # pymdptoolbox is installed for this benchmark only.
+    pip install -q -r "$(dirname "$0")/../ros_ws/requirements-bench.txt"
+    exec python -m hrl_search_tools.bench "$@" ;;
+  mission)
+    shift
+    exec python -m hrl_search_tools.mission_bench "$@" ;;
+  *)
+    sed -n '2,6p' "$0" | sed 's/^# \{0,1\}//' >&2
+    exit 2 ;;
+esac

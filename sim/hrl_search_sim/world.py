@@ -44,7 +44,8 @@ from dataclasses import dataclass, field
 import enum
 import math
 
-from hrl_search_core.building import BlockId, Building, Move
+from hrl_search_core.building import BlockId, Building
+from hrl_search_core.vocabulary import Move
 from hrl_search_core.world_model import (
     dynamics_rngs, DynamicsParams, RobotState, SensorFault, StepResult, world_seeds, WorldModel)
 import numpy as np

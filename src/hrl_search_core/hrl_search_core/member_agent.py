@@ -26,13 +26,11 @@ import math
 from typing import Protocol
 
 from hrl_search_core.building import BlockId
-from hrl_search_core.building import Move
 from hrl_search_core.mdp import tie_floor
+from hrl_search_core.member import MemberMDP
+from hrl_search_core.member import MemberState
 from hrl_search_core.member_health import HealthMonitor
-from hrl_search_core.member_mdp import FRIENDLY
-from hrl_search_core.member_mdp import MemberMDP
-from hrl_search_core.member_mdp import MemberState
-from hrl_search_core.member_mdp import UNKNOWN
+from hrl_search_core.vocabulary import BlockStatus, Move
 import numpy as np
 from numpy.typing import NDArray
 
@@ -235,13 +233,15 @@ class MemberAgent:
         :param now_s: sim time now [s].
         """
         s = self.state
+        friendly = BlockStatus.FRIENDLY
         stale = {b for b, seen in self._seen_at.items()
-                 if now_s - seen > self.knowledge_ttl_s and s.block_status[b - 1] == FRIENDLY}
+                 if now_s - seen > self.knowledge_ttl_s and s.block_status[b - 1] == friendly}
         if not stale:
             return
         for b in stale:
             del self._seen_at[b]
-        status = tuple(UNKNOWN if b in stale else v for b, v in enumerate(s.block_status, 1))
+        status = tuple(BlockStatus.UNKNOWN if b in stale else v
+                       for b, v in enumerate(s.block_status, 1))
         self.state = replace(s, block_status=status, partition_explored=0)
 
     @property
@@ -293,7 +293,7 @@ class MemberAgent:
             companion = s.partition if s.partition in others else (others[0] if others else 0)
         if obs.assignment is not None:
             self.assignment = int(obs.assignment)
-        explored = int(s.partition_explored or all(b != UNKNOWN for b in status))
+        explored = int(s.partition_explored or all(b != BlockStatus.UNKNOWN for b in status))
         self.state = replace(s, partition_explored=explored, goals=tuple(goals), energy=energy,
                              companion=companion, block_status=tuple(status), fault=fault)
         return self.index
@@ -310,7 +310,7 @@ class MemberAgent:
         s = self.state
         dest = self.mdp.building.move(self.position, move)
         if dest[0] != s.partition:
-            s = replace(s, partition_explored=0, block_status=(UNKNOWN,) * self.mdp.x)
+            s = replace(s, partition_explored=0, block_status=(BlockStatus.UNKNOWN,) * self.mdp.x)
             self._seen_at.clear()
         self.state = replace(s, partition=dest[0], block=dest[1])
         return dest

@@ -23,7 +23,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 import enum
 
-from hrl_search_core.building import BlockId, Building, Move
+from hrl_search_core.building import BlockId, Building
+from hrl_search_core.vocabulary import Move
 import numpy as np
 
 

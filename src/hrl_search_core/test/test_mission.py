@@ -6,7 +6,8 @@ from hrl_search_core.mission.runner import MissionConfig, run_mission
 from hrl_search_core.mission.sensor_model import CLASSES, SensorModel
 from hrl_search_core.mission.team_policies import (
     GreedyLeader, OverlayLearner, prepare, Tables)
-from hrl_search_core.team import BlockStatus, Health, Team
+from hrl_search_core.team import Team
+from hrl_search_core.vocabulary import BlockStatus, Health
 from hrl_search_core.world_model import DynamicsParams
 import numpy as np
 import pytest

@@ -1,6 +1,7 @@
 """Tests of the pure world model: fire, destruction, energy, moves, faults, truth draws."""
 
-from hrl_search_core.building import Building, load_building, Move
+from hrl_search_core.building import Building, load_building
+from hrl_search_core.vocabulary import Move
 from hrl_search_core.world_model import (
     draw_truth, dynamics_rngs, DynamicsParams, SensorFault, WorldModel)
 import numpy as np

@@ -38,11 +38,12 @@ from dataclasses import dataclass, field
 import math
 import time
 
-from hrl_search_core.building import BlockId, Building, Move
+from hrl_search_core.building import BlockId, Building
 from hrl_search_core.member_agent import MemberAgent
 from hrl_search_core.mission.sensor_model import NOISE_FRAME, SensorModel
 from hrl_search_core.mission.team_policies import Leader, TeamPolicy
-from hrl_search_core.team import BlockStatus, Order, RobotMode, Team, TeamConfig
+from hrl_search_core.team import Order, Team, TeamConfig
+from hrl_search_core.vocabulary import BlockStatus, Move, RobotMode
 from hrl_search_core.world_model import (
     draw_truth, dynamics_rngs, DynamicsParams, world_seeds, WorldModel)
 import numpy as np

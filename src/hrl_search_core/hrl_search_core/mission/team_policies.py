@@ -44,19 +44,20 @@ from pathlib import Path
 import time
 from typing import Protocol
 
-from hrl_search_core.building import BlockId, Building, Move, Robot
-from hrl_search_core.leader_mdp import LeaderMDP
+from hrl_search_core.building import BlockId, Building, Robot
+from hrl_search_core.leader import LeaderMDP
 from hrl_search_core.leader_policy import LeaderPolicy
 from hrl_search_core.learners import (
     EpsilonSchedule, LearnerConfig, q_learning_update, train_batch, value_update)
+from hrl_search_core.member import MemberMDP
 from hrl_search_core.member_agent import DEFAULT_KNOWLEDGE_TTL_S, MemberAgent
 from hrl_search_core.member_health import HealthConfig, HealthMonitor
-from hrl_search_core.member_mdp import FRIENDLY, HAZARDOUS, MemberMDP, UNKNOWN
 from hrl_search_core.policy_cache import (
     CACHE_REVISION, cached_array, LEADER_LEARNING_RATE, leader_q,
     LEADER_TRAINING_ENVS, LEADER_TRAINING_STEPS, member_values)
 from hrl_search_core.solvers import DEFAULT_GAMMA, value_iteration
-from hrl_search_core.team import BlockStatus, Order, Reason, RobotMode, Team
+from hrl_search_core.team import Order, Team
+from hrl_search_core.vocabulary import BlockStatus, Move, Reason, RobotMode
 import numpy as np
 from numpy.typing import NDArray
 
@@ -182,22 +183,22 @@ class GreedyMember(MemberAgent):
                 return toward
         status = self.state.block_status
         here = self.position
-        move = self._first_move(here, lambda b: status[b[1] - 1] == UNKNOWN, status)
-        if move is None and status[here[1] - 1] == HAZARDOUS:
-            move = self._first_move(here, lambda b: status[b[1] - 1] == FRIENDLY, status)
+        move = self._first_move(here, lambda b: status[b[1] - 1] == BlockStatus.UNKNOWN)
+        if move is None and status[here[1] - 1] == BlockStatus.HAZARDOUS:
+            move = self._first_move(here, lambda b: status[b[1] - 1] == BlockStatus.FRIENDLY)
         return Move.STAY if move is None else move
 
-    def _first_move(self, start: BlockId, goal: Callable[[BlockId], bool],
-                    status: tuple[int, ...]) -> Move | None:
+    def _first_move(self, start: BlockId, goal: Callable[[BlockId], bool]) -> Move | None:
         """Return the first move of a shortest path in the partition to a goal block."""
-        building = self.mdp.building
+        building, status = self.mdp.building, self.state.block_status
         first: dict[BlockId, Move] = {start: Move.STAY}
         queue = deque([start])
         while queue:
             block = queue.popleft()
             for move in (Move.LEFT, Move.RIGHT, Move.STRAIGHT, Move.BACK):
                 nxt = building.move(block, move)
-                if nxt in first or nxt[0] != start[0] or status[nxt[1] - 1] == HAZARDOUS:
+                if (nxt in first or nxt[0] != start[0]
+                        or status[nxt[1] - 1] == BlockStatus.HAZARDOUS):
                     continue  # known fire is never a goal, nor on the way to one
                 first[nxt] = move if block == start else first[block]
                 if goal(nxt):
