@@ -24,9 +24,11 @@ def test_certain_fire_reaches_exactly_the_neighbours(paper: Building) -> None:
 
 def test_certain_destruction_takes_the_robot_in_fire(paper: Building) -> None:
     model = WorldModel(paper, DynamicsParams(fire_spread_per_step=0.0, destroy_probability=1.0))
-    assert model.step(dynamics_rngs(0)).destroyed == ('member_2',)
-    assert not model.robot_state('member_2').alive and not model.sees('member_2')
-    assert model.move('member_2', Move.RIGHT) == (1, 3), 'a wreck does not move'
+    # No robot starts in fire (the building file refuses it): member_1 drives into 1.3.
+    assert model.move('member_1', Move.BACK) == (1, 3)
+    assert model.step(dynamics_rngs(0)).destroyed == ('member_1',)
+    assert not model.robot_state('member_1').alive and not model.sees('member_1')
+    assert model.move('member_1', Move.RIGHT) == (1, 3), 'a wreck does not move'
 
 
 def test_moves_cost_energy_and_faults_stop_them(paper: Building) -> None:

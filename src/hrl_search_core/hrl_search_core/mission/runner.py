@@ -26,8 +26,10 @@ Decision times (a leader decision, a member step) are CPU time of the running th
 (``time.thread_time``): on a shared machine wall time would count the scheduler's
 preemptions, about one call in a hundred on a loaded two-core machine.
 
-As in the leader node, every order batch is followed by ``Team.cover_orphans``. Orders
-reach a member at once. The mission ends when every survivor has been found (a member
+As in the leader node, orders come from the leader's policy and the paper's rules only
+(heartbeat loss, fault, low fuel: standby; heard again: working); no hand reassignment
+(a lost robot's partition is the policy's to cover, ``leader_extension``). Orders reach a
+member at once. The mission ends when every survivor has been found (a member
 reported seeing a survivor in a block that holds one), when every robot is lost, or at
 ``time_limit_s``.
 """
@@ -183,7 +185,7 @@ class _Mission:
                 start = time.thread_time()
                 _, orders = self.leader.decide(self.team, now)
                 result.leader_us[latency_bin(time.thread_time() - start)] += 1
-                self._send(orders + self.team.cover_orphans(), now)
+                self._send(orders, now)
             if tick % state == 0:
                 self._team_state()
             result.sim_time_s = now
@@ -248,8 +250,8 @@ class _Mission:
             order = self.team.heartbeat(name, now, report.health, report.energy,
                                         agent.position)
             if order is not None:
-                self._send([order] + self.team.cover_orphans(), now)
-        self._send(self.team.check_timeouts(now) + self.team.cover_orphans(), now)
+                self._send([order], now)
+        self._send(self.team.check_timeouts(now), now)
 
     def _send(self, orders: list[Order], now: float) -> None:
         counts = self.result.orders_by_source

@@ -46,6 +46,7 @@ from typing import Protocol
 
 from hrl_search_core.building import BlockId, Building, Robot
 from hrl_search_core.leader import LeaderMDP
+from hrl_search_core.leader_extension import team_leader_mdp
 from hrl_search_core.leader_policy import LeaderPolicy
 from hrl_search_core.learners import (
     EpsilonSchedule, LearnerConfig, q_learning_update, train_batch, value_update)
@@ -286,7 +287,8 @@ class Tables:
 
     def __post_init__(self) -> None:
         """Build the models; solve nothing yet."""
-        self.leader_mdp = LeaderMDP.for_building(self.building)
+        # The live team's leader model (the paper's plus goal cover), as the leader node.
+        self.leader_mdp: LeaderMDP = team_leader_mdp(self.building)
         self.member_mdp = MemberMDP(self.building)
         self._member: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None
 
