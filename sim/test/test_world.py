@@ -138,14 +138,16 @@ def test_no_spread_with_zero_probability(paper: Building) -> None:
 def test_fire_destroys_robots_in_burning_blocks(paper: Building) -> None:
     params = WorldParams(destroy_probability=1.0, fire_spread_per_step=0.0)
     with BurningBuildingWorld(paper, params) as world:
+        # No robot starts in fire (the building file refuses it): member_1 drives into 1.3.
+        assert world.move('member_1', Move.BACK) == (1, 3)
         result = world.step()
-        assert result.destroyed == ('member_2',), 'member_2 starts in the burning block 1.3'
-        state = world.robot_state('member_2')
+        assert result.destroyed == ('member_1',)
+        state = world.robot_state('member_1')
         assert not state.alive
         with pytest.raises(RobotDestroyedError):
-            world.render('member_2')
-        assert world.move('member_2', Move.RIGHT) == (1, 3)
-        assert world.robot_state('member_1').alive
+            world.render('member_1')
+        assert world.move('member_1', Move.RIGHT) == (1, 3)
+        assert world.robot_state('member_2').alive
 
 
 def test_destroy_injection(world: BurningBuildingWorld) -> None:

@@ -47,4 +47,10 @@ def main(args: list[str] | None = None) -> int:
     INTERRUPTS.install()
     # Imported here, after the handler: loading rclpy and the models takes a second or more.
     from hrl_search_tools import mission_run
-    return mission_run.main(sys.argv[1:] if args is None else args, INTERRUPTS)
+    try:
+        return mission_run.main(sys.argv[1:] if args is None else args, INTERRUPTS)
+    finally:
+        # Done: nothing is left to stop. The interpreter's exit puts Python handlers back to
+        # the default, under which a late Ctrl-C would kill it (exit -2); ignored, it cannot.
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)
