@@ -8,6 +8,7 @@ import pytest
 
 PACKAGES = [
     'src/hrl_search_core/hrl_search_core',
+    'src/hrl_search_ros/hrl_search_ros',
     'src/leader_node/leader_node',
     'src/member_node/member_node',
     'src/hrl_search_tools/hrl_search_tools',

@@ -5,7 +5,9 @@ from __future__ import annotations
 import math
 
 from builtin_interfaces.msg import Time
-from hrl_search_msgs.msg import GroundTruth
+from hrl_search_core.building import Move
+from hrl_search_msgs.msg import GroundTruth, MoveCommand
+from hrl_search_ros.validation import check_stamp, MalformedMessage
 from hrl_search_sim.world import GroundTruth as WorldTruth, RobotState
 import numpy as np
 from numpy.typing import NDArray
@@ -13,10 +15,20 @@ from sensor_msgs.msg import BatteryState, Image
 from std_msgs.msg import Header
 
 
-def seconds_to_time(seconds: float) -> Time:
-    """Return a ROS time for a sim time in seconds."""
-    whole = math.floor(seconds)
-    return Time(sec=int(whole), nanosec=min(int(round((seconds - whole) * 1e9)), 999_999_999))
+def parse_move(message: MoveCommand, robot: str, now_s: float) -> Move:
+    """
+    Check a move command on ``robot``'s topic and return the move.
+
+    :param now_s: the sim's clock [s]; a command stamped ahead of it is refused.
+    :raises MalformedMessage: naming the bad field.
+    """
+    if message.robot_name != robot:
+        raise MalformedMessage('robot_name', f'{message.robot_name!r} on the topic of '
+                               f'{robot!r}')
+    if not Move.LEFT <= message.action <= Move.STAY:
+        raise MalformedMessage('action', f'{message.action} is not an ACTION_* value')
+    check_stamp(message.header.stamp, now_s, math.inf)
+    return Move(message.action)
 
 
 def image_to_msg(rgb: NDArray[np.uint8], stamp: Time, frame_id: str) -> Image:

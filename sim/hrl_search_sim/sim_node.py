@@ -3,41 +3,23 @@
 from __future__ import annotations
 
 from functools import partial
-import sys
 
 from builtin_interfaces.msg import Time
-from hrl_search_core.building import Building, load_building, Move
-from hrl_search_core.node_help import node_help, wants_help
+from hrl_search_core.building import Building, Move
 from hrl_search_msgs.msg import GroundTruth, MoveCommand
 from hrl_search_msgs.srv import InjectFault
-from hrl_search_sim.conversions import (
-    battery_to_msg, image_to_msg, seconds_to_time, truth_to_msg)
+from hrl_search_ros.qos import CAMERA, CLOCK, COMMANDS, LATCHED
+from hrl_search_ros.runner import building_from_parameter, run_node
+from hrl_search_ros.stamps import seconds_to_time
+from hrl_search_ros.validation import DropCounter, MalformedMessage
+from hrl_search_sim.conversions import battery_to_msg, image_to_msg, parse_move, truth_to_msg
 from hrl_search_sim.world import BurningBuildingWorld, SensorFault, WorldParams
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
-import rclpy
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.publisher import Publisher
-from rclpy.qos import (
-    DurabilityPolicy, HistoryPolicy, qos_profile_sensor_data, QoSProfile, ReliabilityPolicy)
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import BatteryState, Image
-
-WARN_THROTTLE_S = 5.0
-
-# Ground truth is for evaluation tools that may start late: latch the latest.
-LATCHED = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
-                     reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
-# Moves are commands the sim must not miss.
-COMMANDS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=20,
-                      reliability=ReliabilityPolicy.RELIABLE,
-                      durability=DurabilityPolicy.VOLATILE)
-# /clock as rclpy's time source subscribes to it (reliable, depth 1 would also do).
-CLOCK = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
-                   reliability=ReliabilityPolicy.RELIABLE,
-                   durability=DurabilityPolicy.VOLATILE)
 
 
 def _float(low: float, high: float, description: str) -> ParameterDescriptor:
@@ -52,9 +34,17 @@ def _int(low: int, high: int, description: str) -> ParameterDescriptor:
 
 
 class SimNode(Node):
-    """Run the burning building: /clock, cameras, batteries, moves, fire, faults, truth."""
+    """
+    Run the burning building: the clock, cameras, batteries, moves, fire, faults, truth.
+
+    Topics are relative to the sim's namespace: ``clock`` (``/clock`` in the root namespace;
+    a team in ``/team_a`` remaps its nodes' ``/clock`` to ``/team_a/clock``), each robot's
+    ``<robot>/camera/image_raw``, ``<robot>/battery`` and ``<robot>/cmd_move``, and the
+    sim's own ``~/ground_truth`` and ``~/inject_fault`` service.
+    """
 
     def __init__(self) -> None:
+        """Declare parameters, build the world, wire topics and the tick timer."""
         super().__init__('sim')
         declare = self.declare_parameter
         building_file = declare('building_file', '', ParameterDescriptor(
@@ -91,7 +81,7 @@ class SimNode(Node):
             0.1, 600.0, 'Sim time to wait for the answer to a frame before the next frame '
             '(a member answers every frame; this covers lost messages) [s]')).value
 
-        self._building: Building = load_building(building_file)
+        self._building: Building = building_from_parameter(building_file)
         self._world = BurningBuildingWorld(self._building, params)
         self._names = self._building.robot_names
         self._sim_time_s = 0.0
@@ -103,20 +93,20 @@ class SimNode(Node):
         self._awaiting: dict[str, float] = {}
         """Robot -> sim time of its last frame, until its member answers it."""
         self._truth_dirty = True
-        self.dropped_messages = 0
+        self.dropped = DropCounter(self.get_logger())
 
-        self._clock_pub = self.create_publisher(ClockMsg, '/clock', CLOCK)
-        self._truth_pub = self.create_publisher(GroundTruth, '/sim/ground_truth', LATCHED)
+        self._clock_pub = self.create_publisher(ClockMsg, 'clock', CLOCK)
+        self._truth_pub = self.create_publisher(GroundTruth, '~/ground_truth', LATCHED)
         self._image_pubs: dict[str, Publisher] = {}
         self._battery_pubs: dict[str, Publisher] = {}
         for name in self._names:
             self._image_pubs[name] = self.create_publisher(
-                Image, f'/{name}/camera/image_raw', qos_profile_sensor_data)
+                Image, f'{name}/camera/image_raw', CAMERA)
             self._battery_pubs[name] = self.create_publisher(
-                BatteryState, f'/{name}/battery', LATCHED)
-            self.create_subscription(MoveCommand, f'/{name}/cmd_move',
+                BatteryState, f'{name}/battery', LATCHED)
+            self.create_subscription(MoveCommand, f'{name}/cmd_move',
                                      partial(self._on_move, name), COMMANDS)
-        self._fault_srv = self.create_service(InjectFault, '/sim/inject_fault', self._on_fault)
+        self._fault_srv = self.create_service(InjectFault, '~/inject_fault', self._on_fault)
         # The sim makes sim time, so its own timer runs on the steady wall clock.
         self._tick_timer = self.create_timer(
             self._tick_s, self._on_tick, clock=Clock(clock_type=ClockType.STEADY_TIME))
@@ -182,18 +172,15 @@ class SimNode(Node):
                 battery_to_msg(self._world.robot_state(name), stamp, name))
 
     def _on_move(self, robot: str, message: MoveCommand) -> None:
-        if message.robot_name != robot or not Move.LEFT <= message.action <= Move.STAY:
-            self.dropped_messages += 1
-            self.get_logger().warning(
-                f'dropped a malformed move on /{robot}/cmd_move (robot_name '
-                f'{message.robot_name!r}, action {message.action}); '
-                f'{self.dropped_messages} dropped so far', throttle_duration_sec=WARN_THROTTLE_S)
+        try:
+            move = parse_move(message, robot, self._sim_time_s)
+        except MalformedMessage as error:
+            self.dropped.drop('cmd_move', error, robot)
             return
         if robot in self._hung or robot in self._in_transit:
             return  # a hung robot executes nothing; one on its way finishes its move first
         self._awaiting.pop(robot, None)
         self._moves[robot] += 1
-        move = Move(message.action)
         if move is Move.STAY or self._move_duration_s == 0.0:
             self._world.move(robot, move)
             self._truth_dirty = True
@@ -225,23 +212,13 @@ class SimNode(Node):
         return response
 
     def destroy_node(self) -> None:
-        """Close the PyBullet client with the node."""
+        """Close the PyBullet client with the node; log what was dropped."""
         self._world.close()
+        if self.dropped.total:
+            self.get_logger().info(self.dropped.summary())
         super().destroy_node()
 
 
-def main(args: list[str] | None = None) -> None:
-    """Run the sim node until Ctrl-C or shutdown."""
-    argv = sys.argv if args is None else args
-    if wants_help(argv):
-        print(node_help('hrl_search_sim', 'sim', SimNode.__doc__ or '', 'sim.yaml'))
-        return
-    rclpy.init(args=argv)
-    node = SimNode()
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+def main(args: list[str] | None = None) -> int:
+    """Run the sim node until Ctrl-C or shutdown; return the exit code."""
+    return run_node(SimNode, 'hrl_search_sim', 'sim', SimNode.__doc__ or '', args)

@@ -177,6 +177,29 @@ class Team:
                          Reason.INITIAL if was_unknown else Reason.RECOVERED, robot.reason)
         return None
 
+    def adopt(self, name: str, partition: int, standby: bool) -> bool:
+        """
+        Take a robot's standing from its heartbeat: how a restarted leader rebuilds the team.
+
+        A robot not heard since this leader started that reports an assignment (from an
+        earlier leader) keeps it: its partition and mode are recorded as reported, so its
+        first heartbeat gives no order and its work is not undone. A robot that reports
+        standby stays on standby (the leader cannot tell a policy standby from a failure it
+        did not see) until the policy or a fault changes it.
+
+        :param name: robot name (one of the building's robots).
+        :param partition: the partition the robot reports it was assigned, 1-based; 0 = none.
+        :param standby: the robot reports it is on standby.
+        :return: True if the robot's standing was adopted.
+        """
+        robot = self.robots[name]
+        if robot.mode is not RobotMode.UNKNOWN or not 0 < partition <= self.building.n_partitions:
+            return False
+        robot.partition = partition
+        robot.mode = RobotMode.STANDBY if standby else RobotMode.WORKING
+        robot.reason = f'adopted {"standby" if standby else "working"} from its heartbeat'
+        return True
+
     def check_timeouts(self, now_s: float) -> list[Order]:
         """
         Fail every working robot not heard for the heartbeat timeout.

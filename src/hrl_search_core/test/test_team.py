@@ -109,3 +109,27 @@ def test_a_partition_whose_robot_is_not_heard_yet_is_no_orphan() -> None:
     team.heartbeat('member_1', 0.0, Health.OK, 1.0, (1, 1))
     team.heartbeat('member_2', 0.0, Health.OK, 1.0, (1, 3))
     assert team.cover_orphans() == []
+
+
+def test_a_restarted_leader_adopts_reported_assignments_without_orders() -> None:
+    team = Team(BUILDING, TeamConfig(heartbeat_timeout_s=2.0))
+    assert team.adopt('member_1', 2, standby=False)
+    assert team.heartbeat('member_1', 5.0, Health.OK, 0.9, (2, 1)) is None
+    assert team.robots['member_1'].partition == 2
+    assert team.robots['member_1'].mode is RobotMode.WORKING
+    assert team.adopt('member_2', 1, standby=True)
+    assert team.heartbeat('member_2', 5.0, Health.OK, 0.9, (1, 2)) is None
+    assert team.robots['member_2'].mode is RobotMode.STANDBY
+    assert not team.adopt('member_1', 1, standby=False)  # heard already: the leader decides
+    assert not team.adopt('member_3', 0, standby=False)  # no assignment yet: a fresh start
+    assert not team.adopt('member_3', 3, standby=False)  # no partition 3 in this building
+    order = team.heartbeat('member_3', 5.0, Health.OK, 0.9, (2, 1))
+    assert order is not None and order.reason is Reason.INITIAL and order.partition == 2
+
+
+def test_an_adopted_robot_reporting_a_fault_is_put_on_standby() -> None:
+    team = Team(BUILDING)
+    assert team.adopt('member_1', 2, standby=False)
+    order = team.heartbeat('member_1', 1.0, Health.FAULT, 0.9, (2, 1))
+    assert order is not None and order.standby and order.reason is Reason.FAULT
+    assert order.partition == 2

@@ -1,7 +1,14 @@
-"""Convert between hrl_search_msgs and the pure types of hrl_search_core.team."""
+"""
+Convert between hrl_search_msgs and the pure types of hrl_search_core.team, checking input.
+
+Every ``parse_*`` function checks one received message and raises
+:class:`~hrl_search_ros.validation.MalformedMessage` naming the first bad field; the node
+drops that message, counts it and carries on.
+"""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 import math
 
 from builtin_interfaces.msg import Time
@@ -9,62 +16,102 @@ from hrl_search_core.building import BlockId, Building
 from hrl_search_core.team import BlockStatus, Health, Order, RobotMode, Team
 from hrl_search_msgs.msg import Assignment, BlockStatus as BlockStatusMsg, Heartbeat
 from hrl_search_msgs.msg import RobotState, TeamState
+from hrl_search_ros.stamps import seconds_to_time
+from hrl_search_ros.validation import check_stamp, MalformedMessage
 from std_msgs.msg import Header
 
 
-class MalformedMessage(ValueError):
-    """A message whose fields are out of range; the node drops it and counts it."""
+@dataclass(frozen=True)
+class HeartbeatReport:
+    """What a checked heartbeat says."""
+
+    health: Health
+    energy: float
+    """Charge [0, 1]; NaN if the robot has not read its battery yet."""
+    position: BlockId | None
+    assigned_partition: int
+    """The partition the robot was last ordered to, 1-based; 0 = none yet."""
+    standby: bool
+    sequence: int
+    stamp_s: float
+
+
+def _robot(name: str, topic_robot: str) -> None:
+    if name != topic_robot:
+        raise MalformedMessage('robot_name', f'{name!r} on the topic of {topic_robot!r}')
 
 
 def _position(building: Building, partition: int, block: int) -> BlockId | None:
-    if partition == 0 or block == 0:
+    if partition == 0 and block == 0:
         return None
     if (partition, block) not in building.cells:
-        raise MalformedMessage(f'block {partition}.{block} is not in the building')
+        raise MalformedMessage('partition, block',
+                               f'{partition}.{block} is not a block of {building.name!r}')
     return (partition, block)
 
 
-def parse_heartbeat(message: Heartbeat, building: Building,
-                    topic_robot: str) -> tuple[Health, float, BlockId | None]:
+def parse_heartbeat(message: Heartbeat, building: Building, topic_robot: str, now_s: float,
+                    max_age_s: float, previous: tuple[int, float] | None = None
+                    ) -> HeartbeatReport:
     """
-    Check a heartbeat and return (health, energy, position).
+    Check a heartbeat and return what it says.
 
     :param topic_robot: robot whose topic the message came on; must match robot_name.
-    :raises MalformedMessage: if a field is out of range or names another robot.
+    :param now_s: the leader's clock [s, sim time].
+    :param max_age_s: the oldest a heartbeat may be (the heartbeat timeout) [s].
+    :param previous: (sequence, stamp) of the robot's last accepted heartbeat; a heartbeat
+        with an older or equal sequence and stamp is a duplicate or a replay. A restarted
+        member starts again at sequence 0 with a newer stamp and is accepted.
+    :raises MalformedMessage: naming the first field that is out of range.
     """
-    if message.robot_name != topic_robot:
-        raise MalformedMessage(f'robot_name {message.robot_name!r} on the topic of '
-                               f'{topic_robot!r}')
+    _robot(message.robot_name, topic_robot)
     try:
         health = Health(message.health)
     except ValueError:
-        raise MalformedMessage(f'health {message.health} is not a HEALTH_* value') from None
+        raise MalformedMessage('health', f'{message.health} is not a HEALTH_* value') from None
+    if message.fault > Heartbeat.FAULT_OTHER:
+        raise MalformedMessage('fault', f'{message.fault} is not a FAULT_* value')
+    if message.mode not in (Heartbeat.MODE_ACTIVE, Heartbeat.MODE_STANDBY):
+        raise MalformedMessage('mode', f'{message.mode} is not a MODE_* value')
     energy = float(message.energy)
     if not (math.isnan(energy) or 0.0 <= energy <= 1.0):
-        raise MalformedMessage(f'energy {energy} is outside [0, 1]')
-    return health, energy, _position(building, message.partition, message.block)
+        raise MalformedMessage('energy', f'{energy} is outside [0, 1] (NaN = unknown)')
+    position = _position(building, message.partition, message.block)
+    if message.assigned_partition > building.n_partitions:
+        raise MalformedMessage('assigned_partition', f'{message.assigned_partition} is not in '
+                               f'0..{building.n_partitions}')
+    stamp_s = check_stamp(message.header.stamp, now_s, max_age_s)
+    if previous is not None and message.sequence <= previous[0] and stamp_s <= previous[1]:
+        raise MalformedMessage('sequence', f'{message.sequence} at {stamp_s:.2f} s repeats or '
+                               f'precedes {previous[0]} at {previous[1]:.2f} s')
+    return HeartbeatReport(health=health, energy=energy, position=position,
+                           assigned_partition=int(message.assigned_partition),
+                           standby=message.mode == Heartbeat.MODE_STANDBY,
+                           sequence=int(message.sequence), stamp_s=stamp_s)
 
 
-def parse_block_status(message: BlockStatusMsg, building: Building,
-                       topic_robot: str) -> tuple[BlockId, BlockStatus, float, bool]:
+def parse_block_status(message: BlockStatusMsg, building: Building, topic_robot: str,
+                       now_s: float) -> tuple[BlockId, BlockStatus, float, bool]:
     """
     Check a block report and return (block, status, confidence, survivor_seen).
 
-    :raises MalformedMessage: if a field is out of range or names another robot.
+    A report may be old (a restarted leader receives the reports kept for it), never from
+    the future.
+
+    :raises MalformedMessage: naming the first field that is out of range.
     """
-    if message.robot_name != topic_robot:
-        raise MalformedMessage(f'robot_name {message.robot_name!r} on the topic of '
-                               f'{topic_robot!r}')
+    _robot(message.robot_name, topic_robot)
     block = _position(building, message.partition, message.block)
     if block is None:
-        raise MalformedMessage('a block report must name a block')
+        raise MalformedMessage('partition, block', 'a block report must name a block')
     try:
         status = BlockStatus(message.status)
     except ValueError:
-        raise MalformedMessage(f'status {message.status} is not a STATUS_* value') from None
+        raise MalformedMessage('status', f'{message.status} is not a STATUS_* value') from None
     confidence = float(message.confidence)
     if not 0.0 <= confidence <= 1.0:
-        raise MalformedMessage(f'confidence {confidence} is outside [0, 1]')
+        raise MalformedMessage('confidence', f'{confidence} is outside [0, 1]')
+    check_stamp(message.header.stamp, now_s, math.inf)
     return block, status, confidence, bool(message.survivor_seen)
 
 
@@ -74,13 +121,6 @@ def order_to_msg(order: Order, stamp: Time) -> Assignment:
         header=Header(stamp=stamp), robot_name=order.robot, partition=order.partition,
         mode=Assignment.MODE_STANDBY if order.standby else Assignment.MODE_ACTIVE,
         reason=int(order.reason), detail=order.detail)
-
-
-def _seconds_to_time(seconds: float | None) -> Time:
-    if seconds is None:
-        return Time()
-    whole = math.floor(seconds)
-    return Time(sec=int(whole), nanosec=int(round((seconds - whole) * 1e9)) % 1_000_000_000)
 
 
 _ROBOT_STATE = {RobotMode.UNKNOWN: RobotState.STATE_UNKNOWN,
@@ -96,7 +136,7 @@ def team_to_msg(team: Team, stamp: Time, last_action: int) -> TeamState:
     """
     robots = [RobotState(robot_name=r.name, state=_ROBOT_STATE[r.mode], partition=r.partition,
                          block=r.block[1] if r.block else 0, energy=r.energy,
-                         last_heard=_seconds_to_time(r.last_heard_s), reason=r.reason)
+                         last_heard=seconds_to_time(r.last_heard_s), reason=r.reason)
               for r in team.robots.values()]
     return TeamState(header=Header(stamp=stamp), robots=robots,
                      partition_status=[int(s) for s in team.partition_status],

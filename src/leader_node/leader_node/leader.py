@@ -4,27 +4,23 @@ from __future__ import annotations
 
 from functools import partial
 from pathlib import Path
-import sys
 
-from hrl_search_core.building import Building, load_building
+from hrl_search_core.building import Building
 from hrl_search_core.leader_mdp import LeaderMDP
 from hrl_search_core.leader_policy import LeaderPolicy
-from hrl_search_core.node_help import node_help, wants_help
 from hrl_search_core.policy_cache import default_cache_dir, LEADER_POLICIES, leader_q
 from hrl_search_core.team import Order, Team, TeamConfig
 from hrl_search_msgs.msg import Assignment, BlockStatus, Heartbeat, TeamState
+from hrl_search_ros.qos import EVENTS, HEARTBEATS, LATCHED
+from hrl_search_ros.runner import building_from_parameter, run_node
+from hrl_search_ros.subscriptions import subscribe_with_history
+from hrl_search_ros.validation import DropCounter, MalformedMessage
 from leader_node.conversions import (
-    MalformedMessage, order_to_msg, parse_block_status, parse_heartbeat, team_to_msg)
-from leader_node.qos import heartbeat_qos, LATCHED, REPORTS
+    order_to_msg, parse_block_status, parse_heartbeat, team_to_msg)
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
-import rclpy
 from rclpy.context import Context
-from rclpy.event_handler import QoSRequestedDeadlineMissedInfo, SubscriptionEventCallbacks
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.publisher import Publisher
-
-WARN_THROTTLE_S = 5.0
 
 
 def _seconds(low: float, high: float, description: str, read_only: bool = True
@@ -41,7 +37,12 @@ class LeaderNode(Node):
     Every ``heartbeat_period`` the leader fails silent members (``a_i = 0``, standby) and
     gives a partition left without a working robot to one from a partition that has two.
     Every ``decision_period`` it takes the action its leader policy picks on its MDP state
-    ``{A, B, C, G, Sb}`` (eq. 1-3). Orders go out on ``/<robot>/assignment``, latched.
+    ``{A, B, C, G, Sb}`` (eq. 1-3). Robot topics are relative to the leader's namespace:
+    orders go out on ``<robot>/assignment`` (latched), the team state on ``~/team_state``
+    and, for each member, ``<robot>/team_state``. A leader started (or restarted) late
+    counts no silence until its clock is valid, adopts each robot's assignment from its
+    first heartbeat, and takes no decision until every robot is heard or one heartbeat
+    timeout has passed.
     """
 
     def __init__(self, context: Context | None = None) -> None:
@@ -61,7 +62,7 @@ class LeaderNode(Node):
                 'members this often [s, sim time]')).value
         state_period = self.declare_parameter(
             'team_state_period', 1.0, _seconds(
-                0.05, 60.0, 'Period of /leader/team_state [s, sim time]')).value
+                0.05, 60.0, 'Period of the team state [s, sim time]')).value
         decision_period = self.declare_parameter(
             'decision_period', 1.0, _seconds(
                 0.05, 600.0, "Period of the leader policy's decisions [s, sim time]")).value
@@ -78,26 +79,32 @@ class LeaderNode(Node):
             'cache_dir', '', ParameterDescriptor(
                 description='Folder of cached policies; empty = $XDG_CACHE_HOME/hrl_search',
                 read_only=True)).value
-        self._building: Building = load_building(building_file)
+        self._building: Building = building_from_parameter(building_file)
+        self._timeout_s = timeout
         self._team = Team(self._building, TeamConfig(heartbeat_timeout_s=timeout))
         mdp = LeaderMDP.for_building(self._building)
         q, computed = leader_q(mdp, policy_kind,
                                cache_dir=Path(cache_dir) if cache_dir else default_cache_dir())
         self._policy = LeaderPolicy(mdp, q, dwell)
         self._last_action = 0
-        self.dropped_messages = 0
+        self._clock_start_s: float | None = None
+        """The leader's first valid clock reading: silence and decisions count from here."""
+        self._last_beat: dict[str, tuple[int, float]] = {}
+        """Robot -> (sequence, stamp) of its last accepted heartbeat."""
+        self.dropped = DropCounter(self.get_logger())
 
+        names = self._building.robot_names
         self._assignment_pubs: dict[str, Publisher] = {
-            name: self.create_publisher(Assignment, f'/{name}/assignment', LATCHED)
-            for name in self._building.robot_names}
-        self._team_pub = self.create_publisher(TeamState, '/leader/team_state', LATCHED)
-        events = SubscriptionEventCallbacks(deadline=self._on_deadline_missed)
-        for name in self._building.robot_names:
-            self.create_subscription(Heartbeat, f'/{name}/heartbeat',
-                                     partial(self._on_heartbeat, name),
-                                     heartbeat_qos(timeout), event_callbacks=events)
-            self.create_subscription(BlockStatus, f'/{name}/block_status',
-                                     partial(self._on_block_status, name), REPORTS)
+            name: self.create_publisher(Assignment, f'{name}/assignment', LATCHED)
+            for name in names}
+        self._team_pubs: list[Publisher] = [
+            self.create_publisher(TeamState, '~/team_state', LATCHED)] + [
+            self.create_publisher(TeamState, f'{name}/team_state', LATCHED) for name in names]
+        for name in names:
+            self.create_subscription(Heartbeat, f'{name}/heartbeat',
+                                     partial(self._on_heartbeat, name), HEARTBEATS)
+            subscribe_with_history(self, BlockStatus, f'{name}/block_status',
+                                   partial(self._on_block_status, name), EVENTS)
         self._check_timer = self.create_timer(check_period, self._on_check)
         self._state_timer = self.create_timer(state_period, self._publish_team_state)
         self._decision_timer = self.create_timer(decision_period, self._on_decide)
@@ -113,47 +120,70 @@ class LeaderNode(Node):
         """Return the leader's bookkeeping; tests that compose nodes in one process read it."""
         return self._team
 
-    def _now_s(self) -> float:
-        return self.get_clock().now().nanoseconds * 1e-9
+    def _now_s(self) -> float | None:
+        """Return the clock [s], or None while it is not valid (sim time before /clock)."""
+        nanoseconds = self.get_clock().now().nanoseconds
+        if nanoseconds <= 0:
+            return None
+        if self._clock_start_s is None:
+            self._clock_start_s = nanoseconds * 1e-9
+        return nanoseconds * 1e-9
 
-    def _drop(self, topic_robot: str, error: MalformedMessage) -> None:
-        self.dropped_messages += 1
-        self.get_logger().warning(
-            f'dropped a malformed message from {topic_robot}: {error} '
-            f'({self.dropped_messages} dropped so far)', throttle_duration_sec=WARN_THROTTLE_S)
+    def _settled(self, now_s: float) -> bool:
+        """Return True once every robot is heard or a heartbeat timeout has passed."""
+        assert self._clock_start_s is not None
+        return (now_s - self._clock_start_s >= self._timeout_s
+                or all(r.last_heard_s is not None for r in self._team.robots.values()))
 
     def _on_heartbeat(self, robot: str, message: Heartbeat) -> None:
+        now_s = self._now_s()
+        if now_s is None:
+            return  # no clock yet: a heartbeat could not be timed
         try:
-            health, energy, position = parse_heartbeat(message, self._building, robot)
+            beat = parse_heartbeat(message, self._building, robot, now_s, self._timeout_s,
+                                   self._last_beat.get(robot))
         except MalformedMessage as error:
-            self._drop(robot, error)
+            self.dropped.drop('heartbeat', error, robot)
             return
-        order = self._team.heartbeat(robot, self._now_s(), health, energy, position)
+        self._last_beat[robot] = (beat.sequence, beat.stamp_s)
+        if self._team.adopt(robot, beat.assigned_partition, beat.standby):
+            self.get_logger().info(f'{robot}: adopted partition {beat.assigned_partition}'
+                                   f'{" (standby)" if beat.standby else ""} from its heartbeat')
+        order = self._team.heartbeat(robot, now_s, beat.health, beat.energy, beat.position)
         if order is not None:
-            self._send([order] + self._team.cover_orphans())
+            self._send([order] + self._cover_orphans(now_s))
 
     def _on_block_status(self, robot: str, message: BlockStatus) -> None:
+        now_s = self._now_s()
+        if now_s is None:
+            return
         try:
-            report = parse_block_status(message, self._building, robot)
+            report = parse_block_status(message, self._building, robot, now_s)
         except MalformedMessage as error:
-            self._drop(robot, error)
+            self.dropped.drop('block_status', error, robot)
             return
         if self._team.block_report(*report):
             self._publish_team_state()
 
+    def _cover_orphans(self, now_s: float) -> list[Order]:
+        # Until the team is rebuilt, a partition only looks orphaned: its robot is not yet heard.
+        return self._team.cover_orphans() if self._settled(now_s) else []
+
     def _on_check(self) -> None:
-        orders = self._team.check_timeouts(self._now_s())
-        self._send(orders + self._team.cover_orphans())
+        now_s = self._now_s()
+        if now_s is None:
+            return
+        orders = self._team.check_timeouts(now_s)
+        self._send(orders + self._cover_orphans(now_s))
 
     def _on_decide(self) -> None:
-        if all(robot.last_heard_s is None for robot in self._team.robots.values()):
-            return  # nobody to lead yet
-        action, orders = self._policy.decide(self._team, self._now_s())
+        now_s = self._now_s()
+        if now_s is None or not self._settled(now_s) or all(
+                robot.last_heard_s is None for robot in self._team.robots.values()):
+            return  # nobody to lead yet, or the team is still being rebuilt
+        action, orders = self._policy.decide(self._team, now_s)
         self._last_action = action + 1
         self._send(orders + self._team.cover_orphans())
-
-    def _on_deadline_missed(self, info: QoSRequestedDeadlineMissedInfo) -> None:
-        self.get_logger().debug(f'heartbeat deadline missed ({info.total_count} in all)')
 
     def _send(self, orders: list[Order]) -> None:
         stamp = self.get_clock().now().to_msg()
@@ -169,22 +199,16 @@ class LeaderNode(Node):
             self._publish_team_state()
 
     def _publish_team_state(self) -> None:
-        self._team_pub.publish(
-            team_to_msg(self._team, self.get_clock().now().to_msg(), self._last_action))
+        message = team_to_msg(self._team, self.get_clock().now().to_msg(), self._last_action)
+        for publisher in self._team_pubs:
+            publisher.publish(message)
+
+    def destroy_node(self) -> None:
+        """Log what was dropped, then destroy the node."""
+        self.get_logger().info(self.dropped.summary())
+        super().destroy_node()
 
 
-def main(args: list[str] | None = None) -> None:
-    """Run the leader node until Ctrl-C or shutdown."""
-    argv = sys.argv if args is None else args
-    if wants_help(argv):
-        print(node_help('leader_node', 'leader', LeaderNode.__doc__ or '', 'leader.yaml'))
-        return
-    rclpy.init(args=argv)
-    node = LeaderNode()
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+def main(args: list[str] | None = None) -> int:
+    """Run the leader node until Ctrl-C or shutdown; return the exit code."""
+    return run_node(LeaderNode, 'leader_node', 'leader', LeaderNode.__doc__ or '', args)

@@ -5,6 +5,7 @@
   ros__parameters:
     use_sim_time: true        # follow the sim's /clock
     building_file: ""         # building YAML shared by sim, leader and members; "" = embedded paper building (read-only)
+    robot_name: ""            # the robot's name in the building file; "" = the last token of the namespace (read-only)
     heartbeat_period: 0.5     # heartbeat period [s, sim time] (read-only)
     learning_rule: eq8        # eq8 (the paper's update, bootstraps on the MDP's V(s')) or eq7 (Q-learning) (read-only)
     learning_rate: 0.1        # alpha of eq. (7)/(8) (read-only)

@@ -3,34 +3,39 @@
 from __future__ import annotations
 
 from pathlib import Path
-import sys
-import threading
 
 from builtin_interfaces.msg import Time
-from hrl_search_core.building import load_building, Move
-from hrl_search_core.learners import EpsilonSchedule, LearnerConfig, QLearner
+from hrl_search_core.building import Move
+from hrl_search_core.learners import EpsilonSchedule, LearnerConfig, RULES
 from hrl_search_core.member_agent import MemberAgent, MemberObservation
 from hrl_search_core.member_health import HealthConfig, HealthMonitor
 from hrl_search_core.member_mdp import MemberMDP
-from hrl_search_core.node_help import node_help, wants_help
 from hrl_search_core.policy_cache import default_cache_dir, member_values
-from hrl_search_core.qtable_io import load_qtable, QTableError, save_qtable
+from hrl_search_core.qtable_io import QTableError
 from hrl_search_core.team import Health
 from hrl_search_msgs.msg import Assignment, BlockStatus, Heartbeat, MoveCommand, TeamState
+from hrl_search_ros.qos import CAMERA, COMMANDS, heartbeat_publisher, LATEST, REPORTS
+from hrl_search_ros.runner import (
+    building_from_parameter, robot_of_building, run_node, StartupError)
+from hrl_search_ros.subscriptions import subscribe_with_history
+from hrl_search_ros.validation import DropCounter, MalformedMessage
 from member_node.classifier import classify
 from member_node.conversions import (
-    block_status_msg, image_to_rgb, move_msg, working_partitions)
-from member_node.qos import CAMERA, EVENTS, heartbeat_qos, LATCHED, REPORTS
+    block_status_msg, image_to_rgb, move_msg, parse_assignment, parse_battery,
+    parse_team_state)
+from member_node.qtable_store import JournaledQLearner, QTableStore
 import numpy as np
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
-import rclpy
-from rclpy.executors import ExternalShutdownException
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
+from rclpy.context import Context
 from rclpy.node import Node
 from sensor_msgs.msg import BatteryState, Image
 from std_msgs.msg import Header
 
 WARN_THROTTLE_S = 5.0
 MODEL = 'member'
+EXECUTOR_THREADS = 2
+"""One thread for the heartbeat's callback group, one for everything else."""
 
 
 def _float(low: float, high: float, description: str, read_only: bool = True
@@ -44,27 +49,39 @@ class MemberNode(Node):
     """
     One member robot: classify frames, learn online, move, report to the leader.
 
-    Started in the robot's namespace (``-r __ns:=/member_1``); the namespace is the robot's
-    name in the building file. Each camera frame is classified into the status of the block
-    the robot is in (reported on ``block_status``), folded into the member MDP state, used
-    for one eq. (8) (or eq. (7)) update of the robot's own Q-table, and answered with the
-    next move on ``cmd_move``. The robot keeps track of its block by applying the building's
-    move rules to its own moves. A robot waits in its start block for the leader's first
-    order; a robot on standby stays put and keeps its heartbeat; a robot whose battery reads
-    ``present = False`` is destroyed and falls silent.
+    Started in the robot's namespace (``-r __ns:=/member_1``, or ``/fleet/member_1``); its
+    name in the building file is the ``robot_name`` parameter, by default the namespace's
+    last token. All its topics are relative to that namespace, the leader's team state
+    included (``team_state``, which the leader publishes for each robot). Each camera frame
+    is classified into the status of the block the robot is in (reported on
+    ``block_status``), folded into the member MDP state, used for one eq. (8) (or eq. (7))
+    update of the robot's own Q-table, and answered with the next move on ``cmd_move``. The
+    robot keeps track of its block by applying the building's move rules to its own moves.
+    A robot waits in its start block for the leader's first order; a robot on standby stays
+    put and keeps its heartbeat; a robot whose battery reads ``present = False`` is
+    destroyed and falls silent. The heartbeat has a callback group and executor thread of
+    its own, so the robot's work never delays it; the Q-table is saved as the rows the
+    robot changed, written by a thread.
     """
 
-    def __init__(self) -> None:
-        super().__init__('member')
+    def __init__(self, context: Context | None = None) -> None:
+        """Declare parameters, load the building and Q-table, wire topics and timers."""
+        super().__init__('member', context=context)
         declare = self.declare_parameter
         building_file = declare('building_file', '', ParameterDescriptor(
             description='Building YAML shared by sim, leader and members; '
                         'empty = the embedded paper building', read_only=True)).value
+        robot_name = declare('robot_name', '', ParameterDescriptor(
+            description="The robot's name in the building file; empty = the last token of "
+                        'the namespace', read_only=True)).value
         period = declare('heartbeat_period', 0.5, _float(
             0.01, 60.0, 'Heartbeat period [s, sim time]')).value
         rule = declare('learning_rule', 'eq8', ParameterDescriptor(
             description="Online update: 'eq8' (the paper's, bootstraps on the MDP's V(s')) "
                         "or 'eq7' (Q-learning, max_a Q(s', a))", read_only=True)).value
+        if rule not in RULES:
+            raise StartupError(f'parameter learning_rule={rule!r} is not one of '
+                               f'{", ".join(RULES)}; set -p learning_rule:=eq8')
         config = LearnerConfig(
             alpha=declare('learning_rate', 0.1, _float(
                 0.001, 1.0, 'Learning rate alpha of eq. (7)/(8)')).value,
@@ -91,62 +108,73 @@ class MemberNode(Node):
             description='Seed of exploration', read_only=True,
             integer_range=[IntegerRange(from_value=0, to_value=2**31 - 1)])).value
 
-        self._name = self.get_namespace().strip('/')
-        building = load_building(building_file)
-        start = building.robot(self._name).start
-        self._mdp = MemberMDP(building)
+        self._name = robot_name or self.get_namespace().rstrip('/').rsplit('/', 1)[-1]
+        self._building = building_from_parameter(building_file)
+        start = robot_of_building(
+            self._building, self._name,
+            'parameter robot_name' if robot_name else f'namespace {self.get_namespace()}').start
+        self._mdp = MemberMDP(self._building)
         cache = Path(cache_dir) if cache_dir else default_cache_dir()
         self._qtable_path = (Path(qtable_dir) if qtable_dir else
-                             cache / 'qtables' / building.name) / f'{self._name}.npz'
+                             cache / 'qtables' / self._building.name) / f'{self._name}.npz'
         self._learner = self._make_learner(config, cache)
         self._agent = MemberAgent(self._mdp, start)
         self._health = HealthMonitor(health)
-        self._rng = np.random.default_rng([seed, building.robot_names.index(self._name)])
+        self._rng = np.random.default_rng(
+            [seed, self._building.robot_names.index(self._name)])
         self._previous: tuple[int, int] | None = None
         self._standby = True  # until the leader's first order arrives
         self._destroyed = False
         self._sequence = 0
         self._moves = 0
-        self._save_lock = threading.Lock()
-        self._saver: threading.Thread | None = None
-        self.dropped_messages = 0
+        self.dropped = DropCounter(self.get_logger())
 
-        self._heartbeat_pub = self.create_publisher(Heartbeat, 'heartbeat', heartbeat_qos(period))
+        # The heartbeat has its own group: the executor runs it on its own thread while a
+        # frame is classified or the Q-table saved (issue 12: a late beat is a false alarm).
+        beat_group = MutuallyExclusiveCallbackGroup()
+        self._heartbeat_pub = self.create_publisher(
+            Heartbeat, 'heartbeat', heartbeat_publisher(period), callback_group=beat_group)
         self._status_pub = self.create_publisher(BlockStatus, 'block_status', REPORTS)
-        self._move_pub = self.create_publisher(MoveCommand, 'cmd_move', EVENTS)
+        self._move_pub = self.create_publisher(MoveCommand, 'cmd_move', COMMANDS)
         self.create_subscription(Image, 'camera/image_raw', self._on_image, CAMERA)
-        self.create_subscription(BatteryState, 'battery', self._on_battery, LATCHED)
-        self.create_subscription(Assignment, 'assignment', self._on_assignment, LATCHED)
-        self.create_subscription(TeamState, '/leader/team_state', self._on_team_state, LATCHED)
-        self._heartbeat_timer = self.create_timer(period, self._on_heartbeat_timer)
+        subscribe_with_history(self, BatteryState, 'battery', self._on_battery, LATEST)
+        subscribe_with_history(self, Assignment, 'assignment', self._on_assignment, LATEST)
+        subscribe_with_history(self, TeamState, 'team_state', self._on_team_state, LATEST)
+        self._heartbeat_timer = self.create_timer(period, self._on_heartbeat_timer,
+                                                  callback_group=beat_group)
         self._save_timer = self.create_timer(self._save_period_s, self._save_in_background)
         self.get_logger().info(
             f'{self._name} ready in block {start[0]}.{start[1]}: {self._mdp.n_states:,} member '
             f'states, {rule} updates, Q-table {self._qtable_path}')
 
-    def _make_learner(self, config: LearnerConfig, cache: Path) -> QLearner:
-        """Load the robot's Q-table if it has one, else start from the member MDP solution."""
+    def _make_learner(self, config: LearnerConfig, cache: Path) -> JournaledQLearner:
+        """Start from the member MDP solution, with the robot's saved rows if it has them."""
         values, solved = member_values(self._mdp, config.gamma, cache_dir=cache)
         if solved:
             self.get_logger().info(f'solved the member MDP, cached in {cache}')
-        sizes = {'n_states': self._mdp.n_states, 'n_actions': self._mdp.n_actions}
+        self._store = QTableStore(
+            self._qtable_path, MODEL, values, config.gamma,
+            {'n_states': self._mdp.n_states, 'n_actions': self._mdp.n_actions},
+            {'rule': config.rule, 'robot': self._name})
+        q = np.ascontiguousarray(self._mdp.q_backup(values, config.gamma))
+        changed = None
         try:
-            q = load_qtable(self._qtable_path, MODEL, sizes).q
-            self.get_logger().info(f'reloaded Q-table {self._qtable_path}')
+            changed = self._store.load_into(q)
+            self.get_logger().info(f'reloaded Q-table {self._qtable_path} '
+                                   f'({changed.size} rows learned)')
         except QTableError as error:
             if self._qtable_path.exists():
                 self.get_logger().warning(f'not using the Q-table on disk: {error}')
             q = np.ascontiguousarray(self._mdp.q_backup(values, config.gamma))
-        return QLearner(self._mdp.n_states, self._mdp.n_actions, config, q_init=q,
-                        values=values)
+        return JournaledQLearner(self._mdp.n_states, self._mdp.n_actions, config, q_init=q,
+                                 values=values, changed=changed)
 
     def _now_s(self) -> float:
         return self.get_clock().now().nanoseconds * 1e-9
 
     def _drop(self, what: str, error: Exception) -> None:
-        self.dropped_messages += 1
-        self.get_logger().warning(f'dropped {what}: {error} ({self.dropped_messages} so far)',
-                                  throttle_duration_sec=WARN_THROTTLE_S)
+        field = error.field if isinstance(error, MalformedMessage) else 'value'
+        self.dropped.drop(what, MalformedMessage(field, str(error)))
 
     def _on_image(self, message: Image) -> None:
         if self._destroyed:
@@ -192,28 +220,40 @@ class MemberNode(Node):
         self._moves += 1
 
     def _on_battery(self, message: BatteryState) -> None:
-        if not message.present and not self._destroyed:
+        try:
+            reading = parse_battery(message, self._now_s())
+        except MalformedMessage as error:
+            self.dropped.drop('battery', error)
+            return
+        if not reading.present and not self._destroyed:
             self._destroyed = True
             self.destroy_timer(self._heartbeat_timer)
             self.get_logger().error(f'{self._name} is destroyed: no more heartbeats or moves')
             return
-        self._health.battery(message.percentage)
+        self._health.battery(reading.percentage)
 
     def _on_assignment(self, message: Assignment) -> None:
-        if message.robot_name != self._name:
-            self._drop('an assignment', ValueError(f'for {message.robot_name!r}'))
+        try:
+            standby, partition = parse_assignment(message, self._name, self._building,
+                                                  self._now_s())
+        except MalformedMessage as error:
+            self.dropped.drop('assignment', error)
             return
-        self._standby = message.mode == Assignment.MODE_STANDBY
-        self._agent.observe(MemberObservation(assignment=0 if self._standby
-                                              else message.partition))
-        self.get_logger().info(f'order: {"standby" if self._standby else "search"} '
-                               f'partition {message.partition} ({message.detail})')
+        self._standby = standby
+        self._agent.observe(MemberObservation(assignment=0 if standby else partition))
+        self.get_logger().info(f'order: {"standby" if standby else "search"} '
+                               f'partition {partition} ({message.detail})')
 
     def _on_team_state(self, message: TeamState) -> None:
-        self._agent.observe(MemberObservation(
-            companion_partitions=working_partitions(message, self._name)))
+        try:
+            companions = parse_team_state(message, self._building, self._name, self._now_s())
+        except MalformedMessage as error:
+            self.dropped.drop('team_state', error)
+            return
+        self._agent.observe(MemberObservation(companion_partitions=companions))
 
     def _on_heartbeat_timer(self) -> None:
+        # Runs on its own thread: it only reads the robot's state (each read is atomic).
         report = self._health.report(self._now_s())
         position = self._agent.position
         self._heartbeat_pub.publish(Heartbeat(
@@ -227,42 +267,29 @@ class MemberNode(Node):
             self.get_logger().warning(f'{report.health.name.lower()}: {report.detail}',
                                       throttle_duration_sec=WARN_THROTTLE_S)
 
-    def save_qtable(self, q: np.ndarray | None = None) -> None:
-        """Write the Q-table (or the snapshot ``q``) atomically; the old file survives a crash."""
-        with self._save_lock:
-            self._qtable_path.parent.mkdir(parents=True, exist_ok=True)
-            save_qtable(self._qtable_path, self._learner.q if q is None else q, MODEL,
-                        {'n_states': self._mdp.n_states, 'n_actions': self._mdp.n_actions},
-                        {'rule': self._learner.config.rule, 'robot': self._name})
+    def save_qtable(self) -> None:
+        """Write the Q-table's changed rows now, atomically; the old file survives a crash."""
+        self._store.save(self._learner, wait=True)
+        if self._store.last_error is not None:
+            self.get_logger().error(f'could not save the Q-table: {self._store.last_error}')
 
     def _save_in_background(self) -> None:
-        # Compressing a table of millions of rows takes seconds: write a snapshot in a thread,
-        # while this (the executor's) thread goes on updating the table.
-        if self._saver is None or not self._saver.is_alive():
-            self._saver = threading.Thread(target=self.save_qtable,
-                                           args=(self._learner.q.copy(),), daemon=True)
-            self._saver.start()
+        # Copies only the changed rows here; a thread writes them (kilobytes, see qtable_store).
+        if not self._store.save(self._learner):
+            self.get_logger().warning('the last Q-table save is still being written; skipped')
+        elif self._store.last_error is not None:
+            self.get_logger().error(f'could not save the Q-table: {self._store.last_error}',
+                                    throttle_duration_sec=WARN_THROTTLE_S)
 
     def destroy_node(self) -> None:
-        """Save the Q-table, then destroy the node."""
-        if self._saver is not None:
-            self._saver.join()
+        """Save the Q-table, log what was dropped, then destroy the node."""
         self.save_qtable()
+        if self.dropped.total:
+            self.get_logger().info(self.dropped.summary())
         super().destroy_node()
 
 
-def main(args: list[str] | None = None) -> None:
-    """Run one member node (start it in the robot's namespace) until Ctrl-C or shutdown."""
-    argv = sys.argv if args is None else args
-    if wants_help(argv):
-        print(node_help('member_node', 'member', MemberNode.__doc__ or '', 'member.yaml'))
-        return
-    rclpy.init(args=argv)
-    node = MemberNode()
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+def main(args: list[str] | None = None) -> int:
+    """Run one member node (start it in the robot's namespace); return the exit code."""
+    return run_node(MemberNode, 'member_node', 'member', MemberNode.__doc__ or '', args,
+                    threads=EXECUTOR_THREADS)

@@ -1,0 +1,98 @@
+"""
+The ``main()`` of every hrl_search node: ``--help``, start-up errors, spin, clean shutdown.
+
+A node constructor raises :class:`StartupError` (or rclpy raises an invalid-parameter error)
+for a wrong parameter, a missing or malformed building file or a robot the building does not
+name; :func:`run_node` then logs that one line, naming the file or parameter and the fix, and
+exits 2, without a traceback.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+import sys
+
+from hrl_search_core.building import Building, BuildingError, load_building, Robot
+from hrl_search_ros.node_help import node_help, wants_help
+import rclpy
+from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
+from rclpy.executors import (
+    ExternalShutdownException, MultiThreadedExecutor, SingleThreadedExecutor)
+from rclpy.node import Node
+
+EXIT_STARTUP_ERROR = 2
+
+
+class StartupError(Exception):
+    """A node cannot start as configured; the message names what, where and the fix."""
+
+
+def run_node(make_node: Callable[[], Node], package: str, executable: str, description: str,
+             args: list[str] | None = None, threads: int = 1) -> int:
+    """
+    Run one node until Ctrl-C or shutdown; return the process exit code.
+
+    :param make_node: the node's constructor (called after ``rclpy.init``).
+    :param package: its package, for ``--help``.
+    :param executable: its executable name, for ``--help`` and error lines.
+    :param description: what it does (the class docstring), for ``--help``.
+    :param args: the command line; None = ``sys.argv``.
+    :param threads: executor threads; above 1 a MultiThreadedExecutor runs the node's
+        callback groups in parallel (the member's heartbeat has a group of its own).
+    :return: 0 after a normal shutdown, :data:`EXIT_STARTUP_ERROR` if the node cannot start.
+    """
+    argv = sys.argv if args is None else args
+    if wants_help(argv):
+        print(node_help(package, executable, description, f'{executable}.yaml'))
+        return 0
+    rclpy.init(args=argv)
+    try:
+        node = make_node()
+    except (StartupError, InvalidParameterValueException,
+            InvalidParameterTypeException) as error:
+        rclpy.logging.get_logger(executable).fatal(f'cannot start: {error}')
+        rclpy.try_shutdown()
+        return EXIT_STARTUP_ERROR
+    executor = (MultiThreadedExecutor(num_threads=threads) if threads > 1
+                else SingleThreadedExecutor())
+    executor.add_node(node)
+    try:
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+def building_from_parameter(path: str) -> Building:
+    """
+    Load the building named by a node's ``building_file`` parameter.
+
+    :param path: the parameter's value; empty = the embedded paper building.
+    :raises StartupError: naming the parameter, the file (and line) and the fix.
+    """
+    try:
+        return load_building(path or None)
+    except (BuildingError, OSError) as error:
+        raise StartupError(
+            f'parameter building_file={path!r}: {error}; fix the file, or give another with '
+            '-p building_file:=FILE (empty = the embedded paper building)') from None
+
+
+def robot_of_building(building: Building, name: str, where: str) -> Robot:
+    """
+    Return the building's robot ``name``.
+
+    :param where: how the name was given, e.g. ``'parameter robot_name'``.
+    :raises StartupError: naming the robot, the building and the fix.
+    """
+    try:
+        return building.robot(name)
+    except KeyError:
+        raise StartupError(
+            f'{where}={name!r}: building {building.name!r} has no such robot (it has '
+            f'{", ".join(building.robot_names)}); start the member in one of their namespaces '
+            'or set -p robot_name:=NAME') from None
