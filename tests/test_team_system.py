@@ -19,9 +19,11 @@ from harness import executable, Processes
 from hrl_search_core.building import load_building
 from hrl_search_core.member_mdp import MemberMDP
 from hrl_search_core.policy_cache import default_cache_dir, member_values
-from hrl_search_core.qtable_io import load_qtable, save_qtable
+from hrl_search_core.qtable_io import (
+    DELTA_FORMAT_VERSION, load_qtable_delta, read_header, save_qtable_delta)
 from hrl_search_msgs.msg import Assignment, BlockStatus, GroundTruth, RobotState, TeamState
 from hrl_search_msgs.srv import InjectFault
+import numpy as np
 import pytest
 import rclpy
 from rclpy.context import Context
@@ -194,10 +196,15 @@ def test_a_restarted_member_reloads_its_qtable(
     while 'ready in block' not in processes.log(first) and time.monotonic() < deadline:
         time.sleep(0.5)
     assert processes.stop(first, timeout_s=60.0) == 0, processes.log(first)
-    saved = load_qtable(table, 'member')
+    header = read_header(table)
+    assert header['format'] == DELTA_FORMAT_VERSION and table.stat().st_size < 1_000_000
+    sizes = header['sizes']
+    saved = load_qtable_delta(table, 'member', header['base'], sizes)
     # Mark a state no mission reaches; the restarted member must carry it through.
-    saved.q[0, 0] = 12345.0
-    save_qtable(table, saved.q, 'member', saved.sizes, saved.params)
+    rows = dict(zip(saved.rows.tolist(), saved.q_rows))
+    rows[0] = np.full(sizes['n_actions'], 12345.0)
+    save_qtable_delta(table, np.array(list(rows)), np.array(list(rows.values())), 'member',
+                      header['base'], sizes, saved.params)
 
     second = start_member(processes, 'member_1', cache_dir, tmp_path, 'second')
     deadline = time.monotonic() + 90.0
@@ -205,7 +212,8 @@ def test_a_restarted_member_reloads_its_qtable(
         time.sleep(0.5)
     assert f'reloaded Q-table {table}' in processes.log(second)
     assert processes.stop(second, timeout_s=60.0) == 0, processes.log(second)
-    assert load_qtable(table, 'member').q[0, 0] == 12345.0
+    reloaded = load_qtable_delta(table, 'member', header['base'], sizes)
+    assert 0 in reloaded.rows and reloaded.q_rows[list(reloaded.rows).index(0), 0] == 12345.0
 
 
 def test_injected_faults_reach_the_leader_as_standby_orders(

@@ -9,6 +9,8 @@
 
   <exec_depend>rclpy</exec_depend>
   <exec_depend>hrl_search_msgs</exec_depend>
+  <exec_depend>hrl_search_core</exec_depend>
+  <exec_depend>member_node</exec_depend>
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>

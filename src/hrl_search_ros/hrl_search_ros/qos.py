@@ -72,4 +72,7 @@ EVENTS = _profile(100)
 
 HISTORY = _profile(100, latched=True)
 """The history our own latched publishers keep, for a node that starts late; used only beside
-a volatile subscription (see hrl_search_ros.subscriptions), never alone."""
+a volatile subscription (see hrl_search_ros.subscriptions), never alone. Only the leader's
+block reports use it: a restarted leader must relearn which blocks were seen (and where the
+survivors are). A volatile block-report publisher then also sees an "incompatible QoS"
+warning for this second subscription, and its reports arrive through the first."""

@@ -10,7 +10,9 @@ exits 2, without a traceback.
 from __future__ import annotations
 
 from collections.abc import Callable
+import signal
 import sys
+from types import FrameType
 
 from hrl_search_core.building import Building, BuildingError, load_building, Robot
 from hrl_search_ros.node_help import node_help, wants_help
@@ -19,6 +21,7 @@ from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValu
 from rclpy.executors import (
     ExternalShutdownException, MultiThreadedExecutor, SingleThreadedExecutor)
 from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
 
 EXIT_STARTUP_ERROR = 2
 
@@ -45,7 +48,12 @@ def run_node(make_node: Callable[[], Node], package: str, executable: str, descr
     if wants_help(argv):
         print(node_help(package, executable, description, f'{executable}.yaml'))
         return 0
-    rclpy.init(args=argv)
+    # Our own handlers: SIGINT and SIGTERM end the spin with KeyboardInterrupt while the
+    # context is still valid, so the node saves and logs its last words (to /rosout too)
+    # before rclpy shuts down; rclpy's handlers would shut the context down first.
+    rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
+    signal.signal(signal.SIGINT, _interrupt)
+    signal.signal(signal.SIGTERM, _interrupt)
     try:
         node = make_node()
     except (StartupError, InvalidParameterValueException,
@@ -61,10 +69,16 @@ def run_node(make_node: Callable[[], Node], package: str, executable: str, descr
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C must not cut the save
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)
         executor.shutdown()
         node.destroy_node()
         rclpy.try_shutdown()
     return 0
+
+
+def _interrupt(signum: int, frame: FrameType | None) -> None:
+    raise KeyboardInterrupt
 
 
 def building_from_parameter(path: str) -> Building:

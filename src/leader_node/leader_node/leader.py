@@ -16,7 +16,7 @@ from hrl_search_ros.runner import building_from_parameter, run_node
 from hrl_search_ros.subscriptions import subscribe_with_history
 from hrl_search_ros.validation import DropCounter, MalformedMessage
 from leader_node.conversions import (
-    order_to_msg, parse_block_status, parse_heartbeat, team_to_msg)
+    HeartbeatReport, order_to_msg, parse_block_status, parse_heartbeat, team_to_msg)
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from rclpy.context import Context
 from rclpy.node import Node
@@ -90,6 +90,8 @@ class LeaderNode(Node):
         self._clock_start_s: float | None = None
         """The leader's first valid clock reading: silence and decisions count from here."""
         self._last_beat: dict[str, tuple[int, float]] = {}
+        self._sent: dict[str, tuple[Order, float]] = {}
+        """Robot -> its last order and the sim time it was sent."""
         """Robot -> (sequence, stamp) of its last accepted heartbeat."""
         self.dropped = DropCounter(self.get_logger())
 
@@ -152,6 +154,22 @@ class LeaderNode(Node):
         order = self._team.heartbeat(robot, now_s, beat.health, beat.energy, beat.position)
         if order is not None:
             self._send([order] + self._cover_orphans(now_s))
+        else:
+            self._resend_if_missed(robot, beat, now_s)
+
+    def _resend_if_missed(self, robot: str, beat: HeartbeatReport, now_s: float) -> None:
+        # Members subscribe volatile (any publisher connects), so a member that (re)starts
+        # after an order missed it: its heartbeat says so; send the order again, at most
+        # once per heartbeat timeout.
+        sent = self._sent.get(robot)
+        if sent is None or now_s - sent[1] < self._timeout_s:
+            return
+        order = sent[0]
+        if (beat.assigned_partition, beat.standby) != (order.partition, order.standby):
+            self.get_logger().info(f'{robot} reports partition {beat.assigned_partition}'
+                                   f'{" (standby)" if beat.standby else ""}: sending its '
+                                   'last order again')
+            self._send([order])
 
     def _on_block_status(self, robot: str, message: BlockStatus) -> None:
         now_s = self._now_s()
@@ -186,8 +204,10 @@ class LeaderNode(Node):
         self._send(orders + self._team.cover_orphans())
 
     def _send(self, orders: list[Order]) -> None:
-        stamp = self.get_clock().now().to_msg()
+        now = self.get_clock().now()
+        stamp = now.to_msg()
         for order in orders:
+            self._sent[order.robot] = (order, now.nanoseconds * 1e-9)
             if order.standby:
                 self.get_logger().warning(f'{order.robot}: standby '
                                           f'({order.reason.name.lower()}: {order.detail})')

@@ -17,7 +17,6 @@ from hrl_search_msgs.msg import Assignment, BlockStatus, Heartbeat, MoveCommand,
 from hrl_search_ros.qos import CAMERA, COMMANDS, heartbeat_publisher, LATEST, REPORTS
 from hrl_search_ros.runner import (
     building_from_parameter, robot_of_building, run_node, StartupError)
-from hrl_search_ros.subscriptions import subscribe_with_history
 from hrl_search_ros.validation import DropCounter, MalformedMessage
 from member_node.classifier import classify
 from member_node.conversions import (
@@ -124,6 +123,8 @@ class MemberNode(Node):
             [seed, self._building.robot_names.index(self._name)])
         self._previous: tuple[int, int] | None = None
         self._standby = True  # until the leader's first order arrives
+        self._order_partition = 0
+        """The partition of the leader's last order (also of a standby order); 0 = none."""
         self._destroyed = False
         self._sequence = 0
         self._moves = 0
@@ -137,9 +138,11 @@ class MemberNode(Node):
         self._status_pub = self.create_publisher(BlockStatus, 'block_status', REPORTS)
         self._move_pub = self.create_publisher(MoveCommand, 'cmd_move', COMMANDS)
         self.create_subscription(Image, 'camera/image_raw', self._on_image, CAMERA)
-        subscribe_with_history(self, BatteryState, 'battery', self._on_battery, LATEST)
-        subscribe_with_history(self, Assignment, 'assignment', self._on_assignment, LATEST)
-        subscribe_with_history(self, TeamState, 'team_state', self._on_team_state, LATEST)
+        # Volatile, so any publisher connects: battery and team state come every second, and
+        # the leader re-sends an order a heartbeat shows was missed (a member restarted).
+        self.create_subscription(BatteryState, 'battery', self._on_battery, LATEST)
+        self.create_subscription(Assignment, 'assignment', self._on_assignment, LATEST)
+        self.create_subscription(TeamState, 'team_state', self._on_team_state, LATEST)
         self._heartbeat_timer = self.create_timer(period, self._on_heartbeat_timer,
                                                   callback_group=beat_group)
         self._save_timer = self.create_timer(self._save_period_s, self._save_in_background)
@@ -240,6 +243,7 @@ class MemberNode(Node):
             self.dropped.drop('assignment', error)
             return
         self._standby = standby
+        self._order_partition = partition
         self._agent.observe(MemberObservation(assignment=0 if standby else partition))
         self.get_logger().info(f'order: {"standby" if standby else "search"} '
                                f'partition {partition} ({message.detail})')
@@ -260,7 +264,7 @@ class MemberNode(Node):
             header=Header(stamp=self.get_clock().now().to_msg()), robot_name=self._name,
             sequence=self._sequence, health=int(report.health), energy=report.energy,
             fault=int(report.fault), partition=position[0], block=position[1],
-            assigned_partition=self._agent.assignment,
+            assigned_partition=self._order_partition,
             mode=Heartbeat.MODE_STANDBY if self._standby else Heartbeat.MODE_ACTIVE))
         self._sequence += 1
         if report.health is not Health.OK:
