@@ -1,5 +1,7 @@
 """
-The nodes' inputs: a standard publisher connects, bad input is dropped and counted, bad
+The nodes' inputs: standard publishers connect, bad input is dropped, bad setup exits.
+
+A message from a default publisher is received; bad input is dropped and counted; a bad
 configuration is one clear line and exit code 2.
 
 Every probe publisher here uses rclpy's default QoS (``10``: reliable, volatile, no deadline),
@@ -195,7 +197,7 @@ def test_a_member_takes_default_publishers_and_survives_bad_input(
     (['leader_node', 'leader', '-p', 'building_file:=/no/such/building.yaml'],
      'building_file'),
     (['leader_node', 'leader', '-p', 'heartbeat_timeout:=-1.0'], 'heartbeat_timeout'),
-    (['member_node', 'member', '-r', '__ns:=/nobody'], "robot_name"),
+    (['member_node', 'member', '-r', '__ns:=/nobody'], 'robot_name'),
     (['member_node', 'member', '-r', '__ns:=/fleet/member_1', '-p', 'robot_name:=robot_a'],
      'robot_a'),
     (['member_node', 'member', '-r', '__ns:=/member_1', '-p', 'learning_rule:=eq9'],

@@ -11,17 +11,24 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterator
 from pathlib import Path
+import random
+import re
 import signal
 import subprocess
 import time
+from typing import Any
 
+from fuzz import (
+    bad_assignment, bad_battery, bad_block_status, bad_heartbeat, bad_image, bad_move,
+    bad_team_state)
 from harness import executable, Processes
 from hrl_search_core.building import load_building
 from hrl_search_core.member_mdp import MemberMDP
 from hrl_search_core.policy_cache import default_cache_dir, member_values
 from hrl_search_core.qtable_io import (
     DELTA_FORMAT_VERSION, load_qtable_delta, read_header, save_qtable_delta)
-from hrl_search_msgs.msg import Assignment, BlockStatus, GroundTruth, RobotState, TeamState
+from hrl_search_msgs.msg import (
+    Assignment, BlockStatus, GroundTruth, Heartbeat, MoveCommand, RobotState, TeamState)
 from hrl_search_msgs.srv import InjectFault
 import numpy as np
 import pytest
@@ -31,6 +38,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import BatteryState, Image
 
 pytestmark = pytest.mark.system
 
@@ -240,3 +248,108 @@ def test_injected_faults_reach_the_leader_as_standby_orders(
                     60.0), processes.log(started['leader'])
     assert reason_of('member_1') == Assignment.REASON_FAULT
     assert reason_of('member_3') == Assignment.REASON_LOW_FUEL
+
+
+def test_a_restarted_leader_adopts_the_team_and_fails_no_live_member(
+        processes: Processes, probe: tuple[Probe, Callable[..., bool]], cache_dir: Path,
+        tmp_path: Path) -> None:
+    node, wait_for = probe
+    started = start_team(processes, cache_dir, tmp_path, BUILDING.robot_names)
+    assert wait_for(lambda: node.working() == set(BUILDING.robot_names), 120.0), (
+        processes.log(started['leader']))
+    assert wait_for(lambda: False, 3.0) is False  # let the first orders settle
+    before = {r.robot_name: r.partition for r in node.team.robots}
+    started['leader'].send_signal(signal.SIGKILL)
+    started['leader'].wait()
+    killed_at = node.sim_time_s()
+    assert wait_for(lambda: node.sim_time_s() > killed_at + 4.0, 30.0)  # members carry on
+    seen = len(node.orders)
+    node.team = None
+    leader = processes.start('leader-restarted', [
+        executable('leader_node', 'leader'), '--ros-args', '-p', 'use_sim_time:=true'])
+    assert wait_for(lambda: node.working() == set(BUILDING.robot_names), 60.0), (
+        processes.log(leader))
+    restarted_at = node.sim_time_s()
+    assert {r.robot_name: r.partition for r in node.team.robots} == before
+    # No order undoes the team's work while the leader rebuilds (a few heartbeat periods).
+    assert wait_for(lambda: node.sim_time_s() > restarted_at + 3 * HEARTBEAT_TIMEOUT_S, 30.0)
+    log = processes.log(leader)
+    assert 'heartbeat_lost' not in log and log.count('adopted partition') == 3, log
+    after = node.orders[seen:]
+    assert not [o for o in after if o.reason == Assignment.REASON_HEARTBEAT_LOST], after
+    assert not [o for o in after if o.reason == Assignment.REASON_INITIAL], after
+
+
+FUZZ_S = 20.0
+RATE_HZ = 150.0
+"""Fuzz messages per second over all topics (camera frames are a small share of them)."""
+
+
+def fuzz_publishers(node: Node, robot: str, rng: random.Random
+                    ) -> list[tuple[Any, Callable[[], Any], float]]:
+    """Return (publisher, make a bad message, weight) for each topic of ``robot``."""
+    def pub(kind: type, topic: str) -> Any:
+        return node.create_publisher(kind, f'/{robot}/{topic}', 10)
+
+    return [
+        (pub(Heartbeat, 'heartbeat'), lambda: bad_heartbeat(rng, robot), 3.0),
+        (pub(BlockStatus, 'block_status'), lambda: bad_block_status(rng, robot), 2.0),
+        (pub(BatteryState, 'battery'), lambda: bad_battery(rng), 2.0),
+        (pub(Assignment, 'assignment'), lambda: bad_assignment(rng, robot), 2.0),
+        (pub(TeamState, 'team_state'), lambda: bad_team_state(rng), 2.0),
+        (pub(Image, 'camera/image_raw'), lambda: bad_image(rng), 0.2),
+        (pub(MoveCommand, 'cmd_move'), lambda: bad_move(rng, robot), 2.0)]
+
+
+def test_malformed_messages_on_every_topic_kill_no_node(
+        processes: Processes, probe: tuple[Probe, Callable[..., bool]], cache_dir: Path,
+        tmp_path: Path) -> None:
+    node, wait_for = probe
+    started = start_team(processes, cache_dir, tmp_path, BUILDING.robot_names)
+    assert wait_for(lambda: node.working() == set(BUILDING.robot_names), 120.0), (
+        processes.log(started['leader']))
+    context = Context()
+    rclpy.init(context=context)
+    fuzzer = rclpy.create_node('fuzzer', context=context)
+    executor = SingleThreadedExecutor(context=context)
+    executor.add_node(fuzzer)
+    rng = random.Random(12)
+    makers: list[tuple[Any, Callable[[], Any], float]] = []  # (publisher, make, weight)
+    for robot in BUILDING.robot_names:
+        makers += fuzz_publishers(fuzzer, robot, rng)
+    deadline = time.monotonic() + 10.0
+    while time.monotonic() < deadline and not all(
+            p.get_subscription_count() for p, _, _ in makers):
+        executor.spin_once(timeout_sec=0.05)
+    sent = 0
+    weights = [w for _, _, w in makers]
+    end = time.monotonic() + FUZZ_S
+    try:
+        while time.monotonic() < end:
+            publisher, make, _ = rng.choices(makers, weights)[0]
+            publisher.publish(make())
+            sent += 1
+            executor.spin_once(timeout_sec=0.0)
+            wait_for(lambda: False, 1.0 / RATE_HZ)
+    finally:
+        fuzzer.destroy_node()
+        rclpy.try_shutdown(context=context)
+    assert sent >= FUZZ_S * RATE_HZ / 4
+    for name, process in started.items():
+        assert process.poll() is None, f'{name} died:\n{processes.log(process)}'
+    # The team still works: every robot the sim has not destroyed is working.
+    assert wait_for(lambda: node.truth is not None and node.team is not None, 10.0)
+    truth = node.truth
+    assert truth is not None
+    alive = {n for n, a in zip(truth.robot_names, truth.robot_alive) if a}
+    assert wait_for(lambda: node.working() >= alive, 10.0), (
+        processes.log(started['leader']))
+    dropped = {}
+    for name, process in started.items():
+        assert processes.stop(process, timeout_s=60.0) == 0, processes.log(process)
+        log = processes.log(process)
+        assert 'Traceback' not in log, log
+        found = re.search(r'dropped (\d+) malformed messages', log)
+        assert found, f'{name} counted no drops:\n{log}'
+        dropped[name] = int(found.group(1))
+    assert sum(dropped.values()) >= sent / 4, (sent, dropped)

@@ -24,6 +24,7 @@ from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
 EXIT_STARTUP_ERROR = 2
+SPIN_WAKE_S = 0.2
 
 
 class StartupError(Exception):
@@ -65,7 +66,10 @@ def run_node(make_node: Callable[[], Node], package: str, executable: str, descr
                 else SingleThreadedExecutor())
     executor.add_node(node)
     try:
-        executor.spin()
+        while rclpy.ok():
+            # A bounded wait, so our signal handler runs even when nothing arrives (a node on
+            # sim time before /clock has no timer to wake it).
+            executor.spin_once(timeout_sec=SPIN_WAKE_S)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

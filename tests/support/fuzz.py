@@ -1,0 +1,109 @@
+"""
+Malformed messages for the fuzz test: each is bad in at least one field.
+
+A well-formed message from a stranger would be an intruder (issue 12 item 6), not bad input,
+so every message made here must be refused by the receiving node's checks.
+"""
+
+from __future__ import annotations
+
+import math
+import random
+
+from builtin_interfaces.msg import Time
+from hrl_search_msgs.msg import (
+    Assignment, BlockStatus, Heartbeat, MoveCommand, RobotState, TeamState)
+from sensor_msgs.msg import BatteryState, Image
+from std_msgs.msg import Header
+
+NAMES = ['member_1', 'member_2', 'member_3']
+
+
+def _now(rng: random.Random) -> Header:
+    return Header(stamp=Time(sec=rng.choice([0, 2_000_000_000, 1]),
+                             nanosec=rng.randrange(1_000_000_000)))
+
+
+def bad_heartbeat(rng: random.Random, robot: str) -> Heartbeat:
+    good = Heartbeat(header=_now(rng), robot_name=robot, health=1, energy=0.5)
+    return rng.choice([
+        lambda: Heartbeat(),
+        lambda: Heartbeat(header=good.header, robot_name=robot, health=rng.randrange(4, 256)),
+        lambda: Heartbeat(header=good.header, robot_name=robot, health=1,
+                          energy=rng.choice([-1.0, 2.0, -math.inf])),
+        lambda: Heartbeat(header=good.header, robot_name=rng.choice(NAMES + ['x']) + '_',
+                          health=1),
+        lambda: Heartbeat(header=good.header, robot_name=robot, health=1,
+                          partition=rng.randrange(3, 60_000), block=1),
+        lambda: Heartbeat(header=good.header, robot_name=robot, health=1,
+                          assigned_partition=rng.randrange(3, 60_000)),
+        lambda: Heartbeat(header=good.header, robot_name=robot, health=1, mode=7),
+        lambda: good,  # stamped 0 (stale) or far ahead: refused on the stamp
+    ])()
+
+
+def bad_block_status(rng: random.Random, robot: str) -> BlockStatus:
+    return rng.choice([
+        lambda: BlockStatus(),
+        lambda: BlockStatus(robot_name=robot, partition=rng.randrange(3, 99), block=1,
+                            status=1, confidence=0.9),
+        lambda: BlockStatus(robot_name=robot, partition=1, block=1,
+                            status=rng.randrange(3, 256), confidence=0.9),
+        lambda: BlockStatus(robot_name=robot, partition=1, block=1, status=2,
+                            confidence=rng.choice([math.nan, -1.0, 7.0])),
+        lambda: BlockStatus(robot_name='intruder', partition=1, block=1, status=2,
+                            confidence=1.0, survivor_seen=True),
+    ])()
+
+
+def bad_battery(rng: random.Random) -> BatteryState:
+    return BatteryState(percentage=rng.choice([math.nan, -0.5, 3.0, math.inf]),
+                        present=rng.random() < 0.5)
+
+
+def bad_assignment(rng: random.Random, robot: str) -> Assignment:
+    return rng.choice([
+        lambda: Assignment(robot_name=robot, partition=rng.randrange(3, 60_000)),
+        lambda: Assignment(robot_name=robot, partition=1, mode=rng.randrange(2, 256)),
+        lambda: Assignment(robot_name=robot, partition=1, reason=rng.randrange(8, 256)),
+        lambda: Assignment(robot_name=rng.choice(NAMES + ['']) + '?', partition=1),
+        lambda: Assignment(header=Header(stamp=Time(sec=2_000_000_000)), robot_name=robot,
+                           partition=1, mode=Assignment.MODE_STANDBY),
+    ])()
+
+
+def bad_team_state(rng: random.Random) -> TeamState:
+    robots = [RobotState(robot_name=rng.choice(NAMES + ['ghost']), state=rng.randrange(4),
+                         partition=rng.randrange(5)) for _ in range(rng.randrange(5))]
+    return rng.choice([
+        lambda: TeamState(),
+        lambda: TeamState(robots=[RobotState(robot_name='member_2', state=1, partition=3)],
+                          partition_status=[0, 0], goal_achieved=[False, False]),
+        lambda: TeamState(robots=robots, partition_status=[rng.randrange(3, 9)] * 2,
+                          goal_achieved=[False, False]),
+        lambda: TeamState(robots=robots, partition_status=[0] * rng.choice([0, 1, 3]),
+                          goal_achieved=[False] * rng.choice([0, 1, 3])),
+    ])()
+
+
+def bad_image(rng: random.Random) -> Image:
+    width, height = rng.randrange(0, 9000), rng.randrange(0, 9000)
+    return rng.choice([
+        lambda: Image(),
+        lambda: Image(encoding=rng.choice(['mono8', '16UC1', 'yuv422', '']), width=4,
+                      height=4, step=12, data=bytes(48)),
+        lambda: Image(encoding='rgb8', width=4, height=4, step=12,
+                      data=bytes(rng.randrange(0, 47))),
+        lambda: Image(encoding='rgb8', width=width, height=height, step=3 * width,
+                      data=bytes(16)),
+        lambda: Image(encoding='rgb8', width=4, height=4, step=2, data=bytes(8)),
+    ])()
+
+
+def bad_move(rng: random.Random, robot: str) -> MoveCommand:
+    return rng.choice([
+        lambda: MoveCommand(robot_name=robot, action=rng.choice([0, 6, 200])),
+        lambda: MoveCommand(robot_name=robot + 'x', action=5),
+        lambda: MoveCommand(header=Header(stamp=Time(sec=2_000_000_000)), robot_name=robot,
+                            action=5),
+    ])()
