@@ -9,7 +9,7 @@
 # Example: scripts/echo.sh /member_1/heartbeat --once
 set -euo pipefail
 if [[ $# -lt 1 || $1 == -h || $1 == --help ]]; then
-  sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'
+  awk 'NR == 1 { next } /^#/ { sub(/^# ?/, ""); print; next } { exit }' "$0"
   [[ $# -ge 1 ]] && exit 0 || exit 2
 fi
 source "$(dirname "$0")/lib/env.sh"

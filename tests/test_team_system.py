@@ -353,3 +353,59 @@ def test_malformed_messages_on_every_topic_kill_no_node(
         assert found, f'{name} counted no drops:\n{log}'
         dropped[name] = int(found.group(1))
     assert sum(dropped.values()) >= sent / 4, (sent, dropped)
+
+
+def test_two_teams_in_their_own_namespaces_do_not_see_each_other(
+        processes: Processes, cache_dir: Path, tmp_path: Path) -> None:
+    def team(ns: str, members: list[str]) -> dict[str, subprocess.Popen[bytes]]:
+        clock = ['-r', f'/clock:={ns}/clock', '-p', 'use_sim_time:=true']
+        started = {
+            'sim': processes.start(f'{ns[1:]}-sim', [
+                executable('hrl_search_sim', 'sim'), '--ros-args', '-r', f'__ns:={ns}',
+                '-p', 'destroy_probability:=0.0']),
+            'leader': processes.start(f'{ns[1:]}-leader', [
+                executable('leader_node', 'leader'), '--ros-args', '-r', f'__ns:={ns}',
+                *clock])}
+        for name in members:
+            started[name] = processes.start(f'{ns[1:]}-{name}', [
+                executable('member_node', 'member'), '--ros-args',
+                '-r', f'__ns:={ns}/{name}', *clock, '-p', f'cache_dir:={cache_dir}',
+                '-p', f'qtable_dir:={tmp_path / ns[1:]}'])
+        return started
+
+    team_a = team('/team_a', ['member_1'])
+    team_b = team('/team_b', [])
+    context = Context()
+    rclpy.init(context=context)
+    node = rclpy.create_node('watcher', context=context)
+    executor = SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    states: dict[str, TeamState] = {}
+    for ns in ('/team_a', '/team_b'):
+        node.create_subscription(TeamState, f'{ns}/leader/team_state',
+                                 lambda m, ns=ns: states.__setitem__(ns, m), LATCHED)
+
+    def robot_state(ns: str, name: str) -> int | None:
+        state = states.get(ns)
+        return next((r.state for r in state.robots if r.robot_name == name), None) if (
+            state is not None) else None
+
+    try:
+        deadline = time.monotonic() + 120.0
+        while time.monotonic() < deadline and robot_state(
+                '/team_a', 'member_1') != RobotState.STATE_WORKING:
+            executor.spin_once(timeout_sec=0.1)
+        assert robot_state('/team_a', 'member_1') == RobotState.STATE_WORKING, (
+            processes.log(team_a['leader']), processes.log(team_a['member_1']))
+        end = time.monotonic() + 5.0
+        while time.monotonic() < end:
+            executor.spin_once(timeout_sec=0.1)
+        # team_b's leader runs on its own clock and has never heard team_a's member_1.
+        assert robot_state('/team_b', 'member_1') == RobotState.STATE_UNKNOWN, (
+            processes.log(team_b['leader']))
+        assert node.count_publishers('/clock') == 0
+        assert node.count_publishers('/team_a/clock') == 1
+        assert node.count_subscribers('/team_a/member_1/heartbeat') == 1  # team_a's leader
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown(context=context)
