@@ -4,7 +4,7 @@ The leader agent's MDP of section 3.1: states {A, B, C, G, Sb}, eq. (1)-(3), Fig
 The model is factored: its transition is the product of the independent
 factors of the Bayesian network of Fig. 2, so :meth:`LeaderMDP.q_backup`
 contracts the value tensor one factor axis at a time and never builds an
-``S x S`` matrix. Readings of the paper's typos follow ``design.md`` and are
+``S x S`` matrix. Readings of the paper's typos follow ``docs/paper_readings.md`` and are
 stated where they are used.
 """
 
@@ -190,7 +190,7 @@ class LeaderMDP:
     ``l1 e^{sum g} + l2 e^{sum a} - l3 e^{sum a_i (1 - sb_i)} + l4 e^{sum alpha_j}
     - l5 e^{sum beta_j} - l6 e^{sum [b_j = 0]}`` with ``cb_j`` the number of agents
     assigned to partition j, ``alpha_j = [cb_j <= 2]`` and
-    ``beta_j = [cb_j > 1 and b_j = 2]``. Readings (design.md): the standby term
+    ``beta_j = [cb_j > 1 and b_j = 2]``. Readings (docs/paper_readings.md): the standby term
     penalises *working agents put on standby* (the formula's ``sb_i * a_i``
     would penalise active agents, against the prose "no agents are put on
     standby unless the agents have failed"); ``alpha_j`` is 1 for a partition

@@ -7,7 +7,7 @@ integer of a mixed-radix encoding, and the Bellman backup is computed with
 array operations over the whole state space (about 4.4 million states for the
 paper's building) without ever listing a transition matrix.
 
-Readings of the paper taken here (see ``design.md`` and ``docs/paper_tables.md``):
+Readings of the paper taken here (see ``docs/paper_readings.md`` and ``docs/paper_tables.md``):
 
 - r1 counts *known* blocks (``bc_i >= 1``), after the prose "motivates the
   agent to explore"; the formula's ``bc_i > 1`` would count hazardous blocks

@@ -5,7 +5,7 @@ Pure and clock-free: every method takes the current sim time in seconds, so the 
 decision follows ``/clock`` and is testable without ROS. The leader node feeds it the
 heartbeats and block reports it receives and publishes what it returns.
 
-Failure rules (design.md, paper section 1 "Error Detection"): a robot is failed
+Failure rules (docs/paper_readings.md, paper section 1 "Error Detection"): a robot is failed
 (``a_i = 0``) and put on standby (``sb_i = 0``) when its heartbeats stop for the timeout,
 when it reports a fault, or when it reports low or empty fuel. It is working again when a
 healthy heartbeat arrives after the failure.
