@@ -22,6 +22,7 @@ setup(
         'console_scripts': [
             'echo = hrl_search_tools.echo:main',
             'mission = hrl_search_tools.mission:main',
+            'inject_fault = hrl_search_tools.fault:main',
             'qtable_save_bench = hrl_search_tools.qtable_save_bench:main',
         ],
     },
