@@ -88,7 +88,7 @@ class QTableStore:
         if self._writer is not None and self._writer.is_alive():
             if not wait:
                 return False
-            self._writer.join()
+            self.wait()
         rows = np.fromiter(learner.changed, dtype=np.int64, count=len(learner.changed))
         snapshot = (rows, learner.q[rows])  # fancy indexing copies: the learner goes on
         if wait:
@@ -98,6 +98,11 @@ class QTableStore:
                                         name='qtable-writer')
         self._writer.start()
         return True
+
+    def wait(self) -> None:
+        """Wait until the save being written, if any, is on disk."""
+        if self._writer is not None:
+            self._writer.join()
 
     def _write(self, rows: NDArray[np.int64], q_rows: NDArray[np.float64]) -> None:
         with self._lock:

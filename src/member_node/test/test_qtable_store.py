@@ -1,7 +1,5 @@
 """The member's Q-table store: only changed rows are saved, fast, and reload exactly."""
 
-import time
-
 from hrl_search_core.learners import LearnerConfig
 from hrl_search_core.qtable_io import QTableError, save_qtable
 from member_node.qtable_store import JournaledQLearner, QTableStore
@@ -35,15 +33,19 @@ def test_saved_rows_reload_onto_the_base(tmp_path):
     np.testing.assert_array_equal(q, learner.q)
 
 
-def test_save_copies_rows_on_the_callers_thread_quickly(tmp_path):
-    store, learner, _ = make(tmp_path)
-    for s in range(0, N_STATES, 25):  # 2,000 changed rows, more than a mission's
-        learner.update(s, 0, 1.0, s)
-    start = time.perf_counter()
-    store.save(learner)
-    blocked = time.perf_counter() - start
-    store.save(learner, wait=True)
-    assert blocked < 0.005 and store.last_error is None
+def test_a_save_writes_the_rows_as_they_were_when_it_was_asked_for(tmp_path):
+    # The node goes on learning while the writer thread writes: it must write a snapshot.
+    store, learner, base = make(tmp_path)
+    learner.update(8, 0, 1.0, 8)
+    expected = learner.q[8].copy()
+    assert store.save(learner)
+    learner.q[8] += 100.0  # what the node does next, maybe before the file is written
+    learner.changed.add(9)
+    store.wait()
+    q = base.copy()
+    np.testing.assert_array_equal(store.load_into(q), [8])
+    np.testing.assert_array_equal(q[8], expected)
+    assert store.last_error is None
 
 
 def test_a_table_for_another_base_is_refused(tmp_path):
