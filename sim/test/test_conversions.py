@@ -3,7 +3,7 @@
 from builtin_interfaces.msg import Time
 from hrl_search_core.building import Move
 from hrl_search_msgs.msg import MoveCommand
-from hrl_search_ros.validation import MalformedMessage
+from hrl_search_ros.validation import FUTURE_TOLERANCE_S, MalformedMessage
 from hrl_search_sim.conversions import parse_move
 from hypothesis import given, strategies as st
 import pytest
@@ -19,7 +19,7 @@ def test_a_move_is_accepted_in_range_or_refused(name, action, sec):
     except MalformedMessage as error:
         assert error.field in ('robot_name', 'action', 'header.stamp')
         return
-    assert name == 'member_1' and move is Move(action) and sec <= 51
+    assert name == 'member_1' and move is Move(action) and sec <= 50 + FUTURE_TOLERANCE_S
 
 
 def test_each_bad_move_field_is_named():

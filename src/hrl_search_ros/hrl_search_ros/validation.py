@@ -14,9 +14,11 @@ from builtin_interfaces.msg import Time
 from hrl_search_ros.stamps import time_to_seconds
 from rclpy.impl.rcutils_logger import RcutilsLogger
 
-FUTURE_TOLERANCE_S = 1.0
-"""A stamp this far ahead of the receiver's clock is refused: the clocks of one sim agree to a
-few ticks, more means another clock or a forged stamp [s]."""
+FUTURE_TOLERANCE_S = 5.0
+"""A stamp this far ahead of the receiver's clock is refused [s]. The nodes of one sim agree to
+a few ticks when idle, but a busy receiver reads its clock late (at 2x real time, 1 s of
+backlog is 2 s of sim time), and a good message refused as "future" would look like
+silence: refuse only what no lag explains, another clock or a forged stamp."""
 WARN_THROTTLE_S = 5.0
 
 

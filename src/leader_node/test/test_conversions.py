@@ -5,7 +5,7 @@ import math
 from builtin_interfaces.msg import Time
 from hrl_search_core.building import load_building
 from hrl_search_msgs.msg import BlockStatus, Heartbeat
-from hrl_search_ros.validation import MalformedMessage
+from hrl_search_ros.validation import FUTURE_TOLERANCE_S, MalformedMessage
 from hypothesis import given, settings, strategies as st
 from leader_node.conversions import parse_block_status, parse_heartbeat
 import pytest
@@ -53,7 +53,7 @@ def test_a_heartbeat_is_accepted_in_range_or_refused(name, health, fault, mode, 
     assert math.isnan(report.energy) or 0.0 <= report.energy <= 1.0
     assert report.position is None or report.position in BUILDING.cells
     assert 0 <= report.assigned_partition <= BUILDING.n_partitions
-    assert NOW_S - TIMEOUT_S <= report.stamp_s <= NOW_S + 1.0
+    assert NOW_S - TIMEOUT_S <= report.stamp_s <= NOW_S + FUTURE_TOLERANCE_S
     assert sequence > 10 or report.stamp_s > NOW_S - 1.0
 
 
@@ -68,7 +68,7 @@ def test_a_heartbeat_is_accepted_in_range_or_refused(name, health, fault, mode, 
     ({'partition': 3, 'block': 1}, 'partition, block'),
     ({'partition': 1, 'block': 0}, 'partition, block'),
     ({'assigned_partition': 3}, 'assigned_partition'),
-    ({'header': stamp(NOW_S + 5.0)}, 'header.stamp'),
+    ({'header': stamp(NOW_S + 6.0)}, 'header.stamp'),
     ({'header': stamp(NOW_S - 5.0)}, 'header.stamp'),
     ({'header': Header()}, 'header.stamp'),
 ])
@@ -104,4 +104,4 @@ def test_a_block_report_is_accepted_in_range_or_refused(name, partition, block, 
         assert error.field
         return
     assert block_id in BUILDING.cells and 0 <= int(parsed) <= 2 and 0.0 <= level <= 1.0
-    assert at <= NOW_S + 1.0 and seen is survivor
+    assert at <= NOW_S + FUTURE_TOLERANCE_S and seen is survivor

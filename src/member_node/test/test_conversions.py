@@ -5,7 +5,7 @@ import math
 from builtin_interfaces.msg import Time
 from hrl_search_core.building import load_building
 from hrl_search_msgs.msg import Assignment, RobotState, TeamState
-from hrl_search_ros.validation import MalformedMessage
+from hrl_search_ros.validation import FUTURE_TOLERANCE_S, MalformedMessage
 from hypothesis import given, settings, strategies as st
 from member_node.conversions import (
     image_to_rgb, parse_assignment, parse_battery, parse_team_state)
@@ -70,7 +70,7 @@ def test_an_assignment_is_accepted_in_range_or_refused(name, partition, mode, re
     except MalformedMessage as error:
         assert error.field in ('robot_name', 'mode', 'reason', 'partition', 'header.stamp')
         return
-    assert name == 'member_1' and reason <= 7 and sec <= NOW_S + 1
+    assert name == 'member_1' and reason <= 7 and sec <= NOW_S + FUTURE_TOLERANCE_S
     assert (0 if standby else 1) <= parsed <= BUILDING.n_partitions
 
 
