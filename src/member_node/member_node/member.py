@@ -166,9 +166,8 @@ class MemberNode(Node):
             self.get_logger().info(f'reloaded Q-table {self._qtable_path} '
                                    f'({changed.size} rows learned)')
         except QTableError as error:
-            if self._qtable_path.exists():
+            if self._qtable_path.exists():  # q is still the base: load_into checks first
                 self.get_logger().warning(f'not using the Q-table on disk: {error}')
-            q = np.ascontiguousarray(self._mdp.q_backup(values, config.gamma))
         return JournaledQLearner(self._mdp.n_states, self._mdp.n_actions, config, q_init=q,
                                  values=values, changed=changed)
 

@@ -68,7 +68,8 @@ class QTableStore:
         """
         Apply the saved table to ``q`` (the base, changed in place); return the changed rows.
 
-        :raises QTableError: if the file is missing, damaged or for another model or base.
+        :raises QTableError: if the file is missing, damaged or for another model or base;
+            ``q`` is then left as it was.
         """
         if read_header(self.path).get('format') == DELTA_FORMAT_VERSION:
             delta = load_qtable_delta(self.path, self._model, self._base, self._sizes)
