@@ -203,6 +203,8 @@ def test_a_member_takes_default_publishers_and_survives_bad_input(
     (['member_node', 'member', '-r', '__ns:=/member_1', '-p', 'learning_rule:=eq9'],
      'learning_rule'),
     (['hrl_search_sim', 'sim', '-p', 'building_file:=/no/such.yaml'], 'building_file'),
+    (['leader_node', 'leader', '--params-file', '/no/such/params.yaml'], 'params.yaml'),
+    (['leader_node', 'leader', '-p', 'heartbeat_timeout:=two'], 'heartbeat_timeout'),
 ])
 def test_a_bad_configuration_is_one_line_and_exit_code_2(
         ros_domain: int, tmp_path: Path, command: list[str], named: str) -> None:

@@ -10,6 +10,7 @@ exits 2, without a traceback.
 from __future__ import annotations
 
 from collections.abc import Callable
+import re
 import signal
 import sys
 from types import FrameType
@@ -20,6 +21,7 @@ import rclpy
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from rclpy.executors import (
     ExternalShutdownException, MultiThreadedExecutor, SingleThreadedExecutor)
+from rclpy.impl.implementation_singleton import rclpy_implementation
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
@@ -52,7 +54,14 @@ def run_node(make_node: Callable[[], Node], package: str, executable: str, descr
     # Our own handlers: SIGINT and SIGTERM end the spin with KeyboardInterrupt while the
     # context is still valid, so the node saves and logs its last words (to /rosout too)
     # before rclpy shuts down; rclpy's handlers would shut the context down first.
-    rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
+    try:
+        rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
+    except rclpy_implementation.RCLError as error:  # a --params-file missing or not YAML
+        # One line, without rcl's C source locations (", at /project/src/...:123").
+        text = re.sub(r',? at /\S+', '', ' '.join(str(error).split()))
+        print(f'[FATAL] [{executable}]: cannot start: {text}; a valid file with every parameter: '
+              f'share/{package}/config/{executable}.yaml', file=sys.stderr)
+        return EXIT_STARTUP_ERROR
     signal.signal(signal.SIGINT, _interrupt)
     signal.signal(signal.SIGTERM, _interrupt)
     try:
