@@ -23,7 +23,7 @@ from fuzz import (
     bad_team_state)
 from harness import executable, Processes
 from hrl_search_core.building import load_building
-from hrl_search_core.member_mdp import MemberMDP
+from hrl_search_core.member import MemberMDP
 from hrl_search_core.policy_cache import default_cache_dir, member_values
 from hrl_search_core.qtable_io import (
     DELTA_FORMAT_VERSION, load_qtable_delta, read_header, save_qtable_delta)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 from builtin_interfaces.msg import Time
-from hrl_search_core.building import Move
+from hrl_search_core.vocabulary import Move
 from hrl_search_msgs.msg import GroundTruth, MoveCommand
 from hrl_search_ros.validation import check_stamp, MalformedMessage
 from hrl_search_sim.world import GroundTruth as WorldTruth, RobotState

@@ -5,7 +5,8 @@ from __future__ import annotations
 from functools import partial
 
 from builtin_interfaces.msg import Time
-from hrl_search_core.building import Building, Move
+from hrl_search_core.building import Building
+from hrl_search_core.vocabulary import Move
 from hrl_search_msgs.msg import GroundTruth, MoveCommand
 from hrl_search_msgs.srv import InjectFault
 from hrl_search_ros.qos import CAMERA, CLOCK, COMMANDS, LATCHED

@@ -1,7 +1,7 @@
 """The sim's input check of move commands."""
 
 from builtin_interfaces.msg import Time
-from hrl_search_core.building import Move
+from hrl_search_core.vocabulary import Move
 from hrl_search_msgs.msg import MoveCommand
 from hrl_search_ros.validation import FUTURE_TOLERANCE_S, MalformedMessage
 from hrl_search_sim.conversions import parse_move

@@ -1,6 +1,8 @@
 """
-Call the sim's ``inject_fault`` service: destroy a robot, freeze it, drain its battery or
-break its camera, as ``scripts/inject_fault.sh`` does for the faults the sim makes.
+Call the sim's ``inject_fault`` service, for the faults the sim makes.
+
+Destroy a robot, freeze it, drain its battery or break its camera, as
+``scripts/inject_fault.sh`` does.
 
 Prints the sim's answer; exits 0 if the fault was injected, 1 if the sim refused it, 2 if
 no sim answered in time.
@@ -23,10 +25,10 @@ FAULTS = {'destroy': InjectFault.Request.FAULT_DESTROY,
 def main(args: list[str] | None = None) -> int:
     """Inject one fault; return the exit code."""
     parser = argparse.ArgumentParser(description=(__doc__ or '').split('\n\n')[0])
-    parser.add_argument('robot', help="robot name in the building file, e.g. member_2")
+    parser.add_argument('robot', help='robot name in the building file, e.g. member_2')
     parser.add_argument('fault', choices=sorted(FAULTS), help='fault to inject')
     parser.add_argument('--service', default='/sim/inject_fault',
-                        help='the sim\'s service (default /sim/inject_fault; a team in a '
+                        help="the sim's service (default /sim/inject_fault; a team in a "
                              'namespace: /team_a/sim/inject_fault)')
     parser.add_argument('--timeout', type=float, default=10.0,
                         help='seconds to wait for the sim (default 10)')

@@ -6,7 +6,7 @@ from functools import partial
 from pathlib import Path
 
 from hrl_search_core.building import Building
-from hrl_search_core.leader_mdp import LeaderMDP
+from hrl_search_core.leader import LeaderMDP
 from hrl_search_core.leader_policy import LeaderPolicy
 from hrl_search_core.policy_cache import default_cache_dir, LEADER_POLICIES, leader_q
 from hrl_search_core.team import Order, Team, TeamConfig

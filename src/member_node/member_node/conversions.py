@@ -12,7 +12,8 @@ from dataclasses import dataclass
 import math
 
 from builtin_interfaces.msg import Time
-from hrl_search_core.building import BlockId, Building, Move
+from hrl_search_core.building import BlockId, Building
+from hrl_search_core.vocabulary import Move
 from hrl_search_msgs.msg import Assignment, BlockStatus, MoveCommand, RobotState, TeamState
 from hrl_search_ros.validation import check_stamp, MalformedMessage
 from member_node.classifier import Classification

@@ -5,14 +5,13 @@ from __future__ import annotations
 from pathlib import Path
 
 from builtin_interfaces.msg import Time
-from hrl_search_core.building import Move
 from hrl_search_core.learners import EpsilonSchedule, LearnerConfig, RULES
+from hrl_search_core.member import MemberMDP
 from hrl_search_core.member_agent import MemberAgent, MemberObservation
 from hrl_search_core.member_health import HealthConfig, HealthMonitor
-from hrl_search_core.member_mdp import MemberMDP
 from hrl_search_core.policy_cache import default_cache_dir, member_values
 from hrl_search_core.qtable_io import QTableError
-from hrl_search_core.team import Health
+from hrl_search_core.vocabulary import Health, Move
 from hrl_search_msgs.msg import Assignment, BlockStatus, Heartbeat, MoveCommand, TeamState
 from hrl_search_ros.qos import CAMERA, COMMANDS, heartbeat_publisher, LATEST, REPORTS
 from hrl_search_ros.runner import (

@@ -1,5 +1,5 @@
 """
-Solver and learner benchmarks: ``python -m hrl_search_core.bench solver``.
+Solver and learner benchmarks: ``python -m hrl_search_tools.bench solver``.
 
 Prints one JSON object per line: per model and size ``model``, ``states``,
 ``actions``, ``transitions`` (nonzero successor entries (s, a, s') the model
@@ -31,7 +31,8 @@ import sys
 import time
 from typing import Any
 
-from hrl_search_core.mdp import greedy_actions
+from hrl_search_core.leader import LeaderMDP
+from hrl_search_core.mdp import greedy_actions, MDPModel, SparseTransitions
 from hrl_search_core.solvers import DEFAULT_GAMMA, value_iteration
 import numpy as np
 
@@ -55,13 +56,16 @@ def _fastest(run: Callable[[], Any], repeats: int) -> tuple[float, Any]:
     return best, result
 
 
+def _sizes(mdp: MDPModel[Any]) -> dict[str, int]:
+    """Return a row's sizes; typed on the contract, so mypy checks that both models meet it."""
+    return {'states': mdp.n_states, 'actions': mdp.n_actions}
+
+
 def _peak_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
 def _leader_case(p: int, r: int, q: int, with_toolbox: bool) -> dict[str, Any]:
-    from hrl_search_core.leader_mdp import LeaderMDP
-
     mdp = LeaderMDP(p, r, q)
     # Counted first: its buffers are freed before the solve's, so peak_mb is the larger
     # of the two, not their sum.
@@ -71,8 +75,7 @@ def _leader_case(p: int, r: int, q: int, with_toolbox: bool) -> dict[str, Any]:
         lambda: value_iteration(mdp, DEFAULT_GAMMA, tol=1e-6, with_q=False), repeats)
     row: dict[str, Any] = {
         'model': 'leader', 'size': {'agents': p, 'partitions': r, 'goals': q},
-        'states': mdp.n_states, 'actions': mdp.n_actions,
-        'transitions': transitions, 'factor_entries': mdp.n_factor_entries,
+        **_sizes(mdp), 'transitions': transitions, 'factor_entries': mdp.n_factor_entries,
         'solver_s': round(solver_s, 4), 'sweeps': sol.sweeps, 'converged': sol.converged,
         'split_self_loops': sol.split_self_loops, 'runs': repeats}
     if with_toolbox:
@@ -86,7 +89,7 @@ def _leader_case(p: int, r: int, q: int, with_toolbox: bool) -> dict[str, Any]:
     return row
 
 
-def _toolbox(mdp: Any, policy: np.ndarray, plain_policy: np.ndarray, solver_s: float,
+def _toolbox(mdp: LeaderMDP, policy: np.ndarray, plain_policy: np.ndarray, solver_s: float,
              plain_s: float) -> dict[str, Any]:
     import mdptoolbox.mdp
     import scipy.sparse
@@ -137,22 +140,21 @@ def _toolbox(mdp: Any, policy: np.ndarray, plain_policy: np.ndarray, solver_s: f
 
 def _member_case() -> dict[str, Any]:
     from hrl_search_core.building import load_building
-    from hrl_search_core.member_mdp import MemberMDP
+    from hrl_search_core.member import MemberMDP
 
-    mdp: Any = MemberMDP(load_building())
+    mdp = MemberMDP(load_building())
     start = time.perf_counter()
     sol = value_iteration(mdp, DEFAULT_GAMMA, tol=1e-6, with_q=False)
     solver_s = time.perf_counter() - start
-    transitions = mdp.n_transitions() if hasattr(mdp, 'n_transitions') else None
-    return {'model': 'member', 'size': {'building': 'paper-fig3'}, 'states': mdp.n_states,
-            'actions': mdp.n_actions, 'transitions': transitions,
+    transitions = mdp.n_transitions() if isinstance(mdp, SparseTransitions) else None
+    return {'model': 'member', 'size': {'building': 'paper-fig3'}, **_sizes(mdp),
+            'transitions': transitions,
             'solver_s': round(solver_s, 4), 'sweeps': sol.sweeps,
             'converged': sol.converged, 'split_self_loops': sol.split_self_loops,
             'peak_mb': round(_peak_mb(), 1)}
 
 
 def _learner_case() -> list[dict[str, Any]]:
-    from hrl_search_core.leader_mdp import LeaderMDP
     from hrl_search_core.learners import EpsilonSchedule, LearnerConfig, QLearner, train_batch
 
     mdp = LeaderMDP(3, 2, 2)
@@ -208,7 +210,7 @@ def _run_case(args: list[str]) -> None:
 
 
 def _subprocess(args: list[str]) -> None:
-    cmd = [sys.executable, '-m', 'hrl_search_core.bench', '_case', *args]
+    cmd = [sys.executable, '-m', 'hrl_search_tools.bench', '_case', *args]
     try:
         done = subprocess.run(cmd, capture_output=True, text=True, timeout=CASE_TIMEOUT_S,
                               check=False)
@@ -241,7 +243,7 @@ def main(argv: list[str] | None = None) -> int:
         _run_case(args[1:])
         return 0
     if not args or args[0] != 'solver':
-        print('usage: python -m hrl_search_core.bench solver [--quick]', file=sys.stderr)
+        print('usage: python -m hrl_search_tools.bench solver [--quick]', file=sys.stderr)
         return 2
     quick = '--quick' in args[1:]
     sizes = LEADER_SIZES[:1] if quick else LEADER_SIZES
