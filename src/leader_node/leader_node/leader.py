@@ -225,7 +225,8 @@ class LeaderNode(Node):
 
     def destroy_node(self) -> None:
         """Log what was dropped, then destroy the node."""
-        self.get_logger().info(self.dropped.summary())
+        if self.dropped.total:
+            self.get_logger().info(self.dropped.summary())
         super().destroy_node()
 
 
