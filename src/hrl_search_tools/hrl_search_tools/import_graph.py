@@ -19,13 +19,9 @@ import sys
 
 FORBIDDEN = ('rclpy', 'pybullet', 'cv2', 'ament')
 """Top-level packages the core must not import (``ament`` covers every ``ament_*``)."""
-ALLOWED = {'hrl_search_core.node_help': 'ament_index_python'}
-"""
-Known exceptions, each with the package it still imports.
-
-``node_help`` (the nodes' ``--help`` text) reads the installed share directory; it
-leaves the core for a ROS-side package (issue 9), and then this entry goes.
-"""
+ALLOWED: dict[str, str] = {}
+"""Known exceptions, each with the package it still imports: none (``node_help`` moved to
+the ROS-side package ``hrl_search_ros``)."""
 
 
 def module_files(package_dir: Path) -> dict[str, Path]:
