@@ -5,6 +5,9 @@
 #                                       headless missions of each team policy, paired by
 #                                       seed: a table, then one JSON line (--help)
 set -euo pipefail
+if [[ ${1:-} == -h || ${1:-} == --help ]]; then
+  awk 'NR == 1 { next } /^#/ { sub(/^# ?/, ""); print; next } { exit }' "$0"; exit 0
+fi
 source "$(dirname "$0")/lib/env.sh"
 command=${1:-}
 case "$command" in

@@ -23,8 +23,10 @@ setup(
         'console_scripts': [
             'echo = hrl_search_tools.echo:main',
             'mission = hrl_search_tools.mission:main',
-            'paper_tables = hrl_search_tools.paper_tables:main',
             'bench = hrl_search_tools.bench:main',
+            'inject_fault = hrl_search_tools.fault:main',
+            'paper_tables = hrl_search_tools.paper_tables:main',
+            'qtable_save_bench = hrl_search_tools.qtable_save_bench:main',
         ],
     },
 )

@@ -5,7 +5,7 @@ Pure and clock-free: every method takes the current sim time in seconds, so the 
 decision follows ``/clock`` and is testable without ROS. The leader node feeds it the
 heartbeats and block reports it receives and publishes what it returns.
 
-Failure rules (design.md, paper section 1 "Error Detection"): a robot is failed
+Failure rules (docs/paper_readings.md, paper section 1 "Error Detection"): a robot is failed
 (``a_i = 0``) and put on standby (``sb_i = 0``) when its heartbeats stop for the timeout,
 when it reports a fault, or when it reports low or empty fuel. It is working again when a
 healthy heartbeat arrives after the failure. These are the only rules: every other order
@@ -165,6 +165,29 @@ class Team:
             return Order(name, robot.partition, False,
                          Reason.INITIAL if was_unknown else Reason.RECOVERED, robot.reason)
         return None
+
+    def adopt(self, name: str, partition: int, standby: bool) -> bool:
+        """
+        Take a robot's standing from its heartbeat: how a restarted leader rebuilds the team.
+
+        A robot not heard since this leader started that reports an assignment (from an
+        earlier leader) keeps it: its partition and mode are recorded as reported, so its
+        first heartbeat gives no order and its work is not undone. A robot that reports
+        standby stays on standby (the leader cannot tell a policy standby from a failure it
+        did not see) until the policy or a fault changes it.
+
+        :param name: robot name (one of the building's robots).
+        :param partition: the partition the robot reports it was assigned, 1-based; 0 = none.
+        :param standby: the robot reports it is on standby.
+        :return: True if the robot's standing was adopted.
+        """
+        robot = self.robots[name]
+        if robot.mode is not RobotMode.UNKNOWN or not 0 < partition <= self.building.n_partitions:
+            return False
+        robot.partition = partition
+        robot.mode = RobotMode.STANDBY if standby else RobotMode.WORKING
+        robot.reason = f'adopted {"standby" if standby else "working"} from its heartbeat'
+        return True
 
     def check_timeouts(self, now_s: float) -> list[Order]:
         """

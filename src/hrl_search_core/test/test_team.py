@@ -115,3 +115,27 @@ def test_a_lost_robot_is_not_replaced_by_a_rule() -> None:
     assert lost.robot == 'member_3' and lost.reason is Reason.HEARTBEAT_LOST
     assert [r.partition for r in team.robots.values()] == [1, 1, 2]
     assert not hasattr(team, 'cover_orphans')
+
+
+def test_a_restarted_leader_adopts_reported_assignments_without_orders() -> None:
+    team = Team(BUILDING, TeamConfig(heartbeat_timeout_s=2.0))
+    assert team.adopt('member_1', 2, standby=False)
+    assert team.heartbeat('member_1', 5.0, Health.OK, 0.9, (2, 1)) is None
+    assert team.robots['member_1'].partition == 2
+    assert team.robots['member_1'].mode is RobotMode.WORKING
+    assert team.adopt('member_2', 1, standby=True)
+    assert team.heartbeat('member_2', 5.0, Health.OK, 0.9, (1, 2)) is None
+    assert team.robots['member_2'].mode is RobotMode.STANDBY
+    assert not team.adopt('member_1', 1, standby=False)  # heard already: the leader decides
+    assert not team.adopt('member_3', 0, standby=False)  # no assignment yet: a fresh start
+    assert not team.adopt('member_3', 3, standby=False)  # no partition 3 in this building
+    order = team.heartbeat('member_3', 5.0, Health.OK, 0.9, (2, 1))
+    assert order is not None and order.reason is Reason.INITIAL and order.partition == 2
+
+
+def test_an_adopted_robot_reporting_a_fault_is_put_on_standby() -> None:
+    team = Team(BUILDING)
+    assert team.adopt('member_1', 2, standby=False)
+    order = team.heartbeat('member_1', 1.0, Health.FAULT, 0.9, (2, 1))
+    assert order is not None and order.standby and order.reason is Reason.FAULT
+    assert order.partition == 2
