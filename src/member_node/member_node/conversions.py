@@ -128,9 +128,9 @@ def parse_team_state(message: TeamState, building: Building, exclude: str,
             status > TeamState.PARTITION_HAZARDOUS for status in message.partition_status):
         raise MalformedMessage('partition_status', f'{list(message.partition_status)} is not '
                                f'{building.n_partitions} PARTITION_* values')
-    if len(message.goal_achieved) != len(building.survivors):
+    if len(message.goal_achieved) != building.n_goals:
         raise MalformedMessage('goal_achieved', f'{len(message.goal_achieved)} goals, the '
-                               f'building has {len(building.survivors)}')
+                               f'building has {building.n_goals}')
     check_stamp(message.header.stamp, now_s, math.inf)
     return tuple(robot.partition for robot in message.robots
                  if robot.robot_name != exclude and robot.state == RobotState.STATE_WORKING
