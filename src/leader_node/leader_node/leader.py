@@ -40,11 +40,11 @@ class LeaderNode(Node):
     its MDP state ``{A, B, C, G, Sb}`` (eq. 1-3 with the goal-cover term of
     ``hrl_search_core.leader_extension``): every other order is the policy's, and each
     order names its source (policy or which rule). Robot topics are relative to the
-    leader's namespace: orders go out on ``<robot>/assignment`` (latched), the team state on ``~/team_state``
-    and, for each member, ``<robot>/team_state``. A leader started (or restarted) late
-    counts no silence until its clock is valid, adopts each robot's assignment from its
-    first heartbeat, and takes no decision until every robot is heard or one heartbeat
-    timeout has passed.
+    leader's namespace: orders go out on ``<robot>/assignment`` (latched), the team state
+    on ``~/team_state`` and, for each member, ``<robot>/team_state``. A leader started (or
+    restarted) late counts no silence until its clock is valid, adopts each robot's
+    assignment from its first heartbeat, and takes no decision until every robot is heard
+    or one heartbeat timeout has passed.
     """
 
     def __init__(self, context: Context | None = None) -> None:
