@@ -15,6 +15,15 @@ every decision (seen on the larger building) before it could drive anywhere. The
 holds only while the team is as it was when the order was given: once a robot fails or
 recovers (A) or a goal is achieved (G), every order may change at once (a lost searcher's
 partition is not left empty for the rest of a dwell).
+
+Ties go to NOOP: an order is given only when it is better than giving none by more than
+``switch_rtol`` (relative). The leader model has no cost of reassigning (an assigned
+agent is in its new partition at the next step), while in the building a reassigned
+robot spends 8 s a block driving there, through doors and blocks it does not know, and
+searches nothing meanwhile. With robots alike, swapping two of them is worth exactly
+nothing in the model; taking the lowest tied index instead (an assignment, as NOOP is
+the last action) sent robots back and forth across the larger building in the first
+seconds (``docs/results.md``).
 """
 
 from __future__ import annotations
@@ -22,7 +31,7 @@ from __future__ import annotations
 import math
 
 from hrl_search_core.leader import ActionKind, LeaderMDP, LeaderState
-from hrl_search_core.mdp import greedy_actions
+from hrl_search_core.mdp import greedy_actions, TIE_RTOL
 from hrl_search_core.team import Order, Team
 from hrl_search_core.vocabulary import Reason, RobotMode
 import numpy as np
@@ -36,19 +45,26 @@ class LeaderPolicy:
     :param mdp: the leader MDP of the building (p robots, r partitions, q goals).
     :param q: Q, shape (S, A), e.g. from :func:`hrl_search_core.policy_cache.leader_q`.
     :param dwell_s: sim time a robot keeps a policy order before the policy may change it [s].
-    :raises ValueError: if ``q`` does not fit the model or ``dwell_s`` is negative.
+    :param switch_rtol: an order must beat NOOP by more than ``switch_rtol * max(1, |Q|)``
+        (module docstring); the default counts only rounding as a tie.
+    :raises ValueError: if ``q`` does not fit the model, or ``dwell_s`` or ``switch_rtol``
+        is negative.
     """
 
-    def __init__(self, mdp: LeaderMDP, q: NDArray[np.float64], dwell_s: float = 10.0) -> None:
+    def __init__(self, mdp: LeaderMDP, q: NDArray[np.float64], dwell_s: float = 10.0,
+                 switch_rtol: float = TIE_RTOL) -> None:
         """Keep the model and its table."""
         if q.shape != (mdp.n_states, mdp.n_actions):
             raise ValueError(f'Q has shape {q.shape}, the model needs '
                              f'{(mdp.n_states, mdp.n_actions)}')
         if dwell_s < 0.0:
             raise ValueError(f'dwell_s must be >= 0, got {dwell_s}')
+        if not switch_rtol >= 0.0:
+            raise ValueError(f'switch_rtol must be >= 0, got {switch_rtol}')
         self.mdp = mdp
         self.q = q
         self.dwell_s = dwell_s
+        self.switch_rtol = switch_rtol
         self._ordered_at: dict[str, tuple[float, tuple[int, ...], tuple[int, ...]]] = {}
         """Robot -> (sim time, A, G) of its last policy order."""
 
@@ -94,7 +110,8 @@ class LeaderPolicy:
         """
         Pick the best possible action for the team's state and carry it out on ``team``.
 
-        Among tied actions (``mdp.TIE_RTOL``) the lowest index is taken.
+        NOOP when no possible order beats it by more than ``switch_rtol``; else the best
+        possible action, the lowest index among tied ones (``mdp.TIE_RTOL``).
 
         :param now_s: sim time of the decision [s].
         :return: (the action, 0-based; the orders it gives, none for NOOP).
@@ -102,6 +119,9 @@ class LeaderPolicy:
         state = self.state(team)
         values = np.where(self.possible(team, now_s), self.q[self.mdp.encode(state)], -np.inf)
         action = int(greedy_actions(values[np.newaxis, :])[0])
+        stay = values[self.mdp.noop]
+        if values[action] - stay <= self.switch_rtol * max(1.0, abs(stay)):
+            action = self.mdp.noop
         kind, agent, partition = self.mdp.decode_action(action)
         names = list(team.robots)
         detail = f'policy action {self.mdp.action_name(action)}'

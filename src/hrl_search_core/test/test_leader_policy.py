@@ -94,3 +94,15 @@ def test_a_failure_or_a_goal_lifts_the_dwell() -> None:
     assert not policy.possible(team, 3.0)[1]  # dwelling again
     team.block_report((2, 4), BlockStatus.FRIENDLY, 0.9, True)  # G changed
     assert policy.possible(team, 3.0)[1]
+
+
+def test_an_order_tied_with_noop_is_not_given() -> None:
+    # Robots alike make swaps worth exactly nothing in the model; a tie must not move one.
+    q = np.zeros((MDP.n_states, MDP.n_actions))
+    q[:, 1] = 1e-14  # mu_1,2 ahead of NOOP by rounding only
+    assert LeaderPolicy(MDP, q).decide(team_heard(), 0.0) == (MDP.noop, [])
+    q[:, 1] = 0.05  # a real gain, 5%
+    assert LeaderPolicy(MDP, q).decide(team_heard(), 0.0)[0] == 1
+    assert LeaderPolicy(MDP, q, switch_rtol=0.1).decide(team_heard(), 0.0) == (MDP.noop, [])
+    with pytest.raises(ValueError, match='switch_rtol'):
+        LeaderPolicy(MDP, q, switch_rtol=-1.0)
