@@ -45,6 +45,9 @@ class TeamLeaderParams(LeaderParams):
 
     lambda_goal_cover: float = 20.0
     """lambda_7: weight of the penalty e^{open goals without a searcher} - 1 (ours)."""
+    p_fail_hostile: float = 0.05
+    """P(working agent fails in one step | active, its partition hostile): the unknown
+    partition's 0.05, not the paper model's 0.2 (module docstring, "Hostile")."""
 
     def __post_init__(self) -> None:
         """
