@@ -125,3 +125,22 @@ def test_the_last_searcher_of_a_goals_partition_stays(kind: str) -> None:
     lose(team, 'member_2')
     orders = decide(team, kind)
     assert ('member_3', 1, False) not in orders and ('member_3', 2, True) not in orders
+
+
+def test_the_team_model_rates_fire_as_the_unknown_and_the_paper_model_keeps_its_own() -> None:
+    # With the paper's 0.2 per step in a hostile partition the policy fled every partition
+    # with fire, sending robots back and forth (docs/results.md); the team model's risk
+    # there is the unknown partition's, and the paper tables keep the paper's.
+    assert team_leader_mdp(BUILDING).params.p_fail_hostile == TeamLeaderParams(
+    ).p_fail_unknown == 0.05
+    assert LeaderMDP.for_building(BUILDING).params.p_fail_hostile == 0.2
+
+
+@pytest.mark.parametrize('kind', ['mdp', 'q_learning'])
+def test_a_team_searching_hostile_partitions_is_left_to_search(kind: str) -> None:
+    # Both partitions hostile, every robot working where it started, both goals open: no
+    # robot is rested (the value-iteration policy gives no order at all; the trained one
+    # may move the third robot, the model's crowding trade-off).
+    orders = decide(heard(), kind)
+    assert not any(standby for _, _, standby in orders)
+    assert kind != 'mdp' or orders == []
