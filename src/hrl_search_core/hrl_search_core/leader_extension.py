@@ -17,9 +17,16 @@ it instead, and the policy decides:
 "Keep a searcher where open goals are likely", and, since a failed robot (``a_i = 0``)
 and a standby one (``sb_i = 0``) search nothing, "a lost robot's partition needs a
 searcher" when an open goal is likely there. ``e^n - 1`` is 0 when every open goal is
-covered, in the exponential form of the paper's other terms. The transitions are the
-paper's Fig. 2 unchanged; the paper tables (``scripts/paper_tables.sh``) keep the
-paper's own :class:`~hrl_search_core.leader.LeaderMDP`.
+covered, in the exponential form of the paper's other terms. The paper tables (``scripts/paper_tables.sh``) keep the paper's own
+:class:`~hrl_search_core.leader.LeaderMDP`.
+
+*Hostile*: the transitions are Fig. 2's with one probability of ours: a working agent in a
+hostile partition fails with 0.05 per step (the unknown partition's), not the paper
+model's 0.2. With 0.2, and 0 on standby, the policy fled every partition where fire was
+seen and rested its spare robots; in the building a robot is destroyed only in a burning
+block (0.02 per step) and members avoid blocks known to burn, so a partition with fire is
+far less deadly than that. On the larger building (every wing starts with a fire) the
+paper's value sent robots across the building at each change of a partition's status.
 
 The weight: an uncovered goal costs ``lambda_7 (e - 1)`` per step, which must outweigh
 what the paper's terms gain by keeping every robot out of a hostile partition
