@@ -17,8 +17,8 @@ it instead, and the policy decides:
 "Keep a searcher where open goals are likely", and, since a failed robot (``a_i = 0``)
 and a standby one (``sb_i = 0``) search nothing, "a lost robot's partition needs a
 searcher" when an open goal is likely there. ``e^n - 1`` is 0 when every open goal is
-covered, in the exponential form of the paper's other terms. The paper tables (``scripts/paper_tables.sh``) keep the paper's own
-:class:`~hrl_search_core.leader.LeaderMDP`.
+covered, in the exponential form of the paper's other terms. The paper tables
+(``scripts/paper_tables.sh``) keep the paper's own :class:`~hrl_search_core.leader.LeaderMDP`.
 
 *Hostile*: the transitions are Fig. 2's with one probability of ours: a working agent in a
 hostile partition fails with 0.05 per step (the unknown partition's), not the paper
