@@ -28,7 +28,7 @@ from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from sensor_msgs.msg import BatteryState, Image
-from std_msgs.msg import Header
+from std_msgs.msg import Bool, Header
 
 pytestmark = pytest.mark.system
 DEFAULT_QOS = 10
@@ -191,6 +191,37 @@ def test_a_member_takes_default_publishers_and_survives_bad_input(
                   'assignment.partition', 'assignment.robot_name', 'battery.percentage'):
         assert field in log, log
     assert 'Traceback' not in log
+
+
+def test_destruction_is_its_own_signal_not_battery_present(
+        ros_domain: int, processes: Processes, tmp_path: Path) -> None:
+    member = processes.start('member', [
+        executable('member_node', 'member'), '--ros-args', '-r', '__ns:=/member_1',
+        '-p', f'qtable_dir:={tmp_path}'])
+    assert wait_for_log(processes, member, 'ready in block'), processes.log(member)
+    spin = Spinner()
+    try:
+        probe = spin.probe
+        battery = probe.create_publisher(BatteryState, '/member_1/battery', DEFAULT_QOS)
+        destroyed = probe.create_publisher(Bool, '/member_1/destroyed', DEFAULT_QOS)
+        beats: list[Heartbeat] = []
+        probe.create_subscription(Heartbeat, '/member_1/heartbeat', beats.append, DEFAULT_QOS)
+        assert spin.wait_for(lambda: battery.get_subscription_count() > 0
+                             and destroyed.get_subscription_count() > 0 and bool(beats))
+        # A default driver's reading: present = false (the field's default).
+        battery.publish(BatteryState(header=spin.stamp(), percentage=0.6))
+        assert spin.wait_for(lambda: abs(beats[-1].energy - 0.6) < 1e-6), beats[-1:]
+        heard = len(beats)
+        assert spin.wait_for(lambda: len(beats) >= heard + 4, 10.0), 'the member fell silent'
+        destroyed.publish(Bool(data=True))
+        assert wait_for_log(processes, member, 'is destroyed', 30.0), processes.log(member)
+        spin.wait_for(lambda: False, 1.0)  # a beat already on its way may still arrive
+        silent_from = len(beats)
+        spin.wait_for(lambda: False, 3.0)
+        assert len(beats) == silent_from, 'a destroyed member still beats'
+    finally:
+        spin.close()
+    assert processes.stop(member, timeout_s=60.0) == 0, processes.log(member)
 
 
 @pytest.mark.parametrize('command, named', [

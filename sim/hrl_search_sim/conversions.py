@@ -43,8 +43,9 @@ def battery_to_msg(state: RobotState, stamp: Time, frame_id: str) -> BatteryStat
     """
     Return the BatteryState of a robot.
 
-    A destroyed robot's battery reads ``present = False`` and health DEAD: that is how the
-    robot's own computer learns it is gone (its member then falls silent).
+    The battery is always ``present``; a destroyed robot's reads health DEAD. Destruction
+    itself is the ``<robot>/destroyed`` topic (a ``BatteryState`` from a driver that never
+    sets ``present`` must not silence a member).
     """
     health = (BatteryState.POWER_SUPPLY_HEALTH_DEAD if not state.alive
               else BatteryState.POWER_SUPPLY_HEALTH_GOOD)
@@ -55,7 +56,7 @@ def battery_to_msg(state: RobotState, stamp: Time, frame_id: str) -> BatteryStat
         power_supply_status=BatteryState.POWER_SUPPLY_STATUS_DISCHARGING,
         power_supply_health=health,
         power_supply_technology=BatteryState.POWER_SUPPLY_TECHNOLOGY_LION,
-        present=state.alive)
+        present=True)
 
 
 def truth_to_msg(truth: WorldTruth, moves: dict[str, int], stamp: Time) -> GroundTruth:

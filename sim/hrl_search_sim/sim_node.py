@@ -21,6 +21,7 @@ from rclpy.node import Node
 from rclpy.publisher import Publisher
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import BatteryState, Image
+from std_msgs.msg import Bool
 
 
 def _float(low: float, high: float, description: str) -> ParameterDescriptor:
@@ -40,8 +41,10 @@ class SimNode(Node):
 
     Topics are relative to the sim's namespace: ``clock`` (``/clock`` in the root namespace;
     a team in ``/team_a`` remaps its nodes' ``/clock`` to ``/team_a/clock``), each robot's
-    ``<robot>/camera/image_raw``, ``<robot>/battery`` and ``<robot>/cmd_move``, and the
-    sim's own ``~/ground_truth`` and ``~/inject_fault`` service.
+    ``<robot>/camera/image_raw``, ``<robot>/battery``, ``<robot>/destroyed`` (latched
+    ``std_msgs/Bool``, true once the robot is destroyed: what its own computer would learn
+    from its hardware) and ``<robot>/cmd_move``, and the sim's own ``~/ground_truth`` and
+    ``~/inject_fault`` service.
     """
 
     def __init__(self) -> None:
@@ -99,11 +102,15 @@ class SimNode(Node):
         self._truth_pub = self.create_publisher(GroundTruth, '~/ground_truth', LATCHED)
         self._image_pubs: dict[str, Publisher] = {}
         self._battery_pubs: dict[str, Publisher] = {}
+        self._destroyed_pubs: dict[str, Publisher] = {}
         for name in self._names:
             self._image_pubs[name] = self.create_publisher(
                 Image, f'{name}/camera/image_raw', CAMERA)
             self._battery_pubs[name] = self.create_publisher(
                 BatteryState, f'{name}/battery', LATCHED)
+            self._destroyed_pubs[name] = self.create_publisher(
+                Bool, f'{name}/destroyed', LATCHED)
+            self._destroyed_pubs[name].publish(Bool(data=False))
             self.create_subscription(MoveCommand, f'{name}/cmd_move',
                                      partial(self._on_move, name), COMMANDS)
         self._fault_srv = self.create_service(InjectFault, '~/inject_fault', self._on_fault)
@@ -142,8 +149,7 @@ class SimNode(Node):
             self.get_logger().info(f'fire spreads to block {block[0]}.{block[1]}')
         for name in result.destroyed:
             self.get_logger().warning(f'{name} destroyed by fire')
-            self._battery_pubs[name].publish(
-                battery_to_msg(self._world.robot_state(name), self._stamp(), name))
+            self._publish_destroyed(name)
         self._truth_dirty = True
 
     def _arrive(self) -> None:
@@ -170,6 +176,11 @@ class SimNode(Node):
             self._battery_pubs[name].publish(
                 battery_to_msg(self._world.robot_state(name), stamp, name))
 
+    def _publish_destroyed(self, name: str) -> None:
+        self._destroyed_pubs[name].publish(Bool(data=True))
+        self._battery_pubs[name].publish(
+            battery_to_msg(self._world.robot_state(name), self._stamp(), name))
+
     def _on_move(self, robot: str, message: MoveCommand) -> None:
         try:
             move = parse_move(message, robot, self._sim_time_s)
@@ -194,6 +205,7 @@ class SimNode(Node):
             return response
         if fault == InjectFault.Request.FAULT_DESTROY:
             self._world.destroy(robot)
+            self._publish_destroyed(robot)
         elif fault == InjectFault.Request.FAULT_FREEZE:
             self._world.freeze(robot)
         elif fault == InjectFault.Request.FAULT_DRAIN_BATTERY:

@@ -58,8 +58,6 @@ def image_to_rgb(message: Image) -> NDArray[np.uint8]:
 class BatteryReading:
     """A checked battery message."""
 
-    present: bool
-    """False once the robot is destroyed (our sim's signal)."""
     percentage: float
     """Charge [0, 1]."""
 
@@ -68,6 +66,9 @@ def parse_battery(message: BatteryState, now_s: float) -> BatteryReading:
     """
     Check a battery message (the charge must be a number in [0, 1], the stamp not ahead).
 
+    Only the charge is read: ``present`` defaults to false, so a driver that never sets it
+    must not count as a destroyed robot (destruction comes on ``destroyed``).
+
     :param now_s: the member's clock [s].
     :raises MalformedMessage: naming the bad field.
     """
@@ -75,7 +76,7 @@ def parse_battery(message: BatteryState, now_s: float) -> BatteryReading:
     if not (math.isfinite(percentage) and 0.0 <= percentage <= 1.0):
         raise MalformedMessage('percentage', f'{percentage} is not a charge in [0, 1]')
     check_stamp(message.header.stamp, now_s, math.inf)
-    return BatteryReading(present=bool(message.present), percentage=percentage)
+    return BatteryReading(percentage=percentage)
 
 
 def parse_assignment(message: Assignment, robot: str, building: Building,

@@ -16,6 +16,7 @@ from hrl_search_msgs.msg import Assignment, BlockStatus, Heartbeat, MoveCommand,
 from hrl_search_ros.qos import CAMERA, COMMANDS, heartbeat_publisher, LATEST, REPORTS
 from hrl_search_ros.runner import (
     building_from_parameter, robot_of_building, run_node, StartupError)
+from hrl_search_ros.subscriptions import subscribe_with_history
 from hrl_search_ros.validation import DropCounter, MalformedMessage
 from member_node.classifier import classify
 from member_node.conversions import (
@@ -28,7 +29,7 @@ from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.context import Context
 from rclpy.node import Node
 from sensor_msgs.msg import BatteryState, Image
-from std_msgs.msg import Header
+from std_msgs.msg import Bool, Header
 
 WARN_THROTTLE_S = 5.0
 MODEL = 'member'
@@ -56,8 +57,8 @@ class MemberNode(Node):
     update of the robot's own Q-table, and answered with the next move on ``cmd_move``. The
     robot keeps track of its block by applying the building's move rules to its own moves.
     A robot waits in its start block for the leader's first order; a robot on standby stays
-    put and keeps its heartbeat; a robot whose battery reads ``present = False`` is
-    destroyed and falls silent. The heartbeat has a callback group and executor thread of
+    put and keeps its heartbeat; a robot told it is destroyed (``destroyed``, a
+    ``std_msgs/Bool``, true) falls silent; its battery's ``present`` flag is not read. The heartbeat has a callback group and executor thread of
     its own, so the robot's work never delays it; the Q-table is saved as the rows the
     robot changed, written by a thread.
     """
@@ -144,6 +145,8 @@ class MemberNode(Node):
         self.create_subscription(BatteryState, 'battery', self._on_battery, LATEST)
         self.create_subscription(Assignment, 'assignment', self._on_assignment, LATEST)
         self.create_subscription(TeamState, 'team_state', self._on_team_state, LATEST)
+        # With history: a member that (re)starts after its robot was destroyed still learns it.
+        subscribe_with_history(self, Bool, 'destroyed', self._on_destroyed, LATEST)
         self._heartbeat_timer = self.create_timer(period, self._on_heartbeat_timer,
                                                   callback_group=beat_group)
         self._save_timer = self.create_timer(self._save_period_s, self._save_in_background)
@@ -208,12 +211,13 @@ class MemberNode(Node):
         except MalformedMessage as error:
             self.dropped.drop('battery', error)
             return
-        if not reading.present and not self._destroyed:
+        self._agent.battery(reading.percentage)
+
+    def _on_destroyed(self, message: Bool) -> None:
+        if message.data and not self._destroyed:
             self._destroyed = True
             self.destroy_timer(self._heartbeat_timer)
             self.get_logger().error(f'{self._name} is destroyed: no more heartbeats or moves')
-            return
-        self._agent.battery(reading.percentage)
 
     def _on_assignment(self, message: Assignment) -> None:
         try:

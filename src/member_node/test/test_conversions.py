@@ -84,7 +84,6 @@ def test_a_battery_reading_is_a_charge_or_refused(percentage, present, sec):
         assert error.field in ('percentage', 'header.stamp')
         return
     assert 0.0 <= reading.percentage <= 1.0 and not math.isnan(reading.percentage)
-    assert reading.present is present
 
 
 @settings(max_examples=300, deadline=None)
