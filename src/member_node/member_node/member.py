@@ -58,9 +58,10 @@ class MemberNode(Node):
     robot keeps track of its block by applying the building's move rules to its own moves.
     A robot waits in its start block for the leader's first order; a robot on standby stays
     put and keeps its heartbeat; a robot told it is destroyed (``destroyed``, a
-    ``std_msgs/Bool``, true) falls silent; its battery's ``present`` flag is not read. The heartbeat has a callback group and executor thread of
-    its own, so the robot's work never delays it; the Q-table is saved as the rows the
-    robot changed, written by a thread.
+    ``std_msgs/Bool``, true) falls silent; its battery's ``present`` flag is not read. The
+    heartbeat has a callback group and executor thread of its own, so the robot's work
+    never delays it; the Q-table is saved as the rows the robot changed, written by a
+    thread.
     """
 
     def __init__(self, context: Context | None = None) -> None:
