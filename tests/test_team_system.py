@@ -21,6 +21,7 @@ from typing import Any
 from fuzz import (
     bad_assignment, bad_battery, bad_block_status, bad_heartbeat, bad_image, bad_move,
     bad_team_state)
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from harness import executable, Processes
 from hrl_search_core.building import load_building
 from hrl_search_core.member import MemberMDP
@@ -39,6 +40,7 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import BatteryState, Image
+from visualization_msgs.msg import Marker, MarkerArray
 
 pytestmark = pytest.mark.system
 
@@ -409,3 +411,54 @@ def test_two_teams_in_their_own_namespaces_do_not_see_each_other(
     finally:
         node.destroy_node()
         rclpy.try_shutdown(context=context)
+
+
+def test_diagnostics_and_markers_show_the_mission(
+        processes: Processes, probe: tuple[Probe, Callable[..., bool]], cache_dir: Path,
+        tmp_path: Path) -> None:
+    node, wait_for = probe
+    statuses: dict[str, DiagnosticStatus] = {}
+    markers: list[MarkerArray] = []
+
+    def on_diagnostics(message: DiagnosticArray) -> None:
+        for status in message.status:
+            statuses[status.name.split(':')[0]] = status
+
+    node.create_subscription(DiagnosticArray, '/diagnostics', on_diagnostics, 10)
+    node.create_subscription(MarkerArray, '/leader/markers', markers.append, LATCHED)
+    started = start_team(processes, cache_dir, tmp_path, ['member_1'])
+
+    def values(name: str) -> dict[str, str]:
+        return {kv.key: kv.value for kv in statuses[name].values} if name in statuses else {}
+
+    def seen() -> bool:
+        leader, member, sim = values('/leader'), values('/member_1/member'), values('/sim')
+        return (leader.get('heartbeat age member_1', 'never heard').endswith(' s')
+                and float(member.get('frames received /s', '0')) > 0.0
+                and float(sim.get('frames sent /s', '0')) > 0.0 and len(node.reports) >= 3)
+
+    assert wait_for(seen, 120.0), (statuses, processes.log(started['member_1']))
+    leader, member, sim = values('/leader'), values('/member_1/member'), values('/sim')
+    age = float(leader['heartbeat age member_1'].split()[0])
+    assert 0.0 <= age <= HEARTBEAT_TIMEOUT_S, leader
+    assert leader['heartbeat age member_2'] == 'never heard'  # not started
+    assert statuses['/leader'].level == DiagnosticStatus.WARN  # member_2, member_3 silent
+    for keys in (leader, member, sim):
+        assert keys['dropped messages'] == '0', keys
+    assert member['qtable save'] == 'ok' and member['qtable file'].endswith('member_1.npz')
+    assert int(member['frames received']) >= 3 and int(sim['frames sent']) >= 3
+
+    # The markers follow the leader's picture: every block, a reported one coloured.
+    reported = {(r.partition, r.block) for r, _ in node.reports}
+    assert wait_for(lambda: bool(markers), 10.0)
+    latest = markers[-1].markers
+    blocks = {m.text: m for m in latest if m.ns == 'blocks'}
+    assert len(blocks) == len(BUILDING.blocks)
+    assert {m.header.frame_id for m in latest} == {'map'}
+    coloured = [name for name, m in blocks.items()
+                if abs(m.color.r - m.color.g) > 0.1]  # green or red, not grey
+    assert any(f'{p}.{b}' in coloured for p, b in reported), (reported, coloured)
+    robots = [m for m in latest if m.ns == 'robots']
+    assert len(robots) == len(BUILDING.robots) and all(m.type == Marker.SPHERE for m in robots)
+    texts = [m.text for m in latest if m.ns == 'assignments']
+    assert any(t.startswith('member_1: partition ') for t in texts), texts

@@ -5,10 +5,13 @@ from __future__ import annotations
 from functools import partial
 
 from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticStatus
 from hrl_search_core.building import Building
 from hrl_search_core.vocabulary import Move
 from hrl_search_msgs.msg import GroundTruth, MoveCommand
 from hrl_search_msgs.srv import InjectFault
+from hrl_search_ros.diagnostics import (
+    Diagnostics, drop_values, OK, rate_value, RateMeter, status)
 from hrl_search_ros.qos import CAMERA, CLOCK, COMMANDS, LATCHED
 from hrl_search_ros.runner import building_from_parameter, run_node
 from hrl_search_ros.stamps import seconds_to_time
@@ -97,6 +100,8 @@ class SimNode(Node):
         """Robot -> sim time of its last frame, until its member answers it."""
         self._truth_dirty = True
         self.dropped = DropCounter(self.get_logger())
+        self._frames = RateMeter()
+        """Camera frames sent (all robots), per second of sim time."""
 
         self._clock_pub = self.create_publisher(ClockMsg, 'clock', CLOCK)
         self._truth_pub = self.create_publisher(GroundTruth, '~/ground_truth', LATCHED)
@@ -114,6 +119,7 @@ class SimNode(Node):
             self.create_subscription(MoveCommand, f'{name}/cmd_move',
                                      partial(self._on_move, name), COMMANDS)
         self._fault_srv = self.create_service(InjectFault, '~/inject_fault', self._on_fault)
+        self._diagnostics = Diagnostics(self, self._diagnostic_status)
         # The sim makes sim time, so its own timer runs on the steady wall clock.
         self._tick_timer = self.create_timer(
             self._tick_s, self._on_tick, clock=Clock(clock_type=ClockType.STEADY_TIME))
@@ -167,6 +173,7 @@ class SimNode(Node):
                 continue  # a frame a robot answers after its next one would be ambiguous
             if self._world.model.sees(name) and name not in self._in_transit:
                 self._awaiting[name] = self._sim_time_s
+                self._frames.tick(self._sim_time_s)
                 self._image_pubs[name].publish(
                     image_to_msg(self._world.render(name), stamp, f'{name}/camera'))
 
@@ -196,6 +203,14 @@ class SimNode(Node):
             self._truth_dirty = True
         else:
             self._in_transit[robot] = (self._sim_time_s + self._move_duration_s, move)
+
+    def _diagnostic_status(self) -> DiagnosticStatus:
+        return status(f'{self.get_fully_qualified_name()}: world', 'sim', OK,
+                      f'sim time {self._sim_time_s:.1f} s',
+                      rate_value('frames sent /s', self._frames.rate(self._sim_time_s))
+                      + [('frames sent', str(self._frames.total)),
+                         ('sim time', f'{self._sim_time_s:.2f} s')]
+                      + drop_values(self.dropped.counts))
 
     def _on_fault(self, request: InjectFault.Request,
                   response: InjectFault.Response) -> InjectFault.Response:

@@ -45,6 +45,7 @@ import enum
 import math
 
 from hrl_search_core.building import BlockId, Building
+from hrl_search_core.map_frame import block_centre, BLOCK_SIZE_M
 from hrl_search_core.vocabulary import Move
 from hrl_search_core.world_model import (
     dynamics_rngs, DynamicsParams, RobotState, SensorFault, StepResult, world_seeds, WorldModel)
@@ -116,7 +117,7 @@ class WorldParams:
     """Lowest light level of a burning block: fire lights the room it burns in [1]."""
     fire_spread_per_step: float | None = None
     """Chance that fire spreads to a neighbour per step; None takes the building's [0, 1]."""
-    block_size: float = 5.0
+    block_size: float = BLOCK_SIZE_M
     """Side of a block's floor tile [m]."""
     seed: int = 0
     """Seed of the scene layout, the fire and destruction draws and the noise frames."""
@@ -529,9 +530,7 @@ class BurningBuildingWorld:
     # -- scene construction ----------------------------------------------------------------
 
     def _centre(self, block: BlockId) -> tuple[float, float]:
-        row, col = self._building.cells[block]
-        s = self._params.block_size
-        return (col * s, -row * s)
+        return block_centre(self._building, block, self._params.block_size)
 
     def _compound(self, origin: Sequence[float], parts: Sequence[_Part]) -> int:
         """Create one static body from visual parts: the first is its base, the rest links."""

@@ -5,22 +5,28 @@ from __future__ import annotations
 from functools import partial
 from pathlib import Path
 
+from diagnostic_msgs.msg import DiagnosticStatus
 from hrl_search_core.building import Building
 from hrl_search_core.leader import LeaderMDP
 from hrl_search_core.leader_policy import LeaderPolicy
+from hrl_search_core.map_frame import BLOCK_SIZE_M
 from hrl_search_core.policy_cache import default_cache_dir, LEADER_POLICIES, leader_q
 from hrl_search_core.team import Order, Team, TeamConfig
 from hrl_search_msgs.msg import Assignment, BlockStatus, Heartbeat, TeamState
+from hrl_search_ros.diagnostics import (
+    Diagnostics, drop_values, heartbeat_values, status)
 from hrl_search_ros.qos import EVENTS, HEARTBEATS, LATCHED
 from hrl_search_ros.runner import building_from_parameter, run_node
 from hrl_search_ros.subscriptions import subscribe_with_history
 from hrl_search_ros.validation import DropCounter, MalformedMessage
 from leader_node.conversions import (
     HeartbeatReport, order_to_msg, parse_block_status, parse_heartbeat, team_to_msg)
+from leader_node.markers import team_markers
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from rclpy.context import Context
 from rclpy.node import Node
 from rclpy.publisher import Publisher
+from visualization_msgs.msg import MarkerArray
 
 
 def _seconds(low: float, high: float, description: str, read_only: bool = True
@@ -39,10 +45,11 @@ class LeaderNode(Node):
     Every ``decision_period`` it takes the action its leader policy picks on its MDP state
     ``{A, B, C, G, Sb}`` (eq. 1-3). Robot topics are relative to the leader's namespace:
     orders go out on ``<robot>/assignment`` (latched), the team state on ``~/team_state``
-    and, for each member, ``<robot>/team_state``. A leader started (or restarted) late
-    counts no silence until its clock is valid, adopts each robot's assignment from its
-    first heartbeat, and takes no decision until every robot is heard or one heartbeat
-    timeout has passed.
+    and, for each member, ``<robot>/team_state``; its picture as RViz markers on
+    ``~/markers`` (frame ``map``) and its heartbeat ages and drops on ``/diagnostics``. A
+    leader started (or restarted) late counts no silence until its clock is valid, adopts
+    each robot's assignment from its first heartbeat, and takes no decision until every
+    robot is heard or one heartbeat timeout has passed.
     """
 
     def __init__(self, context: Context | None = None) -> None:
@@ -94,6 +101,11 @@ class LeaderNode(Node):
         """Robot -> its last order and the sim time it was sent."""
         """Robot -> (sequence, stamp) of its last accepted heartbeat."""
         self.dropped = DropCounter(self.get_logger())
+        self._block_size = self.declare_parameter(
+            'block_size', BLOCK_SIZE_M, ParameterDescriptor(
+                description="Side of one block in the markers' map frame, as the sim's "
+                            'block_size [m]', read_only=True,
+                floating_point_range=[FloatingPointRange(from_value=3.0, to_value=20.0)])).value
 
         names = self._building.robot_names
         self._assignment_pubs: dict[str, Publisher] = {
@@ -102,6 +114,8 @@ class LeaderNode(Node):
         self._team_pubs: list[Publisher] = [
             self.create_publisher(TeamState, '~/team_state', LATCHED)] + [
             self.create_publisher(TeamState, f'{name}/team_state', LATCHED) for name in names]
+        self._markers_pub = self.create_publisher(MarkerArray, '~/markers', LATCHED)
+        self._diagnostics = Diagnostics(self, self._diagnostic_status)
         for name in names:
             self.create_subscription(Heartbeat, f'{name}/heartbeat',
                                      partial(self._on_heartbeat, name), HEARTBEATS)
@@ -222,6 +236,17 @@ class LeaderNode(Node):
         message = team_to_msg(self._team, self.get_clock().now().to_msg(), self._last_action)
         for publisher in self._team_pubs:
             publisher.publish(message)
+        self._markers_pub.publish(team_markers(self._team, message.header.stamp,
+                                               self._block_size))
+
+    def _diagnostic_status(self) -> DiagnosticStatus:
+        nanoseconds = self.get_clock().now().nanoseconds
+        level, text, values = heartbeat_values(
+            nanoseconds * 1e-9 if nanoseconds > 0 else None,
+            {name: robot.last_heard_s for name, robot in self._team.robots.items()},
+            self._timeout_s)
+        return status(f'{self.get_fully_qualified_name()}: team', 'leader', level, text,
+                      values + drop_values(self.dropped.counts))
 
     def destroy_node(self) -> None:
         """Log what was dropped, then destroy the node."""

@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticStatus
 from hrl_search_core.learners import EpsilonSchedule, LearnerConfig, RULES
 from hrl_search_core.member import MemberMDP
 from hrl_search_core.member_agent import DEFAULT_KNOWLEDGE_TTL_S, Frame, MemberAgent
@@ -13,6 +14,8 @@ from hrl_search_core.policy_cache import default_cache_dir, member_values
 from hrl_search_core.qtable_io import QTableError
 from hrl_search_core.vocabulary import Health, Move
 from hrl_search_msgs.msg import Assignment, BlockStatus, Heartbeat, MoveCommand, TeamState
+from hrl_search_ros.diagnostics import (
+    Diagnostics, drop_values, qtable_values, rate_value, RateMeter, status)
 from hrl_search_ros.qos import CAMERA, COMMANDS, heartbeat_publisher, LATEST, REPORTS
 from hrl_search_ros.runner import (
     building_from_parameter, robot_of_building, run_node, StartupError)
@@ -132,6 +135,8 @@ class MemberNode(Node):
         self._sequence = 0
         self._moves = 0
         self.dropped = DropCounter(self.get_logger())
+        self._frames = RateMeter()
+        """Camera frames received, per second of the node's clock."""
 
         # The heartbeat has its own group: the executor runs it on its own thread while a
         # frame is classified or the Q-table saved (issue 12: a late beat is a false alarm).
@@ -151,6 +156,7 @@ class MemberNode(Node):
         self._heartbeat_timer = self.create_timer(period, self._on_heartbeat_timer,
                                                   callback_group=beat_group)
         self._save_timer = self.create_timer(self._save_period_s, self._save_in_background)
+        self._diagnostics = Diagnostics(self, self._diagnostic_status)
         self.get_logger().info(
             f'{self._name} ready in block {start[0]}.{start[1]}: {self._mdp.n_states:,} member '
             f'states, {rule} updates, Q-table {self._qtable_path}')
@@ -186,6 +192,7 @@ class MemberNode(Node):
     def _on_image(self, message: Image) -> None:
         if self._destroyed:
             return
+        self._frames.tick(self._now_s())
         stamp = message.header.stamp
         try:
             result = classify(image_to_rgb(message))
@@ -254,6 +261,19 @@ class MemberNode(Node):
         if report.health is not Health.OK:
             self.get_logger().warning(f'{report.health.name.lower()}: {report.detail}',
                                       throttle_duration_sec=WARN_THROTTLE_S)
+
+    def _diagnostic_status(self) -> DiagnosticStatus:
+        saved = self._store.last_saved
+        error = self._store.last_error
+        level, text, values = qtable_values(
+            str(self._qtable_path), saved[0] if saved else None, saved[1] if saved else 0,
+            saved[2] if saved else 0, str(error) if error is not None else None)
+        if self._destroyed:
+            text = f'destroyed; {text}'
+        return status(f'{self.get_fully_qualified_name()}: {self._name}', self._name, level,
+                      text, rate_value('frames received /s', self._frames.rate(self._now_s()))
+                      + [('frames received', str(self._frames.total))] + values
+                      + drop_values(self.dropped.counts))
 
     def save_qtable(self) -> None:
         """Write the Q-table's changed rows now, atomically; the old file survives a crash."""

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from pathlib import Path
 import threading
+import time
 from typing import Any
 
 from hrl_search_core.learners import QLearner
@@ -63,6 +64,8 @@ class QTableStore:
         self._writer: threading.Thread | None = None
         self.last_error: OSError | None = None
         """The error of the last failed write, if any (the old file is then intact)."""
+        self.last_saved: tuple[float, int, int] | None = None
+        """(wall time [s], rows, file bytes) of the last write that reached the disk."""
 
     def load_into(self, q: NDArray[np.float64]) -> NDArray[np.int64]:
         """
@@ -111,6 +114,7 @@ class QTableStore:
                 self.path.parent.mkdir(parents=True, exist_ok=True)
                 save_qtable_delta(self.path, rows, q_rows, self._model, self._base,
                                   self._sizes, self._params)
+                self.last_saved = (time.time(), int(rows.size), self.path.stat().st_size)
                 self.last_error = None
             except OSError as error:
                 self.last_error = error
