@@ -22,11 +22,13 @@ from harness import executable, Processes
 from hrl_search_msgs.msg import (
     Assignment, BlockStatus, Heartbeat, MoveCommand, RobotState, TeamState)
 from leader_node.leader import LeaderNode
+from rcl_interfaces.srv import GetParameters, SetParameters
 import pytest
 import rclpy
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
+from rclpy.parameter import Parameter, parameter_value_to_python
 from sensor_msgs.msg import BatteryState, Image
 from std_msgs.msg import Bool, Header
 
@@ -246,3 +248,60 @@ def test_a_bad_configuration_is_one_line_and_exit_code_2(
     assert result.returncode == 2, output
     assert 'Traceback' not in output and named in output, output
     assert len([line for line in output.splitlines() if 'cannot start' in line]) == 1, output
+
+
+def set_parameters(spin: Spinner, node: str, **values: Any) -> list[tuple[bool, str]]:
+    """Call ``<node>/set_parameters`` (the service ``ros2 param set`` calls)."""
+    client = spin.probe.create_client(SetParameters, f'{node}/set_parameters')
+    assert spin.wait_for(client.service_is_ready), f'no {node}/set_parameters'
+    future = client.call_async(SetParameters.Request(parameters=[
+        Parameter(name, value=value).to_parameter_msg() for name, value in values.items()]))
+    assert spin.wait_for(future.done)
+    spin.probe.destroy_client(client)
+    return [(r.successful, r.reason) for r in future.result().results]
+
+
+def get_parameter(spin: Spinner, node: str, name: str) -> Any:
+    """Call ``<node>/get_parameters`` for one parameter; return its value."""
+    client = spin.probe.create_client(GetParameters, f'{node}/get_parameters')
+    assert spin.wait_for(client.service_is_ready)
+    future = client.call_async(GetParameters.Request(names=[name]))
+    assert spin.wait_for(future.done)
+    spin.probe.destroy_client(client)
+    return parameter_value_to_python(future.result().values[0])
+
+
+def test_run_time_parameters_are_checked_and_applied_over_the_service(
+        ros_domain: int, processes: Processes, tmp_path: Path) -> None:
+    member = processes.start('member', [
+        executable('member_node', 'member'), '--ros-args', '-r', '__ns:=/member_1',
+        '-p', f'qtable_dir:={tmp_path}'])
+    spin = Spinner(lambda context: LeaderNode(context=context))
+    try:
+        leader = spin.nodes[0]
+        assert isinstance(leader, LeaderNode)
+        # Applied: the decision timer is re-created with the new period, the team's timeout
+        # follows the parameter.
+        assert set_parameters(spin, '/leader', decision_period=0.25,
+                              heartbeat_timeout=3.0) == [(True, ''), (True, '')]
+        assert leader._decision_timer.timer_period_ns == 250_000_000
+        assert leader.team.config.heartbeat_timeout_s == 3.0
+        # Refused: a check across parameters, a range, a read-only parameter.
+        [(ok, reason)] = set_parameters(spin, '/leader', heartbeat_period=5.0)
+        assert not ok and 'heartbeat_timeout' in reason, reason
+        [(ok, reason)] = set_parameters(spin, '/leader', decision_period=-1.0)
+        assert not ok
+        [(ok, reason)] = set_parameters(spin, '/leader', policy='mdp')
+        assert not ok and 'read-only' in reason, reason
+        assert leader._check_timer.timer_period_ns == 500_000_000  # unchanged
+
+        assert wait_for_log(processes, member, 'ready in block'), processes.log(member)
+        assert set_parameters(spin, '/member_1/member', min_confidence=0.9, epsilon=0.2) == [
+            (True, ''), (True, '')]
+        assert get_parameter(spin, '/member_1/member', 'min_confidence') == 0.9
+        [(ok, reason)] = set_parameters(spin, '/member_1/member', learning_rule='eq7')
+        assert not ok and 'read-only' in reason, reason
+        assert wait_for_log(processes, member, 'parameter min_confidence := 0.9', 10.0)
+    finally:
+        spin.close()
+    assert processes.stop(member, timeout_s=60.0) == 0, processes.log(member)

@@ -12,6 +12,7 @@ from hrl_search_msgs.msg import GroundTruth, MoveCommand
 from hrl_search_msgs.srv import InjectFault
 from hrl_search_ros.diagnostics import (
     Diagnostics, drop_values, OK, rate_value, RateMeter, status)
+from hrl_search_ros.live_parameters import LiveParameters
 from hrl_search_ros.qos import CAMERA, CLOCK, COMMANDS, LATCHED
 from hrl_search_ros.runner import building_from_parameter, run_node
 from hrl_search_ros.stamps import seconds_to_time
@@ -27,9 +28,10 @@ from sensor_msgs.msg import BatteryState, Image
 from std_msgs.msg import Bool
 
 
-def _float(low: float, high: float, description: str) -> ParameterDescriptor:
+def _float(low: float, high: float, description: str, read_only: bool = True
+           ) -> ParameterDescriptor:
     return ParameterDescriptor(
-        description=description, read_only=True,
+        description=description, read_only=read_only,
         floating_point_range=[FloatingPointRange(from_value=low, to_value=high)])
 
 
@@ -72,21 +74,23 @@ class SimNode(Node):
                 0.0, 1.0, 'Chance a friendly block holds each kind of distractor [0, 1]')).value,
             seed=declare('seed', 0, _int(0, 2**31 - 1, 'Seed of layout, fire and faults')).value)
         self._real_time_factor = declare('real_time_factor', 2.0, _float(
-            0.05, 100.0, 'Sim seconds per wall second (lower it on a slow machine) [1]')).value
+            0.05, 100.0, 'Sim seconds per wall second (lower it on a slow machine) [1]',
+            read_only=False)).value
         self._tick_s = declare('tick_period', 0.02, _float(
             0.001, 1.0, 'Wall time between /clock ticks [s]')).value
         self._camera_period_s = declare('camera_period', 0.5, _float(
-            0.01, 60.0, 'Sim time between two frames of each camera [s]')).value
+            0.01, 60.0, 'Sim time between two frames of each camera [s]', read_only=False)).value
         self._step_period_s = declare('world_step_period', 1.0, _float(
             0.01, 600.0, 'Sim time between world steps (fire spread, destruction) [s]')).value
         self._battery_period_s = declare('battery_period', 1.0, _float(
-            0.01, 600.0, 'Sim time between battery reports [s]')).value
+            0.01, 600.0, 'Sim time between battery reports [s]', read_only=False)).value
         self._move_duration_s = declare('move_duration', 8.0, _float(
             0.0, 600.0, 'Sim time a robot takes to drive into the next block; its camera '
-            'sends no frames on the way [s]')).value
+            'sends no frames on the way [s]', read_only=False)).value
         self._reply_timeout_s = declare('reply_timeout', 5.0, _float(
             0.1, 600.0, 'Sim time to wait for the answer to a frame before the next frame '
-            '(a member answers every frame; this covers lost messages) [s]')).value
+            '(a member answers every frame; this covers lost messages) [s]',
+            read_only=False)).value
 
         self._building: Building = building_from_parameter(building_file)
         self._world = BurningBuildingWorld(self._building, params)
@@ -120,6 +124,12 @@ class SimNode(Node):
                                      partial(self._on_move, name), COMMANDS)
         self._fault_srv = self.create_service(InjectFault, '~/inject_fault', self._on_fault)
         self._diagnostics = Diagnostics(self, self._diagnostic_status)
+        # Read on every tick, so a new value takes effect on the next one.
+        self._live = LiveParameters(self, {
+            name: partial(setattr, self, attribute) for name, attribute in (
+                ('real_time_factor', '_real_time_factor'), ('camera_period', '_camera_period_s'),
+                ('battery_period', '_battery_period_s'), ('move_duration', '_move_duration_s'),
+                ('reply_timeout', '_reply_timeout_s'))})
         # The sim makes sim time, so its own timer runs on the steady wall clock.
         self._tick_timer = self.create_timer(
             self._tick_s, self._on_tick, clock=Clock(clock_type=ClockType.STEADY_TIME))

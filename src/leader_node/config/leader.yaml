@@ -4,10 +4,10 @@
   ros__parameters:
     use_sim_time: true        # follow the sim's /clock
     building_file: ""         # building YAML shared by sim, leader and members; "" = embedded paper building (read-only)
-    heartbeat_timeout: 2.0    # a member not heard for this long is failed and put on standby [s, sim time]
-    heartbeat_period: 0.5     # members' heartbeat period; the leader checks for silent members this often [s, sim time]
-    team_state_period: 1.0    # period of /leader/team_state [s, sim time]
-    decision_period: 1.0      # period of the leader policy's decisions [s, sim time]
+    heartbeat_timeout: 2.0    # a member not heard for this long is failed and put on standby [s, sim time] (writable at run time)
+    heartbeat_period: 0.5     # members' heartbeat period; the leader checks for silent members this often [s, sim time] (writable at run time)
+    team_state_period: 1.0    # period of /leader/team_state [s, sim time] (writable at run time)
+    decision_period: 1.0      # period of the leader policy's decisions [s, sim time] (writable at run time)
     policy_dwell: 10.0        # a robot keeps a policy order at least this long [s, sim time]
     policy: q_learning        # q_learning (eq. 8 trained on the leader MDP) or mdp (value iteration) (read-only)
     cache_dir: ""             # folder of cached policies; "" = $XDG_CACHE_HOME/hrl_search (read-only)

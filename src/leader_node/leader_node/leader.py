@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from dataclasses import replace
 from functools import partial
 from pathlib import Path
 
@@ -15,6 +17,7 @@ from hrl_search_core.team import Order, Team, TeamConfig
 from hrl_search_msgs.msg import Assignment, BlockStatus, Heartbeat, TeamState
 from hrl_search_ros.diagnostics import (
     Diagnostics, drop_values, heartbeat_values, status)
+from hrl_search_ros.live_parameters import below, LiveParameters
 from hrl_search_ros.qos import EVENTS, HEARTBEATS, LATCHED
 from hrl_search_ros.runner import building_from_parameter, run_node
 from hrl_search_ros.subscriptions import subscribe_with_history
@@ -62,17 +65,18 @@ class LeaderNode(Node):
         timeout = self.declare_parameter(
             'heartbeat_timeout', 2.0, _seconds(
                 0.1, 600.0, 'A member not heard for this long is failed and put on '
-                'standby [s, sim time]')).value
+                'standby [s, sim time]', read_only=False)).value
         check_period = self.declare_parameter(
             'heartbeat_period', 0.5, _seconds(
                 0.01, 60.0, "Members' heartbeat period; the leader checks for silent "
-                'members this often [s, sim time]')).value
+                'members this often [s, sim time]', read_only=False)).value
         state_period = self.declare_parameter(
             'team_state_period', 1.0, _seconds(
-                0.05, 60.0, 'Period of the team state [s, sim time]')).value
+                0.05, 60.0, 'Period of the team state [s, sim time]', read_only=False)).value
         decision_period = self.declare_parameter(
             'decision_period', 1.0, _seconds(
-                0.05, 600.0, "Period of the leader policy's decisions [s, sim time]")).value
+                0.05, 600.0, "Period of the leader policy's decisions [s, sim time]",
+                read_only=False)).value
         dwell = self.declare_parameter(
             'policy_dwell', 10.0, _seconds(
                 0.0, 600.0, 'A robot keeps a policy order at least this long before the '
@@ -124,12 +128,28 @@ class LeaderNode(Node):
         self._check_timer = self.create_timer(check_period, self._on_check)
         self._state_timer = self.create_timer(state_period, self._publish_team_state)
         self._decision_timer = self.create_timer(decision_period, self._on_decide)
+        self._live = LiveParameters(self, {
+            'heartbeat_timeout': self._set_timeout,
+            'heartbeat_period': partial(self._retime, '_check_timer', self._on_check),
+            'team_state_period': partial(self._retime, '_state_timer',
+                                         self._publish_team_state),
+            'decision_period': partial(self._retime, '_decision_timer', self._on_decide),
+        }, (below('heartbeat_period', 'heartbeat_timeout'),))
         self.get_logger().info(
             f'leading {len(self._building.robots)} robots in building '
             f'{self._building.name!r} ({self._building.n_partitions} partitions, '
             f'{len(self._building.survivors)} goals); heartbeat timeout {timeout} s; '
             f'{policy_kind} policy over {mdp.n_states:,} states'
             f'{" (computed now, cached)" if computed else " (from cache)"}')
+
+    def _set_timeout(self, timeout: float) -> None:
+        self._timeout_s = timeout
+        self._team.config = replace(self._team.config, heartbeat_timeout_s=timeout)
+
+    def _retime(self, attribute: str, callback: Callable[[], None], period: float) -> None:
+        """Replace the timer in ``attribute`` with one of the new period."""
+        self.destroy_timer(getattr(self, attribute))
+        setattr(self, attribute, self.create_timer(period, callback))
 
     @property
     def team(self) -> Team:

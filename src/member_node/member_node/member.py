@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 from builtin_interfaces.msg import Time
@@ -16,6 +17,7 @@ from hrl_search_core.vocabulary import Health, Move
 from hrl_search_msgs.msg import Assignment, BlockStatus, Heartbeat, MoveCommand, TeamState
 from hrl_search_ros.diagnostics import (
     Diagnostics, drop_values, qtable_values, rate_value, RateMeter, status)
+from hrl_search_ros.live_parameters import LiveParameters
 from hrl_search_ros.qos import CAMERA, COMMANDS, heartbeat_publisher, LATEST, REPORTS
 from hrl_search_ros.runner import (
     building_from_parameter, robot_of_building, run_node, StartupError)
@@ -91,17 +93,21 @@ class MemberNode(Node):
             gamma=declare('discount', 0.9, _float(0.0, 0.999, 'Discount factor gamma')).value,
             rule=rule,
             epsilon=EpsilonSchedule(start=0.0, decay_steps=0, end=declare(
-                'epsilon', 0.05, _float(0.0, 1.0, 'Exploration probability per move')).value))
+                'epsilon', 0.05, _float(0.0, 1.0, 'Exploration probability per move',
+                                        read_only=False)).value))
         health = HealthConfig(
             low_fuel_threshold=declare('low_fuel_threshold', 0.1, _float(
-                0.0, 1.0, 'Charge at or below which the robot reports low fuel [0, 1]')).value,
+                0.0, 1.0, 'Charge at or below which the robot reports low fuel [0, 1]',
+                read_only=False)).value,
             camera_timeout_s=declare('camera_timeout', 15.0, _float(
-                0.1, 600.0, 'No camera frame for this long is a fault [s, sim time]')).value)
+                0.1, 600.0, 'No camera frame for this long is a fault [s, sim time]',
+                read_only=False)).value)
         min_confidence = declare('min_confidence', 0.5, _float(
-            0.0, 1.0, 'Frames classified below this confidence are not acted on [0, 1]')).value
+            0.0, 1.0, 'Frames classified below this confidence are not acted on [0, 1]',
+            read_only=False)).value
         knowledge_ttl = declare('knowledge_ttl', DEFAULT_KNOWLEDGE_TTL_S, _float(
             0.1, 1e6, 'A friendly block seen longer ago than this counts as unknown again, '
-            'so the robot revisits it [s, sim time]')).value
+            'so the robot revisits it [s, sim time]', read_only=False)).value
         cache_dir = declare('cache_dir', '', ParameterDescriptor(
             description='Folder of the cached member MDP solution; '
                         'empty = $XDG_CACHE_HOME/hrl_search', read_only=True)).value
@@ -109,7 +115,8 @@ class MemberNode(Node):
             description="Folder of the robot's Q-table file <robot>.npz; "
                         'empty = <cache_dir>/qtables/<building name>', read_only=True)).value
         self._save_period_s = declare('qtable_save_period', 30.0, _float(
-            1.0, 86400.0, 'Save the Q-table this often [s, sim time]; also on shutdown')).value
+            1.0, 86400.0, 'Save the Q-table this often [s, sim time]; also on shutdown',
+            read_only=False)).value
         seed = declare('seed', 0, ParameterDescriptor(
             description='Seed of exploration', read_only=True,
             integer_range=[IntegerRange(from_value=0, to_value=2**31 - 1)])).value
@@ -157,9 +164,27 @@ class MemberNode(Node):
                                                   callback_group=beat_group)
         self._save_timer = self.create_timer(self._save_period_s, self._save_in_background)
         self._diagnostics = Diagnostics(self, self._diagnostic_status)
+        self._live = LiveParameters(self, {
+            'epsilon': self._set_epsilon,
+            'min_confidence': lambda value: setattr(self._agent, 'min_confidence', value),
+            'knowledge_ttl': lambda value: setattr(self._agent, 'knowledge_ttl_s', value),
+            'camera_timeout': lambda value: self._set_health(camera_timeout_s=value),
+            'low_fuel_threshold': lambda value: self._set_health(low_fuel_threshold=value),
+            'qtable_save_period': self._set_save_period})
         self.get_logger().info(
             f'{self._name} ready in block {start[0]}.{start[1]}: {self._mdp.n_states:,} member '
             f'states, {rule} updates, Q-table {self._qtable_path}')
+
+    def _set_epsilon(self, epsilon: float) -> None:
+        config = self._learner.config
+        self._learner.config = replace(config, epsilon=replace(config.epsilon, end=epsilon))
+
+    def _set_health(self, **change: float) -> None:
+        self._health.config = replace(self._health.config, **change)
+
+    def _set_save_period(self, period: float) -> None:
+        self.destroy_timer(self._save_timer)
+        self._save_timer = self.create_timer(period, self._save_in_background)
 
     def _make_learner(self, config: LearnerConfig, cache: Path) -> JournaledQLearner:
         """Start from the member MDP solution, with the robot's saved rows if it has them."""
