@@ -168,8 +168,10 @@ class MemberNode(Node):
             'epsilon': self._set_epsilon,
             'min_confidence': lambda value: setattr(self._agent, 'min_confidence', value),
             'knowledge_ttl': lambda value: setattr(self._agent, 'knowledge_ttl_s', value),
-            'camera_timeout': lambda value: self._set_health(camera_timeout_s=value),
-            'low_fuel_threshold': lambda value: self._set_health(low_fuel_threshold=value),
+            'camera_timeout': lambda value: self._set_health(replace(
+                self._health.config, camera_timeout_s=value)),
+            'low_fuel_threshold': lambda value: self._set_health(replace(
+                self._health.config, low_fuel_threshold=value)),
             'qtable_save_period': self._set_save_period})
         self.get_logger().info(
             f'{self._name} ready in block {start[0]}.{start[1]}: {self._mdp.n_states:,} member '
@@ -179,8 +181,8 @@ class MemberNode(Node):
         config = self._learner.config
         self._learner.config = replace(config, epsilon=replace(config.epsilon, end=epsilon))
 
-    def _set_health(self, **change: float) -> None:
-        self._health.config = replace(self._health.config, **change)
+    def _set_health(self, config: HealthConfig) -> None:
+        self._health.config = config
 
     def _set_save_period(self, period: float) -> None:
         self.destroy_timer(self._save_timer)
