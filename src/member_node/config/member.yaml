@@ -14,6 +14,7 @@
     low_fuel_threshold: 0.1   # charge at or below which the robot reports low fuel [0, 1] (writable at run time)
     camera_timeout: 15.0      # no camera frame for this long is a fault [s, sim time] (writable at run time)
     min_confidence: 0.5       # frames classified below this confidence are not acted on [0, 1] (writable at run time)
+    classifier: hrl_search_opencv  # camera classifier: a built-in name or a module:Name entry point with classify(rgb) (read-only)
     knowledge_ttl: 60.0       # a friendly block seen longer ago counts as unknown again: the robot revisits it [s, sim time] (writable at run time)
     cache_dir: ""             # folder of the cached member MDP solution; "" = $XDG_CACHE_HOME/hrl_search (read-only)
     qtable_dir: ""            # folder of <robot>.npz; "" = <cache_dir>/qtables/<building name> (read-only)

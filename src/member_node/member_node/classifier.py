@@ -37,6 +37,17 @@ yellow crates, smoke without flame, dim and bright light):
    quality scales both: a black frame (median luma < 8) or a noise frame
    (mean neighbour difference > 35 grey levels, far above rendered or
    photographed scenes) gives confidence near 0, so a member can ignore it.
+5. **Familiarity.** The rules above were made for camera views of the sim's
+   building, and say nothing useful about other pictures; a frame unlike those
+   gets a low confidence, whatever it shows. Two measures, after exposure
+   normalisation: *structure*, the grey-level spread left after fitting a plane
+   to the frame (0 for a flat, white or solid-colour frame, about 0.4 for a
+   linear gradient: its quantisation; at least 0.84 over 420 rendered frames of
+   both buildings, 40 seeds, dim to bright light), and *edge density*, the share
+   of pixels with a Sobel gradient above 40 (at most 0.13 on those frames; a
+   top-down map diagram of the building with its grid lines and labels has
+   about 0.21). The confidence is multiplied by a ramp of each: 0 below 0.5 and
+   1 above 0.8 of structure, 1 below 0.15 and 0 above 0.2 of edge density.
 """
 
 from __future__ import annotations
@@ -55,6 +66,12 @@ SURVIVOR_THRESHOLD = 0.004
 """Lime-vest area (fraction of the frame) above which a survivor is seen."""
 REFERENCE_AREA = 160 * 120
 """Frame area the morphology radii are tuned for [px]; other sizes scale them."""
+STRUCTURE_RAMP = (0.5, 0.8)
+"""Residual grey spread after a plane fit [levels]: unfamiliar below, familiar above."""
+EDGE_RAMP = (0.15, 0.20)
+"""Share of strong-edge pixels: familiar below, unfamiliar (a diagram) above."""
+EDGE_MAGNITUDE = 40.0
+"""Sobel gradient magnitude of an edge pixel [grey levels]."""
 
 
 @dataclass(frozen=True)
@@ -73,6 +90,9 @@ class Classification:
     """Lime-vest area, fraction of the frame; above SURVIVOR_THRESHOLD means a survivor [1]."""
     quality: float = 1.0
     """Frame quality: 1 for a normal frame, near 0 for black or noise frames [0, 1]."""
+    familiarity: float = 1.0
+    """How much the frame looks like what the classifier was made for (a view of the
+    sim's building): 1 for such a frame, 0 for a flat, gradient or diagram picture [0, 1]."""
 
     @property
     def hazardous(self) -> bool:
@@ -94,7 +114,9 @@ def classify(rgb: NDArray[np.uint8]) -> Classification:
     if rgb.shape[0] < 8 or rgb.shape[1] < 8:
         raise ValueError(f'image too small to classify: {rgb.shape[1]}x{rgb.shape[0]} px')
     quality = frame_quality(rgb)
-    hsv = cv2.cvtColor(normalise_exposure(rgb), cv2.COLOR_RGB2HSV)
+    normalised = normalise_exposure(rgb)
+    familiar = familiarity(normalised)
+    hsv = cv2.cvtColor(normalised, cv2.COLOR_RGB2HSV)
     # Brightness for the flame cores: the larger of the normalised and the raw
     # value, because normalising a brightly lit room darkens its flames too.
     hsv[:, :, 2] = np.maximum(hsv[:, :, 2], rgb.max(axis=2))
@@ -102,12 +124,35 @@ def classify(rgb: NDArray[np.uint8]) -> Classification:
     survivor = survivor_score(hsv)
     hazardous = fire > FIRE_THRESHOLD
     seen = survivor > SURVIVOR_THRESHOLD
-    confidence = quality * min(_margin_confidence(fire, FIRE_THRESHOLD),
-                               _margin_confidence(survivor, SURVIVOR_THRESHOLD))
+    confidence = quality * familiar * min(_margin_confidence(fire, FIRE_THRESHOLD),
+                                          _margin_confidence(survivor, SURVIVOR_THRESHOLD))
     return Classification(
         status=BlockStatus.HAZARDOUS if hazardous else BlockStatus.FRIENDLY, survivor_seen=seen,
         confidence=float(np.clip(confidence, 0.0, 1.0)), fire_score=fire,
-        survivor_score=survivor, quality=quality)
+        survivor_score=survivor, quality=quality, familiarity=familiar)
+
+
+def familiarity(normalised: NDArray[np.uint8]) -> float:
+    """
+    Rate how much an exposure-normalised frame looks like a view of the sim's building.
+
+    :param normalised: image, shape (H, W, 3), uint8, after :func:`normalise_exposure`.
+    :return: the product of the structure and edge-density ramps (module docstring, 5).
+    """
+    gray = cv2.cvtColor(normalised, cv2.COLOR_RGB2GRAY).astype(np.float32)
+    height, width = gray.shape
+    rows, cols = np.mgrid[0:height, 0:width]
+    design = np.stack([np.ones(gray.size), cols.ravel(), rows.ravel()], axis=1)
+    plane, *_ = np.linalg.lstsq(design, gray.ravel().astype(np.float64), rcond=None)
+    structure = float((gray.ravel() - design @ plane).std())
+    magnitude = np.hypot(cv2.Sobel(gray, cv2.CV_32F, 1, 0), cv2.Sobel(gray, cv2.CV_32F, 0, 1))
+    edges = float((magnitude > EDGE_MAGNITUDE).mean())
+    return _ramp(structure, *STRUCTURE_RAMP) * (1.0 - _ramp(edges, *EDGE_RAMP))
+
+
+def _ramp(value: float, low: float, high: float) -> float:
+    """Return 0 at or below ``low``, 1 at or above ``high``, linear between."""
+    return float(np.clip((value - low) / (high - low), 0.0, 1.0))
 
 
 def normalise_exposure(rgb: NDArray[np.uint8]) -> NDArray[np.uint8]:

@@ -23,10 +23,11 @@ from hrl_search_ros.runner import (
     building_from_parameter, robot_of_building, run_node, StartupError)
 from hrl_search_ros.subscriptions import subscribe_with_history
 from hrl_search_ros.validation import DropCounter, MalformedMessage
-from member_node.classifier import classify
 from member_node.conversions import (
     block_status_msg, image_to_rgb, move_msg, parse_assignment, parse_battery,
     parse_team_state)
+from member_node.perception import (
+    check_classification, ClassifierError, DEFAULT as DEFAULT_CLASSIFIER, load_classifier)
 from member_node.qtable_store import JournaledQLearner, QTableStore
 import numpy as np
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
@@ -108,6 +109,15 @@ class MemberNode(Node):
         knowledge_ttl = declare('knowledge_ttl', DEFAULT_KNOWLEDGE_TTL_S, _float(
             0.1, 1e6, 'A friendly block seen longer ago than this counts as unknown again, '
             'so the robot revisits it [s, sim time]', read_only=False)).value
+        classifier = declare('classifier', DEFAULT_CLASSIFIER, ParameterDescriptor(
+            description='Camera classifier: a built-in name (hrl_search_opencv) or a '
+                        'module:Name entry point of a class or object with classify(rgb)',
+            read_only=True)).value
+        try:
+            self._classifier = load_classifier(classifier)
+        except ClassifierError as error:
+            raise StartupError(f'parameter classifier={classifier!r}: {error}; set '
+                               f'-p classifier:={DEFAULT_CLASSIFIER}') from None
         cache_dir = declare('cache_dir', '', ParameterDescriptor(
             description='Folder of the cached member MDP solution; '
                         'empty = $XDG_CACHE_HOME/hrl_search', read_only=True)).value
@@ -222,7 +232,7 @@ class MemberNode(Node):
         self._frames.tick(self._now_s())
         stamp = message.header.stamp
         try:
-            result = classify(image_to_rgb(message))
+            result = check_classification(self._classifier.classify(image_to_rgb(message)))
         except ValueError as error:
             self._drop('a camera frame', error)
             self._send_move(Move.STAY, stamp)

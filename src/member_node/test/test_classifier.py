@@ -225,3 +225,85 @@ def test_cli_help(capsys: pytest.CaptureFixture[str]) -> None:
         main(['--help'])
     assert exit_info.value.code == 0
     assert 'IMAGE' in capsys.readouterr().out
+
+
+def _map_diagram() -> np.ndarray:
+    """
+    Return a top-down map diagram of the paper building, 160 x 120, as a mission map draws it.
+
+    White paper, one square per block (green friendly, red burning, grey unknown) with a
+    black outline and its label, the robots as blue dots and a lime star (the vest colour)
+    where a survivor was found: the picture the issue saw called "survivor=yes".
+    """
+    building = load_building()
+    image = np.full((120, 160, 3), 255, np.uint8)
+    size = 22
+    colours = [(60, 180, 75), (220, 40, 30), (150, 150, 150)]
+    for index, (block, (row, col)) in enumerate(sorted(building.cells.items())):
+        x, y = 8 + col * (size + 4), 8 + row * (size + 4)
+        cv2.rectangle(image, (x, y), (x + size, y + size), colours[index % 3], -1)
+        cv2.rectangle(image, (x, y), (x + size, y + size), (0, 0, 0), 1)
+        cv2.putText(image, f'{block[0]}.{block[1]}', (x + 2, y + 14),
+                    cv2.FONT_HERSHEY_PLAIN, 0.7, (0, 0, 0), 1)
+        if index % 4 == 1:
+            cv2.circle(image, (x + size - 5, y + size - 5), 3, (30, 60, 220), -1)
+    star = np.array([[130, 70], [134, 82], [146, 82], [136, 89], [140, 101],
+                     [130, 94], [120, 101], [124, 89], [114, 82], [126, 82]], np.int32)
+    cv2.fillPoly(image, [star], (150, 230, 20))
+    cv2.polylines(image, [star], True, (0, 0, 0), 1)
+    return image
+
+
+UNLIKE = {
+    'grey': lambda: np.full((120, 160, 3), 128, np.uint8),
+    'white': lambda: np.full((120, 160, 3), 255, np.uint8),
+    'orange': lambda: np.tile(np.array([255, 140, 0], np.uint8), (120, 160, 1)),
+    'gradient': lambda: np.repeat(np.repeat(
+        np.linspace(0, 255, 160).astype(np.uint8)[None, :, None], 120, 0), 3, 2),
+    'map diagram': _map_diagram,
+}
+
+
+@pytest.mark.parametrize('name', sorted(UNLIKE))
+def test_frames_unlike_the_building_get_low_confidence(name: str) -> None:
+    result = classify(UNLIKE[name]())
+    assert result.confidence < 0.2 and result.familiarity < 0.2, (name, result)
+
+
+def test_world_frames_are_familiar(sample: list) -> None:
+    assert min(result.familiarity for *_, result in sample) == 1.0
+
+
+USER_DETECTOR = """
+from hrl_search_core.vocabulary import BlockStatus
+from member_node.classifier import Classification
+
+
+class EverythingBurns:
+    def classify(self, rgb):
+        return Classification(BlockStatus.HAZARDOUS, False, 0.7)
+"""
+
+
+def test_the_classifier_is_a_plug_in(bare: tuple[Building, BurningBuildingWorld],
+                                     tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from member_node.perception import (
+        check_classification, ClassifierError, DEFAULT, load_classifier)
+    _, world = bare
+    frame = world.render('member_1')
+    assert load_classifier(DEFAULT).classify(frame) == classify(frame)
+    assert load_classifier('member_node.perception:OpenCvClassifier').classify(
+        frame) == classify(frame)
+    # A user's own detector, in a module of their own.
+    (tmp_path / 'my_detector.py').write_text(USER_DETECTOR)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    result = load_classifier('my_detector:EverythingBurns').classify(frame)
+    assert result.hazardous and result.confidence == 0.7
+    for bad in ('no_such_module:Thing', 'member_node.classifier:missing', 'nonsense',
+                'member_node.classifier:classify'):  # a function, not a classifier
+        with pytest.raises(ClassifierError):
+            load_classifier(bad)
+    for wrong in (Classification(BlockStatus.FRIENDLY, False, 1.5),
+                  Classification(BlockStatus.FRIENDLY, False, float('nan')), 'friendly'):
+        with pytest.raises(ValueError):
+            check_classification(wrong)
