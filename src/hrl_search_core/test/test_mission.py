@@ -42,12 +42,12 @@ def test_tiny_mission_by_hand(tiny: Building) -> None:
     # frame (Stay), then the first heartbeat and the leader's initial order. 1.0 s: the
     # frame after the order; the greedy member goes for the unknown 1.2 (Right, 8 s).
     # 9.0 s: it arrives; its frame shows the survivor. Energy: three Stays and a move.
-    assert result.events == [(0.5, 'order', 'member_1: partition 1 (initial)'),
+    assert result.events == [(0.5, 'order', 'member_1: partition 1 (rule-initial)'),
                              (9.0, 'found', '1.2 by member_1')]
     assert (result.exit_reason, result.time_to_all_s, result.survivors_found) == (
         'all survivors found', 9.0, 1)
     assert result.energy_used == pytest.approx(3 * 0.002 + 0.01)
-    assert result.orders_by_source == {'initial': 1} and result.robots_lost == 0
+    assert result.orders_by_source == {'rule-initial': 1} and result.robots_lost == 0
 
 
 def test_tiny_mission_lost_to_fire(tiny: Building) -> None:

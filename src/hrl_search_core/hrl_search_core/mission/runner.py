@@ -44,7 +44,7 @@ from hrl_search_core.building import BlockId, Building
 from hrl_search_core.member_agent import MemberAgent
 from hrl_search_core.mission.sensor_model import NOISE_FRAME, SensorModel
 from hrl_search_core.mission.team_policies import Leader, TeamPolicy
-from hrl_search_core.team import Order, Team, TeamConfig
+from hrl_search_core.team import Order, order_source, Team, TeamConfig
 from hrl_search_core.vocabulary import BlockStatus, Move, RobotMode
 from hrl_search_core.world_model import (
     draw_truth, dynamics_rngs, DynamicsParams, world_seeds, WorldModel)
@@ -256,7 +256,7 @@ class _Mission:
     def _send(self, orders: list[Order], now: float) -> None:
         counts = self.result.orders_by_source
         for order in orders:
-            source = order.reason.name.lower()
+            source = order_source(order.reason)
             counts[source] = counts.get(source, 0) + 1
             what = 'standby' if order.standby else f'partition {order.partition}'
             self.result.events.append((now, 'order', f'{order.robot}: {what} ({source})'))
