@@ -8,8 +8,9 @@
 #    ROS 2 Jazzy from the ros-jazzy-* wheels, colcon, pybullet, OpenCV, numpy, test tools.
 #    With a real ROS 2 Jazzy install (/opt/ros/jazzy, or ROS_DISTRO=jazzy sourced), the venv
 #    sees that install's packages and only the non-ROS packages are installed into it.
-# 3. The CMake path fix of shared/ros-on-pypi.md (wheel build paths in the *.cmake exports).
-# 4. colcon build of every package into ros_ws/install.
+# 3. A CMake path fix: the wheels' *.cmake exports name their build image's paths.
+# 4. colcon build of every package into ros_ws/install (the venv gets a COLCON_IGNORE, so a
+#    workspace crawling the clone finds only the packages of src/ and sim/).
 # Each step is skipped when a stamp says its inputs have not changed, so a second run takes
 # a few seconds and prints nothing. --force redoes every step; --quiet prints only errors.
 set -euo pipefail
@@ -23,7 +24,7 @@ for arg in "$@"; do
   case "$arg" in
     --force) FORCE=1 ;;
     --quiet) QUIET=1 ;;
-    -h|--help) sed -n '2,14p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,15p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "setup.sh: unknown option '$arg' (try --help)" >&2; exit 2 ;;
   esac
 done
@@ -87,6 +88,13 @@ make_venv() {
   else
     "$python" -m venv "$VENV"
   fi
+}
+
+# The venv holds about a hundred package.xml files (the ROS wheels' share/): an outer
+# workspace that crawls this clone must not find them. colcon marks build/, install/ and
+# log/ itself.
+hide_venv_from_colcon() {
+  [[ -f "$VENV/COLCON_IGNORE" ]] || : > "$VENV/COLCON_IGNORE"
 }
 
 install_python_packages() {
@@ -155,6 +163,7 @@ build_workspace() {
 main() {
   install_debian_packages
   make_venv
+  hide_venv_from_colcon
   install_python_packages
   fix_wheel_cmake_paths
   build_workspace

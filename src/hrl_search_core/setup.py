@@ -1,3 +1,5 @@
+from glob import glob
+
 from setuptools import find_packages, setup
 
 PACKAGE = 'hrl_search_core'
@@ -10,6 +12,9 @@ setup(
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + PACKAGE]),
         ('share/' + PACKAGE, ['package.xml']),
+        # The buildings are package data (the core reads them without ament) and are
+        # installed under share/ too, where ROS users and launch files look for them.
+        ('share/' + PACKAGE + '/buildings', glob(PACKAGE + '/buildings/*.yaml')),
     ],
     install_requires=['setuptools'],
     zip_safe=True,

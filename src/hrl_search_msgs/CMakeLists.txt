@@ -19,11 +19,26 @@ set(srv_files
   "srv/InjectFault.srv"
 )
 
+# Lint the generated code when testing and the linters are installed; a user building with
+# BUILD_TESTING=ON and without them still builds (rosidl requires each one it is told to use).
+set(lint_option "")
+if(BUILD_TESTING)
+  set(lint_option ADD_LINTER_TESTS)
+  foreach(linter IN ITEMS ament_cmake_cppcheck ament_cmake_cpplint ament_cmake_flake8
+                          ament_cmake_pep257 ament_cmake_uncrustify)
+    find_package(${linter} QUIET)
+    if(NOT ${linter}_FOUND)
+      message(STATUS "${linter} not found: the generated code is not linted")
+      set(lint_option "")
+    endif()
+  endforeach()
+endif()
+
 rosidl_generate_interfaces(${PROJECT_NAME}
   ${msg_files}
   ${srv_files}
   DEPENDENCIES builtin_interfaces std_msgs
-  ADD_LINTER_TESTS
+  ${lint_option}
 )
 
 ament_export_dependencies(rosidl_default_runtime)

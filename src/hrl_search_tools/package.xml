@@ -12,6 +12,11 @@
   <exec_depend>hrl_search_core</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-opencv</exec_depend>
+  <exec_depend>ament_index_python</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>hrl_search_sim</exec_depend>
+  <exec_depend>leader_node</exec_depend>
+  <exec_depend>member_node</exec_depend>
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>
