@@ -22,6 +22,8 @@ setup(
     entry_points={
         'console_scripts': [
             'echo = hrl_search_tools.echo:main',
+            'topic = hrl_search_tools.topic:main',
+            'call = hrl_search_tools.call:main',
             'mission = hrl_search_tools.mission:main',
             'paper_tables = hrl_search_tools.paper_tables:main',
             'bench = hrl_search_tools.bench:main',

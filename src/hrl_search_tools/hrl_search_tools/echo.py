@@ -80,6 +80,30 @@ def to_yaml(message: Any, no_arrays: bool = False) -> str:
                           default_flow_style=False, allow_unicode=True) + '---'
 
 
+def matching_qos(node: Node, topic: str, depth: int = 10) -> QoSProfile:
+    """
+    Return a QoS that every current publisher of a topic can talk to.
+
+    Best effort if any publisher is, transient local if all are; no deadline or lifespan,
+    so any publisher matches.
+
+    :param node: the node that subscribes (its graph view and namespace).
+    :param topic: the topic, resolved against the node's namespace.
+    :param depth: the history depth.
+    """
+    publishers = node.get_publishers_info_by_topic(node.resolve_topic_name(topic))
+    best_effort = any(p.qos_profile.reliability == ReliabilityPolicy.BEST_EFFORT
+                      for p in publishers)
+    transient = bool(publishers) and all(
+        p.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for p in publishers)
+    return QoSProfile(
+        depth=depth,
+        reliability=ReliabilityPolicy.BEST_EFFORT if best_effort
+        else ReliabilityPolicy.RELIABLE,
+        durability=DurabilityPolicy.TRANSIENT_LOCAL if transient
+        else DurabilityPolicy.VOLATILE)
+
+
 class TopicEcho(Node):
     """Subscribe to one topic of whatever type the graph says, and print what arrives."""
 
@@ -104,23 +128,10 @@ class TopicEcho(Node):
             time.sleep(TOPIC_WAIT_POLL_S)
         return None
 
-    def matching_qos(self) -> QoSProfile:
-        """Return a QoS that every current publisher of the topic can talk to."""
-        publishers = self.get_publishers_info_by_topic(self.resolve_topic_name(self._topic))
-        best_effort = any(p.qos_profile.reliability == ReliabilityPolicy.BEST_EFFORT
-                          for p in publishers)
-        transient = bool(publishers) and all(
-            p.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for p in publishers)
-        return QoSProfile(
-            depth=10,
-            reliability=ReliabilityPolicy.BEST_EFFORT if best_effort
-            else ReliabilityPolicy.RELIABLE,
-            durability=DurabilityPolicy.TRANSIENT_LOCAL if transient
-            else DurabilityPolicy.VOLATILE)
-
     def subscribe(self, message_type: type) -> None:
         """Start printing messages of ``message_type``."""
-        self.create_subscription(message_type, self._topic, self._on_message, self.matching_qos())
+        self.create_subscription(message_type, self._topic, self._on_message,
+                                 matching_qos(self, self._topic))
 
     def _on_message(self, message: Any) -> None:
         print(to_yaml(message, self._no_arrays), flush=True)
