@@ -14,6 +14,7 @@
   <exec_depend>python3-opencv</exec_depend>
   <exec_depend>ament_index_python</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-mcap-pip</exec_depend>
   <exec_depend>hrl_search_sim</exec_depend>
   <exec_depend>leader_node</exec_depend>
   <exec_depend>member_node</exec_depend>

@@ -24,6 +24,7 @@ setup(
             'echo = hrl_search_tools.echo:main',
             'topic = hrl_search_tools.topic:main',
             'call = hrl_search_tools.call:main',
+            'record = hrl_search_tools.record:main',
             'mission = hrl_search_tools.mission:main',
             'paper_tables = hrl_search_tools.paper_tables:main',
             'bench = hrl_search_tools.bench:main',

@@ -1,7 +1,8 @@
 """
 Publish ``std_msgs/String`` messages ``n=0``, ``n=1``, ... on a topic at a fixed rate.
 
-Run as its own process by the tool tests: ``publish_rate.py TOPIC RATE_HZ [COUNT]``; with a
+Run as its own process by the tool tests: ``publish_rate.py TOPIC RATE_HZ [COUNT]``. It starts
+when a subscriber has matched (the topic is volatile: nothing is lost to discovery); with a
 COUNT it stops publishing after COUNT messages (and keeps running until killed).
 """
 
@@ -25,6 +26,8 @@ class RatePublisher(Node):
 
     def _tick(self) -> None:
         if self._count is not None and self._sent >= self._count:
+            return
+        if not self._sent and not self._publisher.get_subscription_count():
             return
         self._publisher.publish(String(data=f'n={self._sent}'))
         self._sent += 1
