@@ -115,6 +115,9 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
                         help='where node logs and the map go (default: runs/<time>-seed<N>)')
     parser.add_argument('--cache-dir', default='', metavar='DIR',
                         help='policy and Q-table cache (default: $XDG_CACHE_HOME/hrl_search)')
+    parser.add_argument('--record', default='', metavar='FILE.mcap',
+                        help='record every topic of the mission to an MCAP file (a relative '
+                        'path is under the repository root, where demo.sh runs)')
     return parser.parse_args(argv)
 
 
@@ -173,6 +176,11 @@ def team_processes(building: Building, options: argparse.Namespace, building_fil
             name, [executable('member_node', 'member'), '--ros-args', '-r', f'__ns:=/{name}',
                    *timed, '-p', f'seed:={options.seed}', '-p', f'cache_dir:={cache_dir}',
                    '-p', f'qtable_dir:={qtables}'], run_dir / f'{name}.log'))
+    if options.record:
+        # First, so it subscribes before the team talks; stopped (SIGINT) like the nodes.
+        processes.insert(0, TeamProcess('recorder', [executable('hrl_search_tools', 'record'),
+                                                     str(Path(options.record).resolve())],
+                                        run_dir / 'recorder.log'))
     return processes
 
 
