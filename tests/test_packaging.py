@@ -46,8 +46,11 @@ BUILD_ONLY = {'setuptools'}
 # Imported inside a function by an optional feature only, installed on demand from
 # ros_ws/requirements-bench.txt: the benchmark's reference solver (scripts/bench.sh).
 OPTIONAL = {'mdptoolbox', 'scipy'}
-# Packages whose executables a package starts (by name, so no import shows them).
-STARTS = {'hrl_search_tools': {'hrl_search_sim', 'leader_node', 'member_node'}}
+# Run dependencies no import shows: packages whose executables a package starts by name,
+# and what runs a package's launch files.
+STARTS = {'hrl_search_tools': {'hrl_search_sim', 'leader_node', 'member_node'},
+          'hrl_search_bringup': {'hrl_search_sim', 'leader_node', 'member_node', 'launch_ros',
+                                 'launch_yaml', 'ros2launch'}}
 RUN_KINDS = ('depend', 'exec_depend', 'build_export_depend')
 TEST_KINDS = ('test_depend',)
 
@@ -107,7 +110,7 @@ def _python_packages() -> list[Path]:
 
 def test_every_package_is_found() -> None:
     names = {_package_name(d) for d in PACKAGE_DIRS}
-    assert {'hrl_search_core', 'hrl_search_msgs', 'hrl_search_sim', 'hrl_search_tools',
+    assert {'hrl_search_bringup', 'hrl_search_core', 'hrl_search_msgs', 'hrl_search_sim', 'hrl_search_tools',
             'leader_node', 'member_node'} <= names
 
 

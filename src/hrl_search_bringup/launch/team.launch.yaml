@@ -1,0 +1,125 @@
+# The whole team, as scripts/demo.sh runs it: the sim, the leader and one member per robot.
+# The paper building has three robots; give other names (or another building's) as
+# robot_1..robot_3, and sim:=false to run the team on real robots.
+#   ros2 launch hrl_search_bringup team.launch.yaml namespace:=/team_a seed:=1
+launch:
+- arg:
+    name: namespace
+    default: ''
+    description: the team's namespace ('' = the root); two teams on one domain need two
+- arg:
+    name: building_file
+    default: ''
+    description: building YAML shared by the whole team ('' = the embedded paper building)
+- arg:
+    name: robot_1
+    default: member_1
+    description: first robot's name in the building file
+- arg:
+    name: robot_2
+    default: member_2
+    description: second robot's name in the building file
+- arg:
+    name: robot_3
+    default: member_3
+    description: third robot's name in the building file
+- arg:
+    name: seed
+    default: '0'
+    description: seed of the world (sim) and of exploration (members)
+- arg:
+    name: real_time_factor
+    default: '2.0'
+    description: sim seconds per wall second
+- arg:
+    name: sim
+    default: 'true'
+    description: start the PyBullet sim (false on real robots)
+- arg:
+    name: sim_params_file
+    default: $(find-pkg-share hrl_search_sim)/config/sim.yaml
+    description: the sim's parameters
+- arg:
+    name: leader_params_file
+    default: $(find-pkg-share leader_node)/config/leader.yaml
+    description: the leader's parameters
+- arg:
+    name: member_params_file
+    default: $(find-pkg-share member_node)/config/member.yaml
+    description: every member's parameters
+- let:
+    name: launch_dir
+    value: $(find-pkg-share hrl_search_bringup)/launch
+- group:
+  - push_ros_namespace:
+      namespace: $(var namespace)
+  - node:
+      if: $(var sim)
+      pkg: hrl_search_sim
+      exec: sim
+      name: sim
+      output: screen
+      param:
+      - from: $(var sim_params_file)
+      - name: building_file
+        value: $(var building_file)
+      - name: seed
+        value: $(var seed)
+      - name: real_time_factor
+        value: $(var real_time_factor)
+- include:
+    file: $(var launch_dir)/leader.launch.yaml
+    arg:
+    - name: namespace
+      value: $(var namespace)
+    - name: building_file
+      value: $(var building_file)
+    - name: params_file
+      value: $(var leader_params_file)
+    - name: use_sim_time
+      value: $(var sim)
+- include:
+    file: $(var launch_dir)/member.launch.yaml
+    arg:
+    - name: robot
+      value: $(var robot_1)
+    - name: namespace
+      value: $(var namespace)
+    - name: building_file
+      value: $(var building_file)
+    - name: params_file
+      value: $(var member_params_file)
+    - name: seed
+      value: $(var seed)
+    - name: use_sim_time
+      value: $(var sim)
+- include:
+    file: $(var launch_dir)/member.launch.yaml
+    arg:
+    - name: robot
+      value: $(var robot_2)
+    - name: namespace
+      value: $(var namespace)
+    - name: building_file
+      value: $(var building_file)
+    - name: params_file
+      value: $(var member_params_file)
+    - name: seed
+      value: $(var seed)
+    - name: use_sim_time
+      value: $(var sim)
+- include:
+    file: $(var launch_dir)/member.launch.yaml
+    arg:
+    - name: robot
+      value: $(var robot_3)
+    - name: namespace
+      value: $(var namespace)
+    - name: building_file
+      value: $(var building_file)
+    - name: params_file
+      value: $(var member_params_file)
+    - name: seed
+      value: $(var seed)
+    - name: use_sim_time
+      value: $(var sim)
