@@ -77,7 +77,7 @@ def test_call_refuses_a_bad_request_and_a_missing_service(ros_domain: int) -> No
 
 
 def test_help_of_each_command() -> None:
-    for args in (['topic.sh', '--help'], ['call.sh', '--help']):
+    for args in (['topic.sh', '--help'], ['call.sh', '--help'], ['record.sh', '--help']):
         result = run(*args)
         assert result.returncode == 0 and 'scripts/' in result.stdout, args
     for command in ('list', 'info', 'hz'):
