@@ -17,6 +17,7 @@
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_index_python</test_depend>
   <test_depend>ament_pep257</test_depend>
+  <test_depend>hrl_search_tools</test_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-yaml</test_depend>
 
