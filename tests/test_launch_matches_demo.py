@@ -1,8 +1,9 @@
 """
 The team launch file starts the processes scripts/demo.sh starts.
 
-Same executables, same namespaces, one member per robot of the (default) building. The demo does not read the launch file yet (it builds its own command lines, with the
-mission's cache and log paths); this test keeps the two from drifting apart.
+Same executables, same namespaces, one member per robot of the (default) building. The
+demo does not read the launch file yet (it builds its own command lines, with the mission's
+cache and log paths); this test keeps the two from drifting apart.
 """
 
 from __future__ import annotations
