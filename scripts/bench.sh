@@ -1,7 +1,13 @@
 #!/usr/bin/env bash
 # Benchmarks, one JSON object per line:
 #   scripts/bench.sh solver [--quick]   solvers (against pymdptoolbox) and learners
+#   scripts/bench.sh mission [--missions N] [--building FILE] [--policy NAME ...] [--draw]
+#                                       headless missions of each team policy, paired by
+#                                       seed: a table, then one JSON line (--help)
 set -euo pipefail
+if [[ ${1:-} == -h || ${1:-} == --help ]]; then
+  awk 'NR == 1 { next } /^#/ { sub(/^# ?/, ""); print; next } { exit }' "$0"; exit 0
+fi
 source "$(dirname "$0")/lib/env.sh"
 command=${1:-}
 case "$command" in
@@ -9,7 +15,10 @@ case "$command" in
     # pymdptoolbox is installed for this benchmark only.
     pip install -q -r "$(dirname "$0")/../ros_ws/requirements-bench.txt"
     exec python -m hrl_search_tools.bench "$@" ;;
+  mission)
+    shift
+    exec python -m hrl_search_tools.mission_bench "$@" ;;
   *)
-    sed -n '2,3p' "$0" | sed 's/^# \{0,1\}//' >&2
+    sed -n '2,6p' "$0" | sed 's/^# \{0,1\}//' >&2
     exit 2 ;;
 esac

@@ -10,6 +10,7 @@
   <exec_depend>rclpy</exec_depend>
   <exec_depend>hrl_search_msgs</exec_depend>
   <exec_depend>hrl_search_core</exec_depend>
+  <exec_depend>member_node</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-opencv</exec_depend>
   <exec_depend>ament_index_python</exec_depend>
@@ -17,7 +18,6 @@
   <exec_depend>python3-mcap-pip</exec_depend>
   <exec_depend>hrl_search_sim</exec_depend>
   <exec_depend>leader_node</exec_depend>
-  <exec_depend>member_node</exec_depend>
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>

@@ -9,6 +9,7 @@
 
   <exec_depend>rclpy</exec_depend>
   <exec_depend>hrl_search_msgs</exec_depend>
+  <exec_depend>hrl_search_ros</exec_depend>
   <exec_depend>hrl_search_core</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
@@ -20,6 +21,7 @@
   <test_depend>ament_flake8</test_depend>
   <test_depend>hrl_search_sim</test_depend>
   <test_depend>ament_pep257</test_depend>
+  <test_depend>python3-hypothesis</test_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

@@ -4,7 +4,7 @@ launch:
 - arg:
     name: namespace
     default: ''
-    description: the team's namespace ('' = the root); the leader runs in it
+    description: the team's namespace, absolute (/team_a), or '' for the root; the leader runs in it
 - arg:
     name: building_file
     default: ''
@@ -31,3 +31,6 @@ launch:
         value: $(var building_file)
       - name: use_sim_time
         value: $(var use_sim_time)
+      remap:
+      - from: /clock
+        to: $(var namespace)/clock

@@ -9,7 +9,7 @@ launch:
 - arg:
     name: namespace
     default: ''
-    description: the team's namespace ('' = the root)
+    description: the team's namespace, absolute (/team_a), or '' for the root
 - arg:
     name: building_file
     default: ''
@@ -51,3 +51,5 @@ launch:
       remap:
       - from: camera/image_raw
         to: $(var camera_topic)
+      - from: /clock
+        to: $(var namespace)/clock

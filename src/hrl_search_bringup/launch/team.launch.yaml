@@ -6,7 +6,7 @@ launch:
 - arg:
     name: namespace
     default: ''
-    description: the team's namespace ('' = the root); two teams on one domain need two
+    description: the team's namespace, absolute (/team_a), or '' for the root; two teams on one domain need two
 - arg:
     name: building_file
     default: ''
@@ -67,6 +67,9 @@ launch:
         value: $(var seed)
       - name: real_time_factor
         value: $(var real_time_factor)
+      remap:
+      - from: /clock
+        to: $(var namespace)/clock
 - include:
     file: $(var launch_dir)/leader.launch.yaml
     arg:

@@ -55,6 +55,9 @@ def test_team_starts_sim_leader_and_each_robot_in_its_namespace() -> None:
                        ('member_node', 'member', '/team_a/member_1'),
                        ('member_node', 'member', '/team_a/member_2'),
                        ('member_node', 'member', '/team_a/member_3')]
+    # A second team on the domain needs its own clock (README): every node follows it.
+    for node in team.all_nodes():
+        assert {'from': '/clock', 'to': '$(var namespace)/clock'} in node.attributes['remap']
 
 
 def test_member_remaps_its_camera() -> None:

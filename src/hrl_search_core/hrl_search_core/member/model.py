@@ -10,7 +10,7 @@ batch sampler :mod:`.sampler`'s, both reading this model's public attributes, an
 this module imports neither. Over 400 lines: the docstrings of the paper's model
 and its readings are most of it.
 
-Readings of the paper taken here (see ``design.md`` and ``docs/paper_tables.md``):
+Readings of the paper taken here (see ``docs/paper_readings.md`` and ``docs/paper_tables.md``):
 
 - r1 counts *known* blocks (``bc_i >= 1``), after the prose "motivates the
   agent to explore"; the formula's ``bc_i > 1`` would count hazardous blocks
