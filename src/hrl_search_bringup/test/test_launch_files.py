@@ -66,7 +66,7 @@ def test_member_remaps_its_camera() -> None:
     (node,) = member.nodes
     assert node.namespace == '/scout'
     assert [(r['from'], member.evaluate(r['to'])) for r in node.attributes['remap']] == [
-        ('camera/image_raw', '/scout/front/image_raw')]
+        ('camera/image_raw', '/scout/front/image_raw'), ('/clock', '/clock')]
 
 
 @pytest.mark.parametrize('body, error', [
