@@ -21,8 +21,8 @@ def bash(command: str, **env: str) -> subprocess.CompletedProcess[str]:
                           capture_output=True, text=True, timeout=600)
 
 
-@pytest.mark.parametrize('script', ['run_node.sh', 'echo.sh', 'bench.sh', 'test.sh',
-                                    'inject_fault.sh'])
+@pytest.mark.parametrize('script', ['run_node.sh', 'echo.sh', 'bench.sh', 'test.sh', 'topic.sh',
+                                    'call.sh', 'record.sh', 'inject_fault.sh'])
 def test_help_is_the_usage_and_exit_code_0(script: str) -> None:
     result = subprocess.run([str(SCRIPTS / script), '--help'], capture_output=True, text=True,
                             timeout=60)
