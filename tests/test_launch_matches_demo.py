@@ -12,13 +12,13 @@ from pathlib import Path
 
 from ament_index_python.packages import get_package_share_directory
 from hrl_search_core.building import load_building
-from hrl_search_tools import mission
+from hrl_search_tools import mission_run
 from hrl_search_tools.launch_file import LaunchFile
 
 
 def _demo_processes(tmp_path: Path) -> list[tuple[str, str, str]]:
-    processes = mission.team_processes(load_building(), mission.parse_args([]), '',
-                                       tmp_path / 'cache', tmp_path / 'run')
+    processes = mission_run.team_processes(load_building(), mission_run.parse_args([]), '',
+                                           tmp_path / 'cache', tmp_path / 'run')
     started = []
     for process in processes:
         executable = Path(process.command[0])
