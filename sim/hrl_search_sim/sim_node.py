@@ -5,10 +5,14 @@ from __future__ import annotations
 from functools import partial
 
 from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticStatus
 from hrl_search_core.building import Building
 from hrl_search_core.vocabulary import Move
 from hrl_search_msgs.msg import GroundTruth, MoveCommand
 from hrl_search_msgs.srv import InjectFault
+from hrl_search_ros.diagnostics import (
+    Diagnostics, drop_values, OK, rate_value, RateMeter, status)
+from hrl_search_ros.live_parameters import LiveParameters
 from hrl_search_ros.qos import CAMERA, CLOCK, COMMANDS, LATCHED
 from hrl_search_ros.runner import building_from_parameter, run_node
 from hrl_search_ros.stamps import seconds_to_time
@@ -21,11 +25,13 @@ from rclpy.node import Node
 from rclpy.publisher import Publisher
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import BatteryState, Image
+from std_msgs.msg import Bool
 
 
-def _float(low: float, high: float, description: str) -> ParameterDescriptor:
+def _float(low: float, high: float, description: str, read_only: bool = True
+           ) -> ParameterDescriptor:
     return ParameterDescriptor(
-        description=description, read_only=True,
+        description=description, read_only=read_only,
         floating_point_range=[FloatingPointRange(from_value=low, to_value=high)])
 
 
@@ -40,8 +46,10 @@ class SimNode(Node):
 
     Topics are relative to the sim's namespace: ``clock`` (``/clock`` in the root namespace;
     a team in ``/team_a`` remaps its nodes' ``/clock`` to ``/team_a/clock``), each robot's
-    ``<robot>/camera/image_raw``, ``<robot>/battery`` and ``<robot>/cmd_move``, and the
-    sim's own ``~/ground_truth`` and ``~/inject_fault`` service.
+    ``<robot>/camera/image_raw``, ``<robot>/battery``, ``<robot>/destroyed`` (latched
+    ``std_msgs/Bool``, true once the robot is destroyed: what its own computer would learn
+    from its hardware) and ``<robot>/cmd_move``, and the sim's own ``~/ground_truth`` and
+    ``~/inject_fault`` service.
     """
 
     def __init__(self) -> None:
@@ -66,21 +74,23 @@ class SimNode(Node):
                 0.0, 1.0, 'Chance a friendly block holds each kind of distractor [0, 1]')).value,
             seed=declare('seed', 0, _int(0, 2**31 - 1, 'Seed of layout, fire and faults')).value)
         self._real_time_factor = declare('real_time_factor', 2.0, _float(
-            0.05, 100.0, 'Sim seconds per wall second (lower it on a slow machine) [1]')).value
+            0.05, 100.0, 'Sim seconds per wall second (lower it on a slow machine) [1]',
+            read_only=False)).value
         self._tick_s = declare('tick_period', 0.02, _float(
             0.001, 1.0, 'Wall time between /clock ticks [s]')).value
         self._camera_period_s = declare('camera_period', 0.5, _float(
-            0.01, 60.0, 'Sim time between two frames of each camera [s]')).value
+            0.01, 60.0, 'Sim time between two frames of each camera [s]', read_only=False)).value
         self._step_period_s = declare('world_step_period', 1.0, _float(
             0.01, 600.0, 'Sim time between world steps (fire spread, destruction) [s]')).value
         self._battery_period_s = declare('battery_period', 1.0, _float(
-            0.01, 600.0, 'Sim time between battery reports [s]')).value
+            0.01, 600.0, 'Sim time between battery reports [s]', read_only=False)).value
         self._move_duration_s = declare('move_duration', 8.0, _float(
             0.0, 600.0, 'Sim time a robot takes to drive into the next block; its camera '
-            'sends no frames on the way [s]')).value
+            'sends no frames on the way [s]', read_only=False)).value
         self._reply_timeout_s = declare('reply_timeout', 5.0, _float(
             0.1, 600.0, 'Sim time to wait for the answer to a frame before the next frame '
-            '(a member answers every frame; this covers lost messages) [s]')).value
+            '(a member answers every frame; this covers lost messages) [s]',
+            read_only=False)).value
 
         self._building: Building = building_from_parameter(building_file)
         self._world = BurningBuildingWorld(self._building, params)
@@ -94,19 +104,32 @@ class SimNode(Node):
         """Robot -> sim time of its last frame, until its member answers it."""
         self._truth_dirty = True
         self.dropped = DropCounter(self.get_logger())
+        self._frames = RateMeter()
+        """Camera frames sent (all robots), per second of sim time."""
 
         self._clock_pub = self.create_publisher(ClockMsg, 'clock', CLOCK)
         self._truth_pub = self.create_publisher(GroundTruth, '~/ground_truth', LATCHED)
         self._image_pubs: dict[str, Publisher] = {}
         self._battery_pubs: dict[str, Publisher] = {}
+        self._destroyed_pubs: dict[str, Publisher] = {}
         for name in self._names:
             self._image_pubs[name] = self.create_publisher(
                 Image, f'{name}/camera/image_raw', CAMERA)
             self._battery_pubs[name] = self.create_publisher(
                 BatteryState, f'{name}/battery', LATCHED)
+            self._destroyed_pubs[name] = self.create_publisher(
+                Bool, f'{name}/destroyed', LATCHED)
+            self._destroyed_pubs[name].publish(Bool(data=False))
             self.create_subscription(MoveCommand, f'{name}/cmd_move',
                                      partial(self._on_move, name), COMMANDS)
         self._fault_srv = self.create_service(InjectFault, '~/inject_fault', self._on_fault)
+        self._diagnostics = Diagnostics(self, self._diagnostic_status)
+        # Read on every tick, so a new value takes effect on the next one.
+        self._live = LiveParameters(self, {
+            name: partial(setattr, self, attribute) for name, attribute in (
+                ('real_time_factor', '_real_time_factor'), ('camera_period', '_camera_period_s'),
+                ('battery_period', '_battery_period_s'), ('move_duration', '_move_duration_s'),
+                ('reply_timeout', '_reply_timeout_s'))})
         # The sim makes sim time, so its own timer runs on the steady wall clock.
         self._tick_timer = self.create_timer(
             self._tick_s, self._on_tick, clock=Clock(clock_type=ClockType.STEADY_TIME))
@@ -142,8 +165,7 @@ class SimNode(Node):
             self.get_logger().info(f'fire spreads to block {block[0]}.{block[1]}')
         for name in result.destroyed:
             self.get_logger().warning(f'{name} destroyed by fire')
-            self._battery_pubs[name].publish(
-                battery_to_msg(self._world.robot_state(name), self._stamp(), name))
+            self._publish_destroyed(name)
         self._truth_dirty = True
 
     def _arrive(self) -> None:
@@ -161,6 +183,7 @@ class SimNode(Node):
                 continue  # a frame a robot answers after its next one would be ambiguous
             if self._world.model.sees(name) and name not in self._in_transit:
                 self._awaiting[name] = self._sim_time_s
+                self._frames.tick(self._sim_time_s)
                 self._image_pubs[name].publish(
                     image_to_msg(self._world.render(name), stamp, f'{name}/camera'))
 
@@ -169,6 +192,11 @@ class SimNode(Node):
         for name in self._names:
             self._battery_pubs[name].publish(
                 battery_to_msg(self._world.robot_state(name), stamp, name))
+
+    def _publish_destroyed(self, name: str) -> None:
+        self._destroyed_pubs[name].publish(Bool(data=True))
+        self._battery_pubs[name].publish(
+            battery_to_msg(self._world.robot_state(name), self._stamp(), name))
 
     def _on_move(self, robot: str, message: MoveCommand) -> None:
         try:
@@ -186,6 +214,14 @@ class SimNode(Node):
         else:
             self._in_transit[robot] = (self._sim_time_s + self._move_duration_s, move)
 
+    def _diagnostic_status(self) -> DiagnosticStatus:
+        return status(f'{self.get_fully_qualified_name()}: world', 'sim', OK,
+                      f'sim time {self._sim_time_s:.1f} s',
+                      rate_value('frames sent /s', self._frames.rate(self._sim_time_s))
+                      + [('frames sent', str(self._frames.total)),
+                         ('sim time', f'{self._sim_time_s:.2f} s')]
+                      + drop_values(self.dropped.counts))
+
     def _on_fault(self, request: InjectFault.Request,
                   response: InjectFault.Response) -> InjectFault.Response:
         robot, fault = request.robot_name, request.fault
@@ -194,6 +230,7 @@ class SimNode(Node):
             return response
         if fault == InjectFault.Request.FAULT_DESTROY:
             self._world.destroy(robot)
+            self._publish_destroyed(robot)
         elif fault == InjectFault.Request.FAULT_FREEZE:
             self._world.freeze(robot)
         elif fault == InjectFault.Request.FAULT_DRAIN_BATTERY:

@@ -22,6 +22,9 @@ setup(
     entry_points={
         'console_scripts': [
             'echo = hrl_search_tools.echo:main',
+            'topic = hrl_search_tools.topic:main',
+            'call = hrl_search_tools.call:main',
+            'record = hrl_search_tools.record:main',
             'mission = hrl_search_tools.mission:main',
             'bench = hrl_search_tools.bench:main',
             'inject_fault = hrl_search_tools.fault:main',

@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticStatus
 from hrl_search_core.learners import EpsilonSchedule, LearnerConfig, RULES
 from hrl_search_core.member import MemberMDP
 from hrl_search_core.member_agent import DEFAULT_KNOWLEDGE_TTL_S, Frame, MemberAgent
@@ -13,14 +15,19 @@ from hrl_search_core.policy_cache import default_cache_dir, member_values
 from hrl_search_core.qtable_io import QTableError
 from hrl_search_core.vocabulary import Health, Move
 from hrl_search_msgs.msg import Assignment, BlockStatus, Heartbeat, MoveCommand, TeamState
+from hrl_search_ros.diagnostics import (
+    Diagnostics, drop_values, qtable_values, rate_value, RateMeter, status)
+from hrl_search_ros.live_parameters import LiveParameters
 from hrl_search_ros.qos import CAMERA, COMMANDS, heartbeat_publisher, LATEST, REPORTS
 from hrl_search_ros.runner import (
     building_from_parameter, robot_of_building, run_node, StartupError)
+from hrl_search_ros.subscriptions import subscribe_with_history
 from hrl_search_ros.validation import DropCounter, MalformedMessage
-from member_node.classifier import classify
 from member_node.conversions import (
     block_status_msg, image_to_rgb, move_msg, parse_assignment, parse_battery,
     parse_team_state)
+from member_node.perception import (
+    check_classification, ClassifierError, DEFAULT as DEFAULT_CLASSIFIER, load_classifier)
 from member_node.qtable_store import JournaledQLearner, QTableStore
 import numpy as np
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
@@ -28,7 +35,7 @@ from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.context import Context
 from rclpy.node import Node
 from sensor_msgs.msg import BatteryState, Image
-from std_msgs.msg import Header
+from std_msgs.msg import Bool, Header
 
 WARN_THROTTLE_S = 5.0
 MODEL = 'member'
@@ -56,10 +63,11 @@ class MemberNode(Node):
     update of the robot's own Q-table, and answered with the next move on ``cmd_move``. The
     robot keeps track of its block by applying the building's move rules to its own moves.
     A robot waits in its start block for the leader's first order; a robot on standby stays
-    put and keeps its heartbeat; a robot whose battery reads ``present = False`` is
-    destroyed and falls silent. The heartbeat has a callback group and executor thread of
-    its own, so the robot's work never delays it; the Q-table is saved as the rows the
-    robot changed, written by a thread.
+    put and keeps its heartbeat; a robot told it is destroyed (``destroyed``, a
+    ``std_msgs/Bool``, true) falls silent; its battery's ``present`` flag is not read. The
+    heartbeat has a callback group and executor thread of its own, so the robot's work
+    never delays it; the Q-table is saved as the rows the robot changed, written by a
+    thread.
     """
 
     def __init__(self, context: Context | None = None) -> None:
@@ -86,17 +94,30 @@ class MemberNode(Node):
             gamma=declare('discount', 0.9, _float(0.0, 0.999, 'Discount factor gamma')).value,
             rule=rule,
             epsilon=EpsilonSchedule(start=0.0, decay_steps=0, end=declare(
-                'epsilon', 0.05, _float(0.0, 1.0, 'Exploration probability per move')).value))
+                'epsilon', 0.05, _float(0.0, 1.0, 'Exploration probability per move',
+                                        read_only=False)).value))
         health = HealthConfig(
             low_fuel_threshold=declare('low_fuel_threshold', 0.1, _float(
-                0.0, 1.0, 'Charge at or below which the robot reports low fuel [0, 1]')).value,
+                0.0, 1.0, 'Charge at or below which the robot reports low fuel [0, 1]',
+                read_only=False)).value,
             camera_timeout_s=declare('camera_timeout', 15.0, _float(
-                0.1, 600.0, 'No camera frame for this long is a fault [s, sim time]')).value)
+                0.1, 600.0, 'No camera frame for this long is a fault [s, sim time]',
+                read_only=False)).value)
         min_confidence = declare('min_confidence', 0.5, _float(
-            0.0, 1.0, 'Frames classified below this confidence are not acted on [0, 1]')).value
+            0.0, 1.0, 'Frames classified below this confidence are not acted on [0, 1]',
+            read_only=False)).value
         knowledge_ttl = declare('knowledge_ttl', DEFAULT_KNOWLEDGE_TTL_S, _float(
             0.1, 1e6, 'A friendly block seen longer ago than this counts as unknown again, '
-            'so the robot revisits it [s, sim time]')).value
+            'so the robot revisits it [s, sim time]', read_only=False)).value
+        classifier = declare('classifier', DEFAULT_CLASSIFIER, ParameterDescriptor(
+            description='Camera classifier: a built-in name (hrl_search_opencv) or a '
+                        'module:Name entry point of a class or object with classify(rgb)',
+            read_only=True)).value
+        try:
+            self._classifier = load_classifier(classifier)
+        except ClassifierError as error:
+            raise StartupError(f'parameter classifier={classifier!r}: {error}; set '
+                               f'-p classifier:={DEFAULT_CLASSIFIER}') from None
         cache_dir = declare('cache_dir', '', ParameterDescriptor(
             description='Folder of the cached member MDP solution; '
                         'empty = $XDG_CACHE_HOME/hrl_search', read_only=True)).value
@@ -104,7 +125,8 @@ class MemberNode(Node):
             description="Folder of the robot's Q-table file <robot>.npz; "
                         'empty = <cache_dir>/qtables/<building name>', read_only=True)).value
         self._save_period_s = declare('qtable_save_period', 30.0, _float(
-            1.0, 86400.0, 'Save the Q-table this often [s, sim time]; also on shutdown')).value
+            1.0, 86400.0, 'Save the Q-table this often [s, sim time]; also on shutdown',
+            read_only=False)).value
         seed = declare('seed', 0, ParameterDescriptor(
             description='Seed of exploration', read_only=True,
             integer_range=[IntegerRange(from_value=0, to_value=2**31 - 1)])).value
@@ -130,6 +152,8 @@ class MemberNode(Node):
         self._sequence = 0
         self._moves = 0
         self.dropped = DropCounter(self.get_logger())
+        self._frames = RateMeter()
+        """Camera frames received, per second of the node's clock."""
 
         # The heartbeat has its own group: the executor runs it on its own thread while a
         # frame is classified or the Q-table saved (issue 12: a late beat is a false alarm).
@@ -144,12 +168,35 @@ class MemberNode(Node):
         self.create_subscription(BatteryState, 'battery', self._on_battery, LATEST)
         self.create_subscription(Assignment, 'assignment', self._on_assignment, LATEST)
         self.create_subscription(TeamState, 'team_state', self._on_team_state, LATEST)
+        # With history: a member that (re)starts after its robot was destroyed still learns it.
+        subscribe_with_history(self, Bool, 'destroyed', self._on_destroyed, LATEST)
         self._heartbeat_timer = self.create_timer(period, self._on_heartbeat_timer,
                                                   callback_group=beat_group)
         self._save_timer = self.create_timer(self._save_period_s, self._save_in_background)
+        self._diagnostics = Diagnostics(self, self._diagnostic_status)
+        self._live = LiveParameters(self, {
+            'epsilon': self._set_epsilon,
+            'min_confidence': lambda value: setattr(self._agent, 'min_confidence', value),
+            'knowledge_ttl': lambda value: setattr(self._agent, 'knowledge_ttl_s', value),
+            'camera_timeout': lambda value: self._set_health(replace(
+                self._health.config, camera_timeout_s=value)),
+            'low_fuel_threshold': lambda value: self._set_health(replace(
+                self._health.config, low_fuel_threshold=value)),
+            'qtable_save_period': self._set_save_period})
         self.get_logger().info(
             f'{self._name} ready in block {start[0]}.{start[1]}: {self._mdp.n_states:,} member '
             f'states, {rule} updates, Q-table {self._qtable_path}')
+
+    def _set_epsilon(self, epsilon: float) -> None:
+        config = self._learner.config
+        self._learner.config = replace(config, epsilon=replace(config.epsilon, end=epsilon))
+
+    def _set_health(self, config: HealthConfig) -> None:
+        self._health.config = config
+
+    def _set_save_period(self, period: float) -> None:
+        self.destroy_timer(self._save_timer)
+        self._save_timer = self.create_timer(period, self._save_in_background)
 
     def _make_learner(self, config: LearnerConfig, cache: Path) -> JournaledQLearner:
         """Start from the member MDP solution, with the robot's saved rows if it has them."""
@@ -182,9 +229,10 @@ class MemberNode(Node):
     def _on_image(self, message: Image) -> None:
         if self._destroyed:
             return
+        self._frames.tick(self._now_s())
         stamp = message.header.stamp
         try:
-            result = classify(image_to_rgb(message))
+            result = check_classification(self._classifier.classify(image_to_rgb(message)))
         except ValueError as error:
             self._drop('a camera frame', error)
             self._send_move(Move.STAY, stamp)
@@ -208,12 +256,13 @@ class MemberNode(Node):
         except MalformedMessage as error:
             self.dropped.drop('battery', error)
             return
-        if not reading.present and not self._destroyed:
+        self._agent.battery(reading.percentage)
+
+    def _on_destroyed(self, message: Bool) -> None:
+        if message.data and not self._destroyed:
             self._destroyed = True
             self.destroy_timer(self._heartbeat_timer)
             self.get_logger().error(f'{self._name} is destroyed: no more heartbeats or moves')
-            return
-        self._agent.battery(reading.percentage)
 
     def _on_assignment(self, message: Assignment) -> None:
         try:
@@ -249,6 +298,19 @@ class MemberNode(Node):
         if report.health is not Health.OK:
             self.get_logger().warning(f'{report.health.name.lower()}: {report.detail}',
                                       throttle_duration_sec=WARN_THROTTLE_S)
+
+    def _diagnostic_status(self) -> DiagnosticStatus:
+        saved = self._store.last_saved
+        error = self._store.last_error
+        level, text, values = qtable_values(
+            str(self._qtable_path), saved[0] if saved else None, saved[1] if saved else 0,
+            saved[2] if saved else 0, str(error) if error is not None else None)
+        if self._destroyed:
+            text = f'destroyed; {text}'
+        return status(f'{self.get_fully_qualified_name()}: {self._name}', self._name, level,
+                      text, rate_value('frames received /s', self._frames.rate(self._now_s()))
+                      + [('frames received', str(self._frames.total))] + values
+                      + drop_values(self.dropped.counts))
 
     def save_qtable(self) -> None:
         """Write the Q-table's changed rows now, atomically; the old file survives a crash."""
