@@ -4,6 +4,12 @@
 #   scripts/bench.sh mission [--missions N] [--building FILE] [--policy NAME ...] [--draw]
 #                                       headless missions of each team policy, paired by
 #                                       seed: a table, then one JSON line (--help)
+#   scripts/bench.sh live [--missions N] [--building FILE] [--keep-tables] [--first-seed S]
+#                                       missions of the real node graph (the demo), one
+#                                       per seed: a table, then one JSON line (--help)
+#   scripts/bench.sh leader-load [--members N] [--duration S]
+#                                       the leader's failure detector with N fake members
+#                                       (policy off): one JSON line (--help)
 set -euo pipefail
 source "$(dirname "$0")/lib/env.sh"
 command=${1:-}
@@ -15,7 +21,15 @@ case "$command" in
   mission)
     shift
     exec python -m hrl_search_tools.mission_bench "$@" ;;
+  live)
+    shift
+    export ROS_AUTOMATIC_DISCOVERY_RANGE=${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}
+    exec python -m hrl_search_tools.live_bench "$@" ;;
+  leader-load)
+    shift
+    export ROS_AUTOMATIC_DISCOVERY_RANGE=${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}
+    exec python -m hrl_search_tools.leader_load "$@" ;;
   *)
-    sed -n '2,6p' "$0" | sed 's/^# \{0,1\}//' >&2
+    sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//' >&2
     exit 2 ;;
 esac

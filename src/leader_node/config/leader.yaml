@@ -9,5 +9,5 @@
     team_state_period: 1.0    # period of /leader/team_state [s, sim time]
     decision_period: 1.0      # period of the leader policy's decisions [s, sim time]
     policy_dwell: 10.0        # a robot keeps a policy order at least this long [s, sim time]
-    policy: q_learning        # q_learning (eq. 8 trained on the leader MDP) or mdp (value iteration) (read-only)
+    policy: q_learning        # q_learning (eq. 8 trained on the leader MDP), mdp (value iteration) or none (rules only) (read-only)
     cache_dir: ""             # folder of cached policies; "" = $XDG_CACHE_HOME/hrl_search (read-only)

@@ -34,6 +34,10 @@ def _seconds(low: float, high: float, description: str, read_only: bool = True
         floating_point_range=[FloatingPointRange(from_value=low, to_value=high)])
 
 
+NO_POLICY = 'none'
+"""The ``policy`` value that switches decisions off (the rules still run)."""
+
+
 class LeaderNode(Node):
     """
     Track the members' heartbeats and reports, order standby and reassignments.
@@ -72,18 +76,27 @@ class LeaderNode(Node):
         policy_kind = self.declare_parameter(
             'policy', 'q_learning', ParameterDescriptor(
                 description='Leader policy: q_learning (eq. 8 trained on the leader MDP, '
-                            'from its solution) or mdp (value iteration)', read_only=True,
-                additional_constraints=f'one of {", ".join(LEADER_POLICIES)}')).value
+                            'from its solution), mdp (value iteration), or none (no '
+                            'decisions: heartbeats, rules, orders and team state only, for '
+                            'teams too large for the leader MDP, e.g. load tests)',
+                read_only=True,
+                additional_constraints=f'one of {", ".join(LEADER_POLICIES)}, '
+                                       f'{NO_POLICY}')).value
         cache_dir = self.declare_parameter(
             'cache_dir', '', ParameterDescriptor(
                 description='Folder of cached policies; empty = $XDG_CACHE_HOME/hrl_search',
                 read_only=True)).value
         self._building: Building = load_building(building_file)
         self._team = Team(self._building, TeamConfig(heartbeat_timeout_s=timeout))
-        mdp = LeaderMDP.for_building(self._building)
-        q, computed = leader_q(mdp, policy_kind,
-                               cache_dir=Path(cache_dir) if cache_dir else default_cache_dir())
-        self._policy = LeaderPolicy(mdp, q, dwell)
+        self._policy: LeaderPolicy | None = None
+        described = 'no policy'
+        if policy_kind != NO_POLICY:
+            mdp = LeaderMDP.for_building(self._building)
+            q, computed = leader_q(
+                mdp, policy_kind, cache_dir=Path(cache_dir) if cache_dir else default_cache_dir())
+            self._policy = LeaderPolicy(mdp, q, dwell)
+            described = (f'{policy_kind} policy over {mdp.n_states:,} states'
+                         f'{" (computed now, cached)" if computed else " (from cache)"}')
         self._last_action = 0
         self.dropped_messages = 0
 
@@ -105,8 +118,7 @@ class LeaderNode(Node):
             f'leading {len(self._building.robots)} robots in building '
             f'{self._building.name!r} ({self._building.n_partitions} partitions, '
             f'{len(self._building.survivors)} goals); heartbeat timeout {timeout} s; '
-            f'{policy_kind} policy over {mdp.n_states:,} states'
-            f'{" (computed now, cached)" if computed else " (from cache)"}')
+            f'{described}')
 
     @property
     def team(self) -> Team:
@@ -146,6 +158,8 @@ class LeaderNode(Node):
         self._send(orders + self._team.cover_orphans())
 
     def _on_decide(self) -> None:
+        if self._policy is None:
+            return  # policy:=none: the rules alone
         if all(robot.last_heard_s is None for robot in self._team.robots.values()):
             return  # nobody to lead yet
         action, orders = self._policy.decide(self._team, self._now_s())

@@ -1,0 +1,79 @@
+"""Unit tests of the live benchmark's bookkeeping and the load tool's building (no DDS)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from hrl_search_core.building import load_building
+from hrl_search_tools.leader_load import stop_times, write_building
+from hrl_search_tools.live_bench import (
+    false_standbys, LiveMission, percentile, ProbeRecord, summarise_live)
+
+BUILDING = load_building()
+
+
+def test_a_standby_is_false_unless_the_robot_was_destroyed_before_it() -> None:
+    record = ProbeRecord(destroyed_at={'member_2': 10.0})
+    record.standbys = [
+        ('member_1', 32.5, 'heartbeat_lost'),   # alive: false
+        ('member_2', 12.5, 'heartbeat_lost'),   # destroyed at 10 s: true
+        ('member_2', 9.0, 'heartbeat_lost'),    # before its destruction: false
+        ('member_3', 40.0, 'low_fuel'),         # the robot's own report: not counted
+        ('member_3', 41.0, 'heartbeat_lost')]   # killed by the bench: true
+    assert false_standbys(record, {'member_3'}) == [
+        ('member_1', 32.5, 'heartbeat_lost'), ('member_2', 9.0, 'heartbeat_lost')]
+
+
+def test_percentile() -> None:
+    assert percentile([], 0.5) is None
+    assert percentile([1.0, 2.0, 3.0], 0.5) == 2.0
+    assert percentile([float(i) for i in range(101)], 0.99) == 99.0
+
+
+def mission(seed: int, found: int, lost: list[str], sim_s: float) -> LiveMission:
+    record = ProbeRecord(energy={'member_1': 0.9, 'member_2': 0.8, 'member_3': 1.0},
+                         orders={'initial': 3, 'policy': 1},
+                         frame_to_move_wall_ms=[10.0, 20.0, 30.0])
+    record.standbys = [('member_1', 5.0, 'heartbeat_lost')]
+    summary: dict[str, object] = {'survivors_found': found, 'survivors_total': 2,
+                                  'sim_time_s': sim_s, 'robots_lost': lost,
+                                  'exit_reason': 'all survivors found' if found == 2 else
+                                  'all robots lost'}
+    return LiveMission(seed, 7, summary, record, 60.0, 12.0, false_standbys(record, set()))
+
+
+def test_live_figures_have_the_headless_fields_and_the_live_ones() -> None:
+    figures = summarise_live(BUILDING, [mission(0, 2, [], 40.0),
+                                        mission(1, 1, ['member_1', 'member_2', 'member_3'],
+                                                90.0)], 12.0, keep_tables=False)
+    assert figures['missions'] == 2
+    assert figures['all_found_rate'] == 0.5
+    low, high = figures['all_found_ci95']  # type: ignore[misc]
+    assert low < 0.5 < high
+    assert figures['survivors_found_mean'] == 1.5
+    assert figures['time_to_all_s_median'] == 40.0  # only the mission that found all
+    assert figures['robots_lost_mean'] == 1.5
+    assert figures['energy_used_mean'] == 0.3
+    assert figures['orders_by_source'] == {'initial': 0.75, 'policy': 0.25}
+    assert figures['decision_us_p50'] is None and figures['decision_us_reason']
+    assert figures['false_standbys'] == 2
+    assert figures['frame_to_move_ms_p50'] == 20.0
+    assert figures['prepare_s'] == 12.0
+    assert figures['exit_reasons'] == {'all robots lost': 1, 'all survivors found': 1}
+
+
+def test_the_load_building_has_the_paper_plan_and_many_robots(tmp_path: Path) -> None:
+    building = write_building(50, tmp_path / 'b.yaml')
+    assert len(building.robots) == 50
+    assert building.cells == BUILDING.cells and building.doors == BUILDING.doors
+    assert building.hazards == ()
+    assert {r.start for r in building.robots} == set(BUILDING.cells)
+
+
+def test_stops_leave_time_to_detect_them() -> None:
+    names = [f'member_{i}' for i in range(1, 51)]
+    stops = stop_times(names, 3, 60.0, 2.5)
+    assert len(set(stops)) == 3
+    assert min(stops.values()) >= 1.0 + 60.0 / 5
+    assert max(stops.values()) <= 1.0 + 60.0 - 2 * 2.5
+    assert stop_times(names, 0, 60.0, 2.5) == {}
