@@ -15,9 +15,11 @@ period. ``--stop`` members fall silent at known sim times (spread over the middl
 run); the tool records the leader's standby orders.
 
 Prints one JSON object: ``members``, ``stopped``, ``detected``,
-``detection_latency_max_s`` (sim seconds from a stopped member's last heartbeat stamp to
-the standby order's stamp: at most the timeout plus one check period, plus transport),
-``bound_s`` (timeout + one period), ``false_standbys`` (standby orders for members that
+``detection_latency_max_s`` (sim seconds from the fault, the moment a member's heartbeats
+stop, to the standby order's stamp), ``bound_s`` (timeout + one period),
+``silence_to_standby_max_s`` (from the stamp of a stopped member's last heartbeat: the
+worst case of a fault just after a beat; the bound plus the heartbeat's transport, as the
+leader times silence from a heartbeat's arrival), ``false_standbys`` (standby orders for members that
 were still beating), ``leader_cpu_fraction`` (the leader process's user + system CPU
 time over the measured wall time, from ``/proc/<pid>/stat``, a fraction of one core), and
 the settings.
@@ -145,7 +147,7 @@ class FakeTeam(Node):
         self.team_states = 0
         self.heartbeats_sent = 0
         self.reports_sent = 0
-        self._clock = self.create_publisher(Clock, '/clock', CLOCK)
+        self._clock_pub = self.create_publisher(Clock, '/clock', CLOCK)
         hb_qos = heartbeat_qos(period_s)
         self._beats = {n: self.create_publisher(Heartbeat, f'/{n}/heartbeat', hb_qos)
                        for n in names}
@@ -172,7 +174,7 @@ class FakeTeam(Node):
     def _on_tick(self) -> None:
         self.sim_s = 1.0 + (time.monotonic() - self._wall_start) * self.rtf
         stamp = to_time(self.sim_s)
-        self._clock.publish(Clock(clock=stamp))
+        self._clock_pub.publish(Clock(clock=stamp))
         for member in self.members.values():
             if member.next_beat_s > self.sim_s:
                 continue
@@ -212,12 +214,14 @@ def stop_times(names: list[str], count: int, duration_s: float, bound_s: float
     """
     Choose ``count`` members (spread over the list) and the sim times they fall silent.
 
-    Between a fifth of the run and the last moment that still leaves twice the bound to
-    detect the stop.
+    Between a fifth of the run (at least one bound after the start) and the last moment
+    that still leaves twice the bound to detect the stop; times count from 1.0 s, where
+    the fake clock starts.
     """
     if count == 0:
         return {}
-    first, last = 1.0 + duration_s / 5, 1.0 + duration_s - 2 * bound_s
+    first = 1.0 + max(duration_s / 5, bound_s)
+    last = 1.0 + duration_s - 2 * bound_s
     step = (last - first) / max(count - 1, 1)
     chosen = [names[(i * len(names)) // count] for i in range(count)]
     return {name: round(first + i * step, 2) for i, name in enumerate(chosen)}
@@ -228,9 +232,9 @@ def run(options: argparse.Namespace, work: Path) -> dict[str, object]:
     building = write_building(options.members, work / 'building.yaml')
     bound_s = options.heartbeat_timeout + options.heartbeat_period
     stops = stop_times(building.robot_names, options.stop, options.duration, bound_s)
-    if stops and min(stops.values()) < 1.0 + 2 * bound_s:
-        raise SystemExit('leader-load: --duration too short for the stops; give at least '
-                         f'{10 * bound_s:.0f} s')
+    if options.duration < 5 * bound_s:
+        raise SystemExit('leader-load: --duration too short to stop members and detect it; '
+                         f'give at least {5 * bound_s:.1f} s')
     context = Context()
     rclpy.init(context=context, signal_handler_options=SignalHandlerOptions.NO)
     team = FakeTeam(building, context, options.heartbeat_period, options.real_time_factor,
@@ -296,9 +300,11 @@ def run(options: argparse.Namespace, work: Path) -> dict[str, object]:
             'last_beat_s': round(member.last_beat_s, 2),
             'standby_s': None if standby is None else round(standby[0], 2),
             'reason': None if standby is None else standby[1],
-            'latency_s': None if standby is None else round(standby[0] - member.last_beat_s,
+            'latency_s': None if standby is None else round(standby[0] - member.stop_s, 3),
+            'silence_s': None if standby is None else round(standby[0] - member.last_beat_s,
                                                             3)})
     latencies = [s['latency_s'] for s in stopped if s['latency_s'] is not None]
+    silences = [s['silence_s'] for s in stopped if s['silence_s'] is not None]
     return {
         'bench': 'leader-load', 'members': options.members,
         'duration_s': options.duration, 'real_time_factor': options.real_time_factor,
@@ -308,6 +314,7 @@ def run(options: argparse.Namespace, work: Path) -> dict[str, object]:
         'detected': sum(s['standby_s'] is not None and s['reason'] ==
                         Assignment.REASON_HEARTBEAT_LOST for s in stopped),
         'detection_latency_max_s': max(latencies) if latencies else None,  # type: ignore
+        'silence_to_standby_max_s': max(silences) if silences else None,  # type: ignore
         'bound_s': bound_s,
         'false_standbys': false,
         'leader_cpu_fraction': round(cpu / wall, 3) if wall > 0 else None,
