@@ -19,16 +19,17 @@ Prints one JSON object: ``members``, ``stopped``, ``detected``,
 stop, to the standby order's stamp), ``bound_s`` (timeout + one period),
 ``silence_to_standby_max_s`` (from the stamp of a stopped member's last heartbeat: the
 worst case of a fault just after a beat; the bound plus the heartbeat's transport, as the
-leader times silence from a heartbeat's arrival), ``false_standbys`` (standby orders for members that
-were still beating), ``leader_cpu_fraction`` (the leader process's user + system CPU
-time over the measured wall time, from ``/proc/<pid>/stat``, a fraction of one core), and
-the settings.
+leader times silence from a heartbeat's arrival), ``false_standbys`` (standby orders
+for members that were still beating), ``leader_cpu_fraction`` (the leader process's user
++ system CPU time over the measured wall time, from ``/proc/<pid>/stat``, a fraction of
+one core), and the settings.
 """
 
 from __future__ import annotations
 
 import argparse
 from dataclasses import dataclass
+from functools import partial
 import json
 import os
 from pathlib import Path
@@ -155,7 +156,7 @@ class FakeTeam(Node):
                          for n in names[:REPORTERS]}
         for name in names:
             self.create_subscription(Assignment, f'/{name}/assignment',
-                                     lambda m, robot=name: self._on_order(robot, m), ORDERS)
+                                     partial(self._on_order, name), ORDERS)
         self.create_subscription(TeamState, '/leader/team_state', self._on_team, LATCHED)
         self._wall_start = time.monotonic()
         self.sim_s = 1.0  # a clock at 0 reads as "no clock yet"
@@ -282,7 +283,7 @@ def run(options: argparse.Namespace, work: Path) -> dict[str, object]:
         team.destroy_node()
         rclpy.try_shutdown(context=context)
     stopped = []
-    first_standby = {}
+    first_standby: dict[str, tuple[float, int]] = {}
     false = 0
     for robot, at_s, reason in team.standbys:
         member = team.members[robot]
@@ -303,8 +304,10 @@ def run(options: argparse.Namespace, work: Path) -> dict[str, object]:
             'latency_s': None if standby is None else round(standby[0] - member.stop_s, 3),
             'silence_s': None if standby is None else round(standby[0] - member.last_beat_s,
                                                             3)})
-    latencies = [s['latency_s'] for s in stopped if s['latency_s'] is not None]
-    silences = [s['silence_s'] for s in stopped if s['silence_s'] is not None]
+    latencies = [float(s['latency_s']) for s in stopped  # type: ignore[arg-type]
+                 if s['latency_s'] is not None]
+    silences = [float(s['silence_s']) for s in stopped  # type: ignore[arg-type]
+                if s['silence_s'] is not None]
     return {
         'bench': 'leader-load', 'members': options.members,
         'duration_s': options.duration, 'real_time_factor': options.real_time_factor,
@@ -313,8 +316,8 @@ def run(options: argparse.Namespace, work: Path) -> dict[str, object]:
         'stopped': len(stopped),
         'detected': sum(s['standby_s'] is not None and s['reason'] ==
                         Assignment.REASON_HEARTBEAT_LOST for s in stopped),
-        'detection_latency_max_s': max(latencies) if latencies else None,  # type: ignore
-        'silence_to_standby_max_s': max(silences) if silences else None,  # type: ignore
+        'detection_latency_max_s': max(latencies) if latencies else None,
+        'silence_to_standby_max_s': max(silences) if silences else None,
         'bound_s': bound_s,
         'false_standbys': false,
         'leader_cpu_fraction': round(cpu / wall, 3) if wall > 0 else None,
@@ -340,7 +343,7 @@ def main(args: list[str] | None = None) -> int:
                         help="sim seconds per wall second (default 2, the demo's)")
     parser.add_argument('--heartbeat-period', type=float, default=0.5, metavar='S',
                         help="members' heartbeat period, the leader's check period "
-                             '(default 0.5, the nodes\' default) [s, sim]')
+                             "(default 0.5, the nodes' default) [s, sim]")
     parser.add_argument('--heartbeat-timeout', type=float, default=2.0, metavar='S',
                         help="the leader's heartbeat timeout (default 2.0, its default) "
                              '[s, sim]')

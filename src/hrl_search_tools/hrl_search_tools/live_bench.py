@@ -27,6 +27,7 @@ from __future__ import annotations
 import argparse
 from collections import Counter
 from dataclasses import dataclass, field
+from functools import partial
 import json
 import os
 from pathlib import Path
@@ -114,11 +115,11 @@ class LiveProbe(Node):
             self.create_subscription(Assignment, f'/{name}/assignment', self._on_order, ORDERS)
             self.create_subscription(
                 Image, f'/{name}/camera/image_raw',
-                lambda message, robot=name: self._on_frame(robot, message),
+                partial(self._on_frame, name),
                 qos_profile_sensor_data)
             self.create_subscription(
                 MoveCommand, f'/{name}/cmd_move',
-                lambda message, robot=name: self._on_move(robot, message), MOVES)
+                partial(self._on_move, name), MOVES)
 
     def sim_time_ns(self) -> int:
         """Return the probe's sim time [ns] (0 before the first /clock)."""
@@ -336,7 +337,7 @@ def main(args: list[str] | None = None) -> int:
                         help='DDS domain of the first mission, then one more per mission, '
                              'within 1..101 (default: $ROS_DOMAIN_ID + 1)')
     parser.add_argument('--run-dir', default='', metavar='DIR',
-                        help='where each mission\'s logs and map go (default: '
+                        help="where each mission's logs and map go (default: "
                              'runs/live-<time>)')
     options = parser.parse_args(sys.argv[1:] if args is None else args)
     if options.missions < 1:
