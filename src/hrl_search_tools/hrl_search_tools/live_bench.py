@@ -37,9 +37,10 @@ import sys
 import time
 
 from ament_index_python.packages import get_package_prefix
-from hrl_search_core.building import Building, default_building_path, load_building
+from hrl_search_core.building import BlockId, Building, default_building_path, load_building
 from hrl_search_core.mission.runner import MissionResult
 from hrl_search_core.vocabulary import Reason
+from hrl_search_core.world_model import dynamics_rngs, WorldModel
 from hrl_search_msgs.msg import Assignment, GroundTruth, MoveCommand
 from hrl_search_tools.mission_bench import summarise
 import numpy as np
@@ -58,6 +59,9 @@ LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
 ORDERS = QoSProfile(depth=20, reliability=ReliabilityPolicy.RELIABLE,
                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
 """Assignments: latched by the leader, kept deep here so quick successive orders all count."""
+TRUTHS = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE,
+                    durability=DurabilityPolicy.TRANSIENT_LOCAL)
+"""Ground truth: latched by the sim; kept deep here so no world step is missed."""
 MOVES = QoSProfile(depth=20, reliability=ReliabilityPolicy.RELIABLE)
 FRAMES_KEPT = 64
 """Frame arrival times kept per robot, to match the moves that answer them."""
@@ -89,6 +93,9 @@ class ProbeRecord:
     frame_to_move_wall_ms: list[float] = field(default_factory=list)
     frame_to_move_sim_ms: list[float] = field(default_factory=list)
     first_clock_wall_s: float | None = None
+    fire_steps: dict[BlockId, int] = field(default_factory=dict)
+    """Block -> the world step of the first ground truth that shows it burning."""
+    last_step: int = 0
 
 
 class LiveProbe(Node):
@@ -110,7 +117,7 @@ class LiveProbe(Node):
                          parameter_overrides=[Parameter('use_sim_time', value=True)])
         self.record = ProbeRecord()
         self._frames: dict[str, dict[int, float]] = {n: {} for n in building.robot_names}
-        self.create_subscription(GroundTruth, '/sim/ground_truth', self._on_truth, LATCHED)
+        self.create_subscription(GroundTruth, '/sim/ground_truth', self._on_truth, TRUTHS)
         for name in building.robot_names:
             self.create_subscription(Assignment, f'/{name}/assignment', self._on_order, ORDERS)
             self.create_subscription(
@@ -135,6 +142,11 @@ class LiveProbe(Node):
             if not alive:
                 self.record.destroyed_at.setdefault(name, now_s)
             self.record.energy[name] = float(energy)
+        for p, b, status in zip(message.block_partition, message.block_number,
+                                message.block_status):
+            if status == GroundTruth.STATUS_HAZARDOUS:
+                self.record.fire_steps.setdefault((int(p), int(b)), int(message.step))
+        self.record.last_step = max(self.record.last_step, int(message.step))
 
     def _on_order(self, message: Assignment) -> None:
         try:
@@ -181,6 +193,22 @@ def false_standbys(record: ProbeRecord, killed: set[str]) -> list[tuple[str, flo
     return false
 
 
+def headless_fire(building: Building, seed: int, steps: int) -> dict[BlockId, int]:
+    """
+    Return the fire of the headless world of ``seed``: block -> the step it burns from.
+
+    The fire's draws are a stream of their own (``world_model.DynamicsRngs.fire``) that
+    the robots do not touch, so the live sim of the same seed must burn the same way.
+    """
+    world = WorldModel(building)
+    rngs = dynamics_rngs(seed)
+    fire = dict.fromkeys(world.burning, 0)
+    for _ in range(steps):
+        for block in world.step(rngs).ignited:
+            fire[block] = world.steps
+    return fire
+
+
 def percentile(values: list[float], q: float) -> float | None:
     """Return the q-quantile of values (None if there are none), rounded to 0.1."""
     if not values:
@@ -200,6 +228,15 @@ class LiveMission:
     ready_s: float | None
     """Wall time from the demo's start to the first sim clock heard (solve, start) [s]."""
     false: list[tuple[str, float, str]]
+
+    def same_fire_as_headless(self, building: Building) -> bool | None:
+        """Return whether the live fire matched the headless world's (None: no truth)."""
+        if not self.record.last_step:
+            return None
+        fire = self.record.fire_steps
+        # Blocks burning from the start are seen in the first truth, whatever its step.
+        live = {block: 0 if block in building.hazards else step for block, step in fire.items()}
+        return live == headless_fire(building, self.seed, self.record.last_step)
 
     def result(self, building: Building) -> MissionResult:
         """Return the mission as the headless benchmark's MissionResult."""
@@ -294,14 +331,16 @@ def summarise_live(building: Building, missions: list[LiveMission], prepare_s: f
             str(m.summary.get('exit_reason', 'no summary')) for m in missions).items())),
         'ready_s_per_mission': [m.ready_s for m in missions],
         'wall_s_per_mission': [round(m.wall_s, 1) for m in missions],
+        'fire_same_as_headless': [m.same_fire_as_headless(building) for m in missions],
     })
     return figures
 
 
-def table(missions: list[LiveMission]) -> str:
+def table(building: Building, missions: list[LiveMission]) -> str:
     """Return one line per mission."""
     lines = [f'{"seed":>4} {"domain":>6} {"found":>5} {"sim s":>7} {"lost":>4} '
-             f'{"standby":>7} {"false":>5} {"f2m p50 ms":>10} {"wall s":>7}  exit']
+             f'{"standby":>7} {"false":>5} {"f2m p50 ms":>10} {"fire=headless":>13} '
+             f'{"wall s":>7}  exit']
     for m in missions:
         s = m.summary
         lost = s.get('robots_lost', [])
@@ -311,7 +350,8 @@ def table(missions: list[LiveMission]) -> str:
             f'{str(s.get("survivors_found", "-")) + "/" + str(s.get("survivors_total", "-")):>5} '
             f'{s.get("sim_time_s", "-")!s:>7} {len(lost):>4} {len(m.record.standbys):>7} '
             f'{len(m.false):>5} {percentile(m.record.frame_to_move_wall_ms, 0.5)!s:>10} '
-            f'{m.wall_s:>7.1f}  {s.get("exit_reason", "no summary (see demo.log)")}')
+            f'{m.same_fire_as_headless(building)!s:>13} {m.wall_s:>7.1f}  '
+            f'{s.get("exit_reason", "no summary (see demo.log)")}')
     return '\n'.join(lines)
 
 
@@ -377,7 +417,7 @@ def main(args: list[str] | None = None) -> int:
             shutil.rmtree(cache, ignore_errors=True)
     shutil.rmtree(shared, ignore_errors=True)  # the solved member values are large
     figures = summarise_live(building, missions, prepare_s, options.keep_tables)
-    print(table(missions))
+    print(table(building, missions))
     print(json.dumps({
         'bench': 'live', 'building': building.name, 'policy': DEFAULT_POLICY,
         'missions': options.missions, 'seeds': [seeds.start, seeds.stop - 1],

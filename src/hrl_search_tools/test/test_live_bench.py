@@ -7,7 +7,7 @@ from pathlib import Path
 from hrl_search_core.building import load_building
 from hrl_search_tools.leader_load import stop_times, write_building
 from hrl_search_tools.live_bench import (
-    false_standbys, LiveMission, percentile, ProbeRecord, summarise_live)
+    false_standbys, headless_fire, LiveMission, percentile, ProbeRecord, summarise_live)
 
 BUILDING = load_building()
 
@@ -77,3 +77,22 @@ def test_stops_leave_time_to_detect_them() -> None:
     assert min(stops.values()) >= 1.0 + 60.0 / 5
     assert max(stops.values()) <= 1.0 + 60.0 - 2 * 2.5
     assert stop_times(names, 0, 60.0, 2.5) == {}
+
+
+def test_the_headless_fire_is_the_seeds_and_starts_from_the_files() -> None:
+    fire = headless_fire(BUILDING, 0, 300)
+    assert {b for b, step in fire.items() if step == 0} == set(BUILDING.hazards)
+    assert fire == headless_fire(BUILDING, 0, 300)
+    assert len(fire) > len(BUILDING.hazards)  # 300 steps at 0.01 per neighbour spread it
+    assert any(headless_fire(BUILDING, seed, 300) != fire for seed in (1, 2, 3))
+
+
+def test_a_live_fire_is_compared_with_the_headless_one() -> None:
+    m = mission(0, 2, [], 40.0)
+    assert m.same_fire_as_headless(BUILDING) is None  # no truth heard
+    fire = headless_fire(BUILDING, 0, 40)
+    m.record.fire_steps = {b: 3 if step == 0 else step for b, step in fire.items()}
+    m.record.last_step = 40
+    assert m.same_fire_as_headless(BUILDING) is True
+    m.record.fire_steps[(2, 7)] = 41
+    assert m.same_fire_as_headless(BUILDING) is False
