@@ -11,6 +11,9 @@
 #                                       the leader's failure detector with N fake members
 #                                       (policy off): one JSON line (--help)
 set -euo pipefail
+if [[ ${1:-} == -h || ${1:-} == --help ]]; then
+  awk 'NR == 1 { next } /^#/ { sub(/^# ?/, ""); print; next } { exit }' "$0"; exit 0
+fi
 source "$(dirname "$0")/lib/env.sh"
 command=${1:-}
 case "$command" in

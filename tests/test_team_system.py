@@ -11,17 +11,26 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterator
 from pathlib import Path
+import random
+import re
 import signal
 import subprocess
 import time
+from typing import Any
 
+from fuzz import (
+    bad_assignment, bad_battery, bad_block_status, bad_heartbeat, bad_image, bad_move,
+    bad_team_state)
 from harness import executable, Processes
 from hrl_search_core.building import load_building
 from hrl_search_core.member import MemberMDP
 from hrl_search_core.policy_cache import default_cache_dir, member_values
-from hrl_search_core.qtable_io import load_qtable, save_qtable
-from hrl_search_msgs.msg import Assignment, BlockStatus, GroundTruth, RobotState, TeamState
+from hrl_search_core.qtable_io import (
+    DELTA_FORMAT_VERSION, load_qtable_delta, read_header, save_qtable_delta)
+from hrl_search_msgs.msg import (
+    Assignment, BlockStatus, GroundTruth, Heartbeat, MoveCommand, RobotState, TeamState)
 from hrl_search_msgs.srv import InjectFault
+import numpy as np
 import pytest
 import rclpy
 from rclpy.context import Context
@@ -29,6 +38,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import BatteryState, Image
 
 pytestmark = pytest.mark.system
 
@@ -194,10 +204,15 @@ def test_a_restarted_member_reloads_its_qtable(
     while 'ready in block' not in processes.log(first) and time.monotonic() < deadline:
         time.sleep(0.5)
     assert processes.stop(first, timeout_s=60.0) == 0, processes.log(first)
-    saved = load_qtable(table, 'member')
+    header = read_header(table)
+    assert header['format'] == DELTA_FORMAT_VERSION and table.stat().st_size < 1_000_000
+    sizes = header['sizes']
+    saved = load_qtable_delta(table, 'member', header['base'], sizes)
     # Mark a state no mission reaches; the restarted member must carry it through.
-    saved.q[0, 0] = 12345.0
-    save_qtable(table, saved.q, 'member', saved.sizes, saved.params)
+    rows = dict(zip(saved.rows.tolist(), saved.q_rows))
+    rows[0] = np.full(sizes['n_actions'], 12345.0)
+    save_qtable_delta(table, np.array(list(rows)), np.array(list(rows.values())), 'member',
+                      header['base'], sizes, saved.params)
 
     second = start_member(processes, 'member_1', cache_dir, tmp_path, 'second')
     deadline = time.monotonic() + 90.0
@@ -205,7 +220,8 @@ def test_a_restarted_member_reloads_its_qtable(
         time.sleep(0.5)
     assert f'reloaded Q-table {table}' in processes.log(second)
     assert processes.stop(second, timeout_s=60.0) == 0, processes.log(second)
-    assert load_qtable(table, 'member').q[0, 0] == 12345.0
+    reloaded = load_qtable_delta(table, 'member', header['base'], sizes)
+    assert 0 in reloaded.rows and reloaded.q_rows[list(reloaded.rows).index(0), 0] == 12345.0
 
 
 def test_injected_faults_reach_the_leader_as_standby_orders(
@@ -232,3 +248,164 @@ def test_injected_faults_reach_the_leader_as_standby_orders(
                     60.0), processes.log(started['leader'])
     assert reason_of('member_1') == Assignment.REASON_FAULT
     assert reason_of('member_3') == Assignment.REASON_LOW_FUEL
+
+
+def test_a_restarted_leader_adopts_the_team_and_fails_no_live_member(
+        processes: Processes, probe: tuple[Probe, Callable[..., bool]], cache_dir: Path,
+        tmp_path: Path) -> None:
+    node, wait_for = probe
+    started = start_team(processes, cache_dir, tmp_path, BUILDING.robot_names)
+    assert wait_for(lambda: node.working() == set(BUILDING.robot_names), 120.0), (
+        processes.log(started['leader']))
+    assert wait_for(lambda: False, 3.0) is False  # let the first orders settle
+    before = {r.robot_name: r.partition for r in node.team.robots}
+    started['leader'].send_signal(signal.SIGKILL)
+    started['leader'].wait()
+    killed_at = node.sim_time_s()
+    assert wait_for(lambda: node.sim_time_s() > killed_at + 4.0, 30.0)  # members carry on
+    seen = len(node.orders)
+    node.team = None
+    leader = processes.start('leader-restarted', [
+        executable('leader_node', 'leader'), '--ros-args', '-p', 'use_sim_time:=true'])
+    assert wait_for(lambda: node.working() == set(BUILDING.robot_names), 60.0), (
+        processes.log(leader))
+    restarted_at = node.sim_time_s()
+    assert {r.robot_name: r.partition for r in node.team.robots} == before
+    # No order undoes the team's work while the leader rebuilds (a few heartbeat periods).
+    assert wait_for(lambda: node.sim_time_s() > restarted_at + 3 * HEARTBEAT_TIMEOUT_S, 30.0)
+    log = processes.log(leader)
+    assert 'heartbeat_lost' not in log and log.count('adopted partition') == 3, log
+    after = node.orders[seen:]
+    assert not [o for o in after if o.reason == Assignment.REASON_HEARTBEAT_LOST], after
+    assert not [o for o in after if o.reason == Assignment.REASON_INITIAL], after
+
+
+FUZZ_S = 20.0
+RATE_HZ = 150.0
+"""Fuzz messages per second over all topics (camera frames are a small share of them)."""
+
+
+def fuzz_publishers(node: Node, robot: str, rng: random.Random
+                    ) -> list[tuple[Any, Callable[[], Any], float]]:
+    """Return (publisher, make a bad message, weight) for each topic of ``robot``."""
+    def pub(kind: type, topic: str) -> Any:
+        return node.create_publisher(kind, f'/{robot}/{topic}', 10)
+
+    return [
+        (pub(Heartbeat, 'heartbeat'), lambda: bad_heartbeat(rng, robot), 3.0),
+        (pub(BlockStatus, 'block_status'), lambda: bad_block_status(rng, robot), 2.0),
+        (pub(BatteryState, 'battery'), lambda: bad_battery(rng), 2.0),
+        (pub(Assignment, 'assignment'), lambda: bad_assignment(rng, robot), 2.0),
+        (pub(TeamState, 'team_state'), lambda: bad_team_state(rng), 2.0),
+        (pub(Image, 'camera/image_raw'), lambda: bad_image(rng), 0.2),
+        (pub(MoveCommand, 'cmd_move'), lambda: bad_move(rng, robot), 2.0)]
+
+
+def test_malformed_messages_on_every_topic_kill_no_node(
+        processes: Processes, probe: tuple[Probe, Callable[..., bool]], cache_dir: Path,
+        tmp_path: Path) -> None:
+    node, wait_for = probe
+    started = start_team(processes, cache_dir, tmp_path, BUILDING.robot_names)
+    assert wait_for(lambda: node.working() == set(BUILDING.robot_names), 120.0), (
+        processes.log(started['leader']))
+    context = Context()
+    rclpy.init(context=context)
+    fuzzer = rclpy.create_node('fuzzer', context=context)
+    executor = SingleThreadedExecutor(context=context)
+    executor.add_node(fuzzer)
+    rng = random.Random(12)
+    makers: list[tuple[Any, Callable[[], Any], float]] = []  # (publisher, make, weight)
+    for robot in BUILDING.robot_names:
+        makers += fuzz_publishers(fuzzer, robot, rng)
+    deadline = time.monotonic() + 10.0
+    while time.monotonic() < deadline and not all(
+            p.get_subscription_count() for p, _, _ in makers):
+        executor.spin_once(timeout_sec=0.05)
+    sent = 0
+    weights = [w for _, _, w in makers]
+    end = time.monotonic() + FUZZ_S
+    try:
+        while time.monotonic() < end:
+            publisher, make, _ = rng.choices(makers, weights)[0]
+            publisher.publish(make())
+            sent += 1
+            executor.spin_once(timeout_sec=0.0)
+            wait_for(lambda: False, 1.0 / RATE_HZ)
+    finally:
+        fuzzer.destroy_node()
+        rclpy.try_shutdown(context=context)
+    assert sent >= FUZZ_S * RATE_HZ / 4
+    for name, process in started.items():
+        assert process.poll() is None, f'{name} died:\n{processes.log(process)}'
+    # The team still works: every robot the sim has not destroyed is working.
+    assert wait_for(lambda: node.truth is not None and node.team is not None, 10.0)
+    truth = node.truth
+    assert truth is not None
+    alive = {n for n, a in zip(truth.robot_names, truth.robot_alive) if a}
+    assert wait_for(lambda: node.working() >= alive, 10.0), (
+        processes.log(started['leader']))
+    dropped = {}
+    for name, process in started.items():
+        assert processes.stop(process, timeout_s=60.0) == 0, processes.log(process)
+        log = processes.log(process)
+        assert 'Traceback' not in log, log
+        found = re.search(r'dropped (\d+) malformed messages', log)
+        assert found, f'{name} counted no drops:\n{log}'
+        dropped[name] = int(found.group(1))
+    assert sum(dropped.values()) >= sent / 4, (sent, dropped)
+
+
+def test_two_teams_in_their_own_namespaces_do_not_see_each_other(
+        processes: Processes, cache_dir: Path, tmp_path: Path) -> None:
+    def team(ns: str, members: list[str]) -> dict[str, subprocess.Popen[bytes]]:
+        clock = ['-r', f'/clock:={ns}/clock', '-p', 'use_sim_time:=true']
+        started = {
+            'sim': processes.start(f'{ns[1:]}-sim', [
+                executable('hrl_search_sim', 'sim'), '--ros-args', '-r', f'__ns:={ns}',
+                '-p', 'destroy_probability:=0.0']),
+            'leader': processes.start(f'{ns[1:]}-leader', [
+                executable('leader_node', 'leader'), '--ros-args', '-r', f'__ns:={ns}',
+                *clock])}
+        for name in members:
+            started[name] = processes.start(f'{ns[1:]}-{name}', [
+                executable('member_node', 'member'), '--ros-args',
+                '-r', f'__ns:={ns}/{name}', *clock, '-p', f'cache_dir:={cache_dir}',
+                '-p', f'qtable_dir:={tmp_path / ns[1:]}'])
+        return started
+
+    team_a = team('/team_a', ['member_1'])
+    team_b = team('/team_b', [])
+    context = Context()
+    rclpy.init(context=context)
+    node = rclpy.create_node('watcher', context=context)
+    executor = SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    states: dict[str, TeamState] = {}
+    for ns in ('/team_a', '/team_b'):
+        node.create_subscription(TeamState, f'{ns}/leader/team_state',
+                                 lambda m, ns=ns: states.__setitem__(ns, m), LATCHED)
+
+    def robot_state(ns: str, name: str) -> int | None:
+        state = states.get(ns)
+        return next((r.state for r in state.robots if r.robot_name == name), None) if (
+            state is not None) else None
+
+    try:
+        deadline = time.monotonic() + 120.0
+        while time.monotonic() < deadline and robot_state(
+                '/team_a', 'member_1') != RobotState.STATE_WORKING:
+            executor.spin_once(timeout_sec=0.1)
+        assert robot_state('/team_a', 'member_1') == RobotState.STATE_WORKING, (
+            processes.log(team_a['leader']), processes.log(team_a['member_1']))
+        end = time.monotonic() + 5.0
+        while time.monotonic() < end:
+            executor.spin_once(timeout_sec=0.1)
+        # team_b's leader runs on its own clock and has never heard team_a's member_1.
+        assert robot_state('/team_b', 'member_1') == RobotState.STATE_UNKNOWN, (
+            processes.log(team_b['leader']))
+        assert node.count_publishers('/clock') == 0
+        assert node.count_publishers('/team_a/clock') == 1
+        assert node.count_subscribers('/team_a/member_1/heartbeat') == 1  # team_a's leader
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown(context=context)

@@ -5,7 +5,7 @@ Parameters, states, actions, the factors of the Bayesian network of Fig. 2, rewa
 (3) and a reference transition. The fast backup is :mod:`.kernel`'s and the batch
 sampler :mod:`.sampler`'s; both read this model through its public attributes, and
 this module imports neither (:class:`~hrl_search_core.leader.mdp.LeaderMDP` joins
-them). Readings of the paper's typos follow ``design.md`` and are stated where they
+them). Readings of the paper's typos follow ``docs/paper_readings.md`` and are stated where they
 are used. Over 400 lines: the docstrings of the paper's model are most of it.
 """
 
@@ -205,7 +205,7 @@ class LeaderModel:
     ``l1 e^{sum g} + l2 e^{sum a} - l3 e^{sum a_i (1 - sb_i)} + l4 e^{sum alpha_j}
     - l5 e^{sum beta_j} - l6 e^{sum [b_j = 0]}`` with ``cb_j`` the number of agents
     assigned to partition j, ``alpha_j = [cb_j <= 2]`` and
-    ``beta_j = [cb_j > 1 and b_j = 2]``. Readings (design.md): the standby term
+    ``beta_j = [cb_j > 1 and b_j = 2]``. Readings (docs/paper_readings.md): the standby term
     penalises *working agents put on standby* (the formula's ``sb_i * a_i``
     would penalise active agents, against the prose "no agents are put on
     standby unless the agents have failed"); ``alpha_j`` is 1 for a partition
