@@ -22,7 +22,10 @@ worst case of a fault just after a beat; the bound plus the heartbeat's transpor
 leader times silence from a heartbeat's arrival), ``false_standbys`` (standby orders
 for members that were still beating), ``leader_cpu_fraction`` (the leader process's user
 + system CPU time over the measured wall time, from ``/proc/<pid>/stat``, a fraction of
-one core), and the settings.
+one core), ``foreign_traffic`` (another process published ``/clock``, the team state or a
+member's heartbeats on the same ROS_DOMAIN_ID during the run: the figures are then not
+this leader's alone; run again on a free domain), and the settings. Exit 1 unless every
+stopped member was detected inside the bound with no false standby and no foreign traffic.
 """
 
 from __future__ import annotations
@@ -148,6 +151,7 @@ class FakeTeam(Node):
         self.team_states = 0
         self.heartbeats_sent = 0
         self.reports_sent = 0
+        self.publishers_max: dict[str, int] = {}
         self._clock_pub = self.create_publisher(Clock, '/clock', CLOCK)
         hb_qos = heartbeat_qos(period_s)
         self._beats = {n: self.create_publisher(Heartbeat, f'/{n}/heartbeat', hb_qos)
@@ -161,6 +165,12 @@ class FakeTeam(Node):
         self._wall_start = time.monotonic()
         self.sim_s = 1.0  # a clock at 0 reads as "no clock yet"
         self.create_timer(TICK_S, self._on_tick)
+
+    def count_publishers_of(self, topics: tuple[str, ...]) -> None:
+        """Note the most publishers seen per topic: ours and the leader's are one each."""
+        for topic in topics:
+            self.publishers_max[topic] = max(self.publishers_max.get(topic, 0),
+                                             self.count_publishers(topic))
 
     def _on_order(self, robot: str, message: Assignment) -> None:
         member = self.members[robot]
@@ -268,8 +278,12 @@ def run(options: argparse.Namespace, work: Path) -> dict[str, object]:
                 member.stop_s += offset
         end_s = team.sim_s + options.duration
         cpu_start, wall_start = cpu_seconds(leader.pid), time.monotonic()
+        next_count = wall_start
         while team.sim_s < end_s and leader.poll() is None:
             executor.spin_once(timeout_sec=0.01)
+            if time.monotonic() >= next_count:
+                team.count_publishers_of(('/clock', '/leader/team_state', '/member_1/heartbeat'))
+                next_count += 1.0
         cpu = cpu_seconds(leader.pid) - cpu_start if leader.poll() is None else float('nan')
         wall = time.monotonic() - wall_start
     finally:
@@ -324,6 +338,7 @@ def run(options: argparse.Namespace, work: Path) -> dict[str, object]:
         'measured_wall_s': round(wall, 1),
         'heartbeats_sent': team.heartbeats_sent, 'block_reports_sent': team.reports_sent,
         'team_states_heard': team.team_states,
+        'foreign_traffic': any(n > 1 for n in team.publishers_max.values()),
         'stops': stopped,
     }
 
@@ -354,7 +369,8 @@ def main(args: list[str] | None = None) -> int:
         figures = run(options, Path(work))
     print(json.dumps(figures))
     latency = figures['detection_latency_max_s']
-    ok = (figures['detected'] == figures['stopped'] and figures['false_standbys'] == 0
+    ok = (not figures['foreign_traffic'] and figures['detected'] == figures['stopped']
+          and figures['false_standbys'] == 0
           and (latency is None or latency <= figures['bound_s']))  # type: ignore[operator]
     return 0 if ok else 1
 

@@ -19,7 +19,10 @@ leader Q), pure functions of the building, are solved once per run (the first mi
 
 Prints a table, progress on stderr, and as its last line one JSON object with the fields
 of ``scripts/bench.sh mission`` (computed by the same :func:`mission_bench.summarise`) plus
-``false_standbys`` and ``frame_to_move_ms_p50`` / ``_p99`` (see :class:`LiveProbe`).
+``false_standbys`` and ``frame_to_move_ms_p50`` / ``_p99`` (see :class:`LiveProbe`),
+``fire_same_as_headless`` per mission (the live fire against the headless world of the
+same seed, :func:`headless_fire`) and ``foreign_traffic`` per mission (a second publisher
+of the clock, the truth or the team state: another team on the domain).
 """
 
 from __future__ import annotations
@@ -67,6 +70,8 @@ FRAMES_KEPT = 64
 """Frame arrival times kept per robot, to match the moves that answer them."""
 STOP_MARGIN_S = 60.0
 """Wall time a mission may run past its own --timeout (solve, start, shutdown) [s]."""
+SINGLE_PUBLISHER = ('/clock', '/sim/ground_truth', '/leader/team_state')
+"""Topics one node of the mission publishes: a second publisher is a stranger on the domain."""
 DEFAULT_POLICY = 'proposed'
 """The live team's policy, named as in the headless benchmark (eq. 8 leader and members)."""
 DECISIONS_NOT_MEASURED = ('the nodes do not publish their decision times; the headless '
@@ -91,11 +96,12 @@ class ProbeRecord:
     standbys: list[tuple[str, float, str]] = field(default_factory=list)
     """(robot, sim time, reason) of every standby order heard."""
     frame_to_move_wall_ms: list[float] = field(default_factory=list)
-    frame_to_move_sim_ms: list[float] = field(default_factory=list)
     first_clock_wall_s: float | None = None
     fire_steps: dict[BlockId, int] = field(default_factory=dict)
     """Block -> the world step of the first ground truth that shows it burning."""
     last_step: int = 0
+    publishers_max: dict[str, int] = field(default_factory=dict)
+    """Topic -> the most publishers seen on it; more than one is another team's traffic."""
 
 
 class LiveProbe(Node):
@@ -105,10 +111,10 @@ class LiveProbe(Node):
     Frame to move: a member answers each camera frame with one move whose stamp is the
     frame's stamp (see ``member.py``, ``_send_move``). The probe notes the wall time each
     frame arrives here and, when the move with that stamp arrives, the wall time between
-    the two (``frame_to_move_wall_ms``: classification, decision and two DDS hops, on
-    the probe's clock, so no clocks of two processes are compared) and the sim time from
-    the frame's stamp to the probe's sim clock (``frame_to_move_sim_ms``: coarse, the sim
-    clock advances in ticks).
+    the two (``frame_to_move_wall_ms``: the member's classification and decision and the
+    move's DDS hop, on the probe's clock, so no clocks of two processes are compared).
+    Wall time, not sim time: the sim clock advances in ticks of 40 ms at 2x, coarser than
+    what is measured.
     """
 
     def __init__(self, building: Building, context: Context) -> None:
@@ -134,6 +140,12 @@ class LiveProbe(Node):
         if now > 0 and self.record.first_clock_wall_s is None:
             self.record.first_clock_wall_s = time.monotonic()
         return now
+
+    def count_publishers_of(self, topics: tuple[str, ...]) -> None:
+        """Note how many publishers each topic has (one sim, one leader are expected)."""
+        seen = self.record.publishers_max
+        for topic in topics:
+            seen[topic] = max(seen.get(topic, 0), self.count_publishers(topic))
 
     def _on_truth(self, message: GroundTruth) -> None:
         now_s = stamp_ns(message.header.stamp) * 1e-9
@@ -170,9 +182,6 @@ class LiveProbe(Node):
         if arrived is None:
             return  # the frame was not heard here (best effort) or the move is not a frame's
         self.record.frame_to_move_wall_ms.append((time.monotonic() - arrived) * 1e3)
-        now = self.sim_time_ns()
-        if now > 0:
-            self.record.frame_to_move_sim_ms.append((now - stamp) * 1e-6)
 
 
 def false_standbys(record: ProbeRecord, killed: set[str]) -> list[tuple[str, float, str]]:
@@ -276,9 +285,13 @@ def run_mission(building: Building, building_file: str, seed: int, domain: int,
                                    stdin=subprocess.DEVNULL, env=env)
     try:
         deadline = start + options.timeout + STOP_MARGIN_S
+        next_count = start
         while process.poll() is None and time.monotonic() < deadline:
             executor.spin_once(timeout_sec=0.05)
             probe.sim_time_ns()
+            if time.monotonic() >= next_count:
+                probe.count_publishers_of(SINGLE_PUBLISHER)
+                next_count += 1.0
         if process.poll() is None:
             process.terminate()  # the demo stops its team on SIGTERM and still reports
         output, _ = process.communicate(timeout=STOP_MARGIN_S)
@@ -315,7 +328,6 @@ def summarise_live(building: Building, missions: list[LiveMission], prepare_s: f
     figures = summarise([m.result(building) for m in missions], prepare_s)
     figures['decision_us_reason'] = DECISIONS_NOT_MEASURED
     wall = [x for m in missions for x in m.record.frame_to_move_wall_ms]
-    sim = [x for m in missions for x in m.record.frame_to_move_sim_ms]
     figures.update({
         'false_standbys': sum(len(m.false) for m in missions),
         'standby_orders': sum(len(m.record.standbys) for m in missions),
@@ -323,8 +335,6 @@ def summarise_live(building: Building, missions: list[LiveMission], prepare_s: f
         'frame_to_move_ms_p99': percentile(wall, 0.99),
         'frame_to_move_clock': 'wall, at the probe: frame arrival to the arrival of the '
                                'move with its stamp',
-        'frame_to_move_sim_ms_p50': percentile(sim, 0.5),
-        'frame_to_move_sim_ms_p99': percentile(sim, 0.99),
         'frames_matched': len(wall),
         'tables': 'kept over missions' if keep_tables else 'fresh per mission',
         'exit_reasons': dict(sorted(Counter(
@@ -332,6 +342,8 @@ def summarise_live(building: Building, missions: list[LiveMission], prepare_s: f
         'ready_s_per_mission': [m.ready_s for m in missions],
         'wall_s_per_mission': [round(m.wall_s, 1) for m in missions],
         'fire_same_as_headless': [m.same_fire_as_headless(building) for m in missions],
+        'foreign_traffic': [any(n > 1 for n in m.record.publishers_max.values())
+                            for m in missions],
     })
     return figures
 
