@@ -59,9 +59,13 @@ def test_bench_live_runs_one_mission_and_reports_sane_figures(
 
 
 def test_leader_load_detects_stopped_members_inside_the_bound(ros_domain: int) -> None:
+    # At 1x, not the demo's 2x: a timer callback the loaded CI machine runs 100 ms late is
+    # 0.2 s of sim time at 2x, beyond what this test is about (the detector's logic under
+    # many members); docs/results.md has the 2x figures.
     done = subprocess.run(
         [str(SCRIPTS / 'bench.sh'), 'leader-load', '--members', '20', '--duration', '15',
-         '--stop', '2'], capture_output=True, text=True, timeout=180)
+         '--stop', '2', '--real-time-factor', '1'], capture_output=True, text=True,
+        timeout=180)
     figures = last_json(done.stdout)
     assert figures['members'] == 20 and figures['stopped'] == 2
     assert figures['detected'] == 2, figures
