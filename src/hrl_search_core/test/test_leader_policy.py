@@ -53,15 +53,14 @@ def test_impossible_actions_fall_through_to_the_next_best() -> None:
     assert policy_preferring(0).decide(team, 0.0) == (MDP.noop, [])
 
 
-def test_the_last_searcher_of_a_partition_stays_while_goals_remain() -> None:
+def test_no_rule_keeps_the_last_searcher_of_a_partition() -> None:
     team = team_heard()
-    # member_3 is alone in partition 2: moving it or putting it on standby is not possible.
+    # member_3 is alone in partition 2 with goals open: the policy may still move it or
+    # put it on standby (whether it should is its model's to say, see test_leader_extension).
     possible = policy_preferring(MDP.noop).possible(team, 0.0)
-    assert not possible[2 * 2 + 0] and not possible[3 * 2 + 2]
-    assert possible[0 * 2 + 1] and possible[3 * 2 + 0]  # member_1 may go or stand by
-    team.block_report((2, 4), BlockStatus.FRIENDLY, 0.9, True)
-    team.block_report((1, 6), BlockStatus.FRIENDLY, 0.9, True)
-    assert policy_preferring(MDP.noop).possible(team, 0.0)[3 * 2 + 2]
+    assert possible[2 * 2 + 0] and possible[3 * 2 + 2]
+    action, [order] = policy_preferring(2 * 2 + 0).decide(team, 0.0)
+    assert (order.robot, order.partition, order.reason) == ('member_3', 1, Reason.POLICY)
 
 
 def test_a_table_of_the_wrong_shape_is_refused() -> None:
@@ -80,3 +79,18 @@ def test_a_robot_keeps_a_policy_order_for_the_dwell_time() -> None:
     assert policy.decide(team, 10.0)[0] == 0
     with pytest.raises(ValueError, match='dwell_s'):
         LeaderPolicy(MDP, q, dwell_s=-1.0)
+
+
+def test_a_failure_or_a_goal_lifts_the_dwell() -> None:
+    team = team_heard()
+    policy = LeaderPolicy(MDP, policy_preferring(1).q, dwell_s=10.0)
+    assert policy.decide(team, 0.0)[0] == 1  # agent 1 -> partition 2
+    assert not policy.possible(team, 1.0)[0]  # dwelling
+    team.heartbeat('member_1', 2.0, Health.OK, 1.0, (1, 1))
+    team.heartbeat('member_2', 2.0, Health.OK, 1.0, (1, 2))
+    team.check_timeouts(2.5)  # member_3 fails: A changed
+    assert policy.possible(team, 2.5)[0]
+    assert policy.decide(team, 2.5)[0] == 0  # agent 1 back to partition 1
+    assert not policy.possible(team, 3.0)[1]  # dwelling again
+    team.block_report((2, 4), BlockStatus.FRIENDLY, 0.9, True)  # G changed
+    assert policy.possible(team, 3.0)[1]

@@ -39,7 +39,15 @@ LEFT, RIGHT, STRAIGHT, BACK, STAY = range(5)
 
 @pytest.fixture(scope='module')
 def paper() -> MemberMDP:
-    return MemberMDP(load_building())
+    # The paper's member model (as hrl_search_tools.member_paper_cases.paper_goal_likelihood):
+    # goal k at survivor k's block; the live team reads priors.
+    building = load_building()
+    likelihood = tuple(
+        tuple(tuple(1.0 if (p, b) == survivor else 0.0
+                    for b in range(1, building.blocks_per_partition + 1))
+              for p in range(1, building.n_partitions + 1))
+        for survivor in building.survivors)
+    return MemberMDP(building, MemberParams(goal_likelihood=likelihood))
 
 
 def row(text: str) -> MemberState:

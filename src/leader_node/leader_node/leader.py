@@ -6,10 +6,10 @@ from functools import partial
 from pathlib import Path
 
 from hrl_search_core.building import Building
-from hrl_search_core.leader import LeaderMDP
+from hrl_search_core.leader_extension import team_leader_mdp
 from hrl_search_core.leader_policy import LeaderPolicy
 from hrl_search_core.policy_cache import default_cache_dir, LEADER_POLICIES, leader_q
-from hrl_search_core.team import Order, Team, TeamConfig
+from hrl_search_core.team import Order, order_source, Team, TeamConfig
 from hrl_search_msgs.msg import Assignment, BlockStatus, Heartbeat, TeamState
 from hrl_search_ros.qos import EVENTS, HEARTBEATS, LATCHED
 from hrl_search_ros.runner import building_from_parameter, run_node
@@ -38,15 +38,17 @@ class LeaderNode(Node):
     """
     Track the members' heartbeats and reports, order standby and reassignments.
 
-    Every ``heartbeat_period`` the leader fails silent members (``a_i = 0``, standby) and
-    gives a partition left without a working robot to one from a partition that has two.
-    Every ``decision_period`` it takes the action its leader policy picks on its MDP state
-    ``{A, B, C, G, Sb}`` (eq. 1-3). Robot topics are relative to the leader's namespace:
-    orders go out on ``<robot>/assignment`` (latched), the team state on ``~/team_state``
-    and, for each member, ``<robot>/team_state``. A leader started (or restarted) late
-    counts no silence until its clock is valid, adopts each robot's assignment from its
-    first heartbeat, and takes no decision until every robot is heard or one heartbeat
-    timeout has passed.
+    Every ``heartbeat_period`` the leader fails silent members (``a_i = 0``, standby); a
+    fault or low fuel in a heartbeat means standby, a robot heard again is working (the
+    paper's rules). Every ``decision_period`` it takes the action its leader policy picks on
+    its MDP state ``{A, B, C, G, Sb}`` (eq. 1-3 with the goal-cover term of
+    ``hrl_search_core.leader_extension``): every other order is the policy's, and each
+    order names its source (policy or which rule). Robot topics are relative to the
+    leader's namespace: orders go out on ``<robot>/assignment`` (latched), the team state
+    on ``~/team_state`` and, for each member, ``<robot>/team_state``. A leader started (or
+    restarted) late counts no silence until its clock is valid, adopts each robot's
+    assignment from its first heartbeat, and takes no decision until every robot is heard
+    or one heartbeat timeout has passed.
     """
 
     def __init__(self, context: Context | None = None) -> None:
@@ -93,7 +95,7 @@ class LeaderNode(Node):
         self._policy: LeaderPolicy | None = None
         described = 'no policy'
         if policy_kind != NO_POLICY:
-            mdp = LeaderMDP.for_building(self._building)
+            mdp = team_leader_mdp(self._building)
             q, computed = leader_q(
                 mdp, policy_kind, cache_dir=Path(cache_dir) if cache_dir else default_cache_dir())
             self._policy = LeaderPolicy(mdp, q, dwell)
@@ -126,7 +128,7 @@ class LeaderNode(Node):
         self.get_logger().info(
             f'leading {len(self._building.robots)} robots in building '
             f'{self._building.name!r} ({self._building.n_partitions} partitions, '
-            f'{len(self._building.survivors)} goals); heartbeat timeout {timeout} s; '
+            f'{self._building.n_goals} goals); heartbeat timeout {timeout} s; '
             f'{described}')
 
     @property
@@ -165,7 +167,7 @@ class LeaderNode(Node):
                                    f'{" (standby)" if beat.standby else ""} from its heartbeat')
         order = self._team.heartbeat(robot, now_s, beat.health, beat.energy, beat.position)
         if order is not None:
-            self._send([order] + self._cover_orphans(now_s))
+            self._send([order])
         else:
             self._resend_if_missed(robot, beat, now_s)
 
@@ -195,16 +197,11 @@ class LeaderNode(Node):
         if self._team.block_report(*report):
             self._publish_team_state()
 
-    def _cover_orphans(self, now_s: float) -> list[Order]:
-        # Until the team is rebuilt, a partition only looks orphaned: its robot is not yet heard.
-        return self._team.cover_orphans() if self._settled(now_s) else []
-
     def _on_check(self) -> None:
         now_s = self._now_s()
         if now_s is None:
             return
-        orders = self._team.check_timeouts(now_s)
-        self._send(orders + self._cover_orphans(now_s))
+        self._send(self._team.check_timeouts(now_s))
 
     def _on_decide(self) -> None:
         if self._policy is None:
@@ -215,19 +212,19 @@ class LeaderNode(Node):
             return  # nobody to lead yet, or the team is still being rebuilt
         action, orders = self._policy.decide(self._team, now_s)
         self._last_action = action + 1
-        self._send(orders + self._team.cover_orphans())
+        self._send(orders)
 
     def _send(self, orders: list[Order]) -> None:
         now = self.get_clock().now()
         stamp = now.to_msg()
         for order in orders:
             self._sent[order.robot] = (order, now.nanoseconds * 1e-9)
+            source = order_source(order.reason)
             if order.standby:
-                self.get_logger().warning(f'{order.robot}: standby '
-                                          f'({order.reason.name.lower()}: {order.detail})')
+                self.get_logger().warning(f'{order.robot}: standby ({source}: {order.detail})')
             else:
                 self.get_logger().info(f'{order.robot}: partition {order.partition} '
-                                       f'({order.reason.name.lower()}: {order.detail})')
+                                       f'({source}: {order.detail})')
             self._assignment_pubs[order.robot].publish(order_to_msg(order, stamp))
         if orders:
             self._publish_team_state()
