@@ -45,7 +45,7 @@ def test_bench_live_runs_one_mission_and_reports_sane_figures(
     assert 0 <= figures['robots_lost_mean'] <= 3  # type: ignore[operator]
     assert 0 < figures['energy_used_mean'] <= 3  # type: ignore[operator]
     shares = figures['orders_by_source']
-    assert isinstance(shares, dict) and shares.get('initial', 0) > 0
+    assert isinstance(shares, dict) and shares.get('rule-initial', 0) > 0
     assert abs(sum(shares.values()) - 1.0) < 0.01
     assert figures['decision_us_p50'] is None and figures['decision_us_reason']
     assert isinstance(figures['false_standbys'], int) and figures['false_standbys'] >= 0

@@ -42,6 +42,7 @@ import time
 from ament_index_python.packages import get_package_prefix
 from hrl_search_core.building import BlockId, Building, default_building_path, load_building
 from hrl_search_core.mission.runner import MissionResult
+from hrl_search_core.team import order_source
 from hrl_search_core.vocabulary import Reason
 from hrl_search_core.world_model import dynamics_rngs, WorldModel
 from hrl_search_msgs.msg import Assignment, GroundTruth, MoveCommand
@@ -92,7 +93,7 @@ class ProbeRecord:
     energy: dict[str, float] = field(default_factory=dict)
     """Robot -> battery left in the latest ground truth [fraction]."""
     orders: dict[str, int] = field(default_factory=dict)
-    """Orders heard, by reason (named as the headless runner names them)."""
+    """Orders heard, by source (``team.order_source``, as the headless runner names them)."""
     standbys: list[tuple[str, float, str]] = field(default_factory=list)
     """(robot, sim time, reason) of every standby order heard."""
     frame_to_move_wall_ms: list[float] = field(default_factory=list)
@@ -161,10 +162,7 @@ class LiveProbe(Node):
         self.record.last_step = max(self.record.last_step, int(message.step))
 
     def _on_order(self, message: Assignment) -> None:
-        try:
-            reason = Reason(message.reason).name.lower()
-        except ValueError:
-            reason = 'unknown'
+        reason = order_source(message.reason)
         self.record.orders[reason] = self.record.orders.get(reason, 0) + 1
         if message.mode == Assignment.MODE_STANDBY:
             self.record.standbys.append(
@@ -194,7 +192,7 @@ def false_standbys(record: ProbeRecord, killed: set[str]) -> list[tuple[str, flo
     """
     false = []
     for robot, at_s, reason in record.standbys:
-        if reason != Reason.HEARTBEAT_LOST.name.lower() or robot in killed:
+        if reason != order_source(Reason.HEARTBEAT_LOST) or robot in killed:
             continue
         destroyed = record.destroyed_at.get(robot)
         if destroyed is None or destroyed > at_s:

@@ -15,13 +15,13 @@ BUILDING = load_building()
 def test_a_standby_is_false_unless_the_robot_was_destroyed_before_it() -> None:
     record = ProbeRecord(destroyed_at={'member_2': 10.0})
     record.standbys = [
-        ('member_1', 32.5, 'heartbeat_lost'),   # alive: false
-        ('member_2', 12.5, 'heartbeat_lost'),   # destroyed at 10 s: true
-        ('member_2', 9.0, 'heartbeat_lost'),    # before its destruction: false
-        ('member_3', 40.0, 'low_fuel'),         # the robot's own report: not counted
-        ('member_3', 41.0, 'heartbeat_lost')]   # killed by the bench: true
+        ('member_1', 32.5, 'rule-heartbeat'),   # alive: false
+        ('member_2', 12.5, 'rule-heartbeat'),   # destroyed at 10 s: true
+        ('member_2', 9.0, 'rule-heartbeat'),    # before its destruction: false
+        ('member_3', 40.0, 'rule-low-fuel'),         # the robot's own report: not counted
+        ('member_3', 41.0, 'rule-heartbeat')]   # killed by the bench: true
     assert false_standbys(record, {'member_3'}) == [
-        ('member_1', 32.5, 'heartbeat_lost'), ('member_2', 9.0, 'heartbeat_lost')]
+        ('member_1', 32.5, 'rule-heartbeat'), ('member_2', 9.0, 'rule-heartbeat')]
 
 
 def test_percentile() -> None:
@@ -32,9 +32,9 @@ def test_percentile() -> None:
 
 def mission(seed: int, found: int, lost: list[str], sim_s: float) -> LiveMission:
     record = ProbeRecord(energy={'member_1': 0.9, 'member_2': 0.8, 'member_3': 1.0},
-                         orders={'initial': 3, 'policy': 1},
+                         orders={'rule-initial': 3, 'policy': 1},
                          frame_to_move_wall_ms=[10.0, 20.0, 30.0])
-    record.standbys = [('member_1', 5.0, 'heartbeat_lost')]
+    record.standbys = [('member_1', 5.0, 'rule-heartbeat')]
     summary: dict[str, object] = {'survivors_found': found, 'survivors_total': 2,
                                   'sim_time_s': sim_s, 'robots_lost': lost,
                                   'exit_reason': 'all survivors found' if found == 2 else
@@ -54,7 +54,7 @@ def test_live_figures_have_the_headless_fields_and_the_live_ones() -> None:
     assert figures['time_to_all_s_median'] == 40.0  # only the mission that found all
     assert figures['robots_lost_mean'] == 1.5
     assert figures['energy_used_mean'] == 0.3
-    assert figures['orders_by_source'] == {'initial': 0.75, 'policy': 0.25}
+    assert figures['orders_by_source'] == {'policy': 0.25, 'rule-initial': 0.75}
     assert figures['decision_us_p50'] is None and figures['decision_us_reason']
     assert figures['false_standbys'] == 2
     assert figures['frame_to_move_ms_p50'] == 20.0
