@@ -10,6 +10,7 @@
   <exec_depend>rclpy</exec_depend>
   <exec_depend>hrl_search_msgs</exec_depend>
   <exec_depend>hrl_search_core</exec_depend>
+  <exec_depend>hrl_search_ros</exec_depend>
   <exec_depend>member_node</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-opencv</exec_depend>

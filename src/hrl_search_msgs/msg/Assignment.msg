@@ -22,3 +22,6 @@ uint16 partition            # partition to search, 1-based; 0 = none (standby)
 uint8 mode 0                # one of MODE_* above
 uint8 reason 0              # one of REASON_* above
 string detail               # human-readable reason, e.g. "no heartbeat for 2.1 s"
+uint32 sequence             # increases by one per order from this leader process; restarts at 0
+uint8[32] mac               # HMAC-SHA256 under the team key of every other field (hrl_search_ros.auth);
+                            # all zero = unsigned (accepted only by nodes without a team_key_file)

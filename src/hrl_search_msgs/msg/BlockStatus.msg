@@ -13,3 +13,6 @@ uint16 block                # block within the partition, 1-based
 uint8 status 0              # one of STATUS_* above
 float32 confidence          # classifier confidence in status [0, 1]
 bool survivor_seen          # true if a survivor (goal) is seen in this block
+uint32 sequence             # increases by one per report from this process; restarts at 0
+uint8[32] mac               # HMAC-SHA256 under the team key of every other field (hrl_search_ros.auth);
+                            # all zero = unsigned (accepted only by nodes without a team_key_file)

@@ -28,3 +28,5 @@ uint16 partition            # partition the robot is in, 1-based; 0 = unknown
 uint16 block                # block the robot is in within that partition, 1-based; 0 = unknown
 uint16 assigned_partition   # partition the leader assigned, 1-based; 0 = no assignment yet
 uint8 mode 0                # one of MODE_* above
+uint8[32] mac               # HMAC-SHA256 under the team key of every other field (hrl_search_ros.auth);
+                            # all zero = unsigned (accepted only by nodes without a team_key_file)

@@ -10,12 +10,14 @@ exits 2, without a traceback.
 from __future__ import annotations
 
 from collections.abc import Callable
+from pathlib import Path
 import re
 import signal
 import sys
 from types import FrameType
 
 from hrl_search_core.building import Building, BuildingError, load_building, Robot
+from hrl_search_ros.auth import KeyFileError, read_key_file, TeamAuth
 from hrl_search_ros.node_help import node_help, wants_help
 import rclpy
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
@@ -123,3 +125,23 @@ def robot_of_building(building: Building, name: str, where: str) -> Robot:
             f'{where}={name!r}: building {building.name!r} has no such robot (it has '
             f'{", ".join(building.robot_names)}); start the member in one of their namespaces '
             'or set -p robot_name:=NAME') from None
+
+
+TEAM_KEY_DESCRIPTION = (
+    'File of the team key (mode 600) that signs and checks heartbeats, block reports and '
+    'orders (HMAC-SHA256); empty = no authentication')
+
+
+def team_auth_from_parameter(path: str) -> TeamAuth | None:
+    """
+    Return the team's authentication of a node's ``team_key_file`` parameter.
+
+    :param path: the parameter's value; empty = authentication off (None).
+    :raises StartupError: naming the parameter, the file and the fix.
+    """
+    if not path:
+        return None
+    try:
+        return TeamAuth(read_key_file(Path(path)))
+    except KeyFileError as error:
+        raise StartupError(f'parameter team_key_file: {error}') from None

@@ -29,6 +29,7 @@ from hrl_search_core.leader import LeaderMDP
 from hrl_search_core.member import MemberMDP
 from hrl_search_core.policy_cache import default_cache_dir, leader_q, member_values
 from hrl_search_msgs.msg import Assignment, BlockStatus, GroundTruth
+from hrl_search_ros.auth import default_key_file, make_key_file
 from hrl_search_tools.map_picture import draw_map
 from hrl_search_tools.mission_log import MissionLog, Truth
 import rclpy
@@ -155,11 +156,20 @@ def prepare_policies(building: Building, cache_dir: Path) -> None:
                    'states)', 10.0, work)
 
 
+def team_key() -> Path:
+    """Return the team key file, written (mode 600) on the first run when there is none."""
+    path = default_key_file()
+    if make_key_file(path):
+        sys.stderr.write(f'made the team key {path} (mode 600): it signs the team\'s messages\n')
+    return path
+
+
 def team_processes(building: Building, options: argparse.Namespace, building_file: str,
                    cache_dir: Path, run_dir: Path) -> list[TeamProcess]:
     """Return the sim, leader and member processes for the building."""
     common = ['-p', f'building_file:={building_file}']
-    timed = [*common, '-p', 'use_sim_time:=true']
+    # The leader and members sign their heartbeats, reports and orders with the team key.
+    timed = [*common, '-p', 'use_sim_time:=true', '-p', f'team_key_file:={team_key()}']
     processes = [
         TeamProcess('sim', [executable('hrl_search_sim', 'sim'), '--ros-args', *common,
                             '-p', f'seed:={options.seed}',

@@ -11,8 +11,11 @@ from hrl_search_core.leader_policy import LeaderPolicy
 from hrl_search_core.policy_cache import default_cache_dir, LEADER_POLICIES, leader_q
 from hrl_search_core.team import Order, Team, TeamConfig
 from hrl_search_msgs.msg import Assignment, BlockStatus, Heartbeat, TeamState
+from hrl_search_ros.auth import ReplayGuard
 from hrl_search_ros.qos import EVENTS, HEARTBEATS, LATCHED
-from hrl_search_ros.runner import building_from_parameter, run_node
+from hrl_search_ros.runner import (
+    building_from_parameter, run_node, TEAM_KEY_DESCRIPTION, team_auth_from_parameter)
+from hrl_search_ros.stamps import time_to_seconds
 from hrl_search_ros.subscriptions import subscribe_with_history
 from hrl_search_ros.validation import DropCounter, MalformedMessage
 from leader_node.conversions import (
@@ -79,7 +82,12 @@ class LeaderNode(Node):
             'cache_dir', '', ParameterDescriptor(
                 description='Folder of cached policies; empty = $XDG_CACHE_HOME/hrl_search',
                 read_only=True)).value
+        key_file = self.declare_parameter('team_key_file', '', ParameterDescriptor(
+            description=TEAM_KEY_DESCRIPTION, read_only=True)).value
         self._building: Building = building_from_parameter(building_file)
+        self._auth = team_auth_from_parameter(key_file)
+        self._report_guard = ReplayGuard()
+        self._order_sequence = 0
         self._timeout_s = timeout
         self._team = Team(self._building, TeamConfig(heartbeat_timeout_s=timeout))
         mdp = LeaderMDP.for_building(self._building)
@@ -142,6 +150,8 @@ class LeaderNode(Node):
         if now_s is None:
             return  # no clock yet: a heartbeat could not be timed
         try:
+            if self._auth is not None:
+                self._auth.verify(message)
             beat = parse_heartbeat(message, self._building, robot, now_s, self._timeout_s,
                                    self._last_beat.get(robot))
         except MalformedMessage as error:
@@ -175,11 +185,16 @@ class LeaderNode(Node):
         now_s = self._now_s()
         if now_s is None:
             return
+        sent = (message.sequence, time_to_seconds(message.header.stamp))
         try:
+            if self._auth is not None:  # signed reports: also refuse replays
+                self._auth.verify(message)
+                self._report_guard.check(robot, *sent)
             report = parse_block_status(message, self._building, robot, now_s)
         except MalformedMessage as error:
             self.dropped.drop('block_status', error, robot)
             return
+        self._report_guard.accept(robot, *sent)
         if self._team.block_report(*report):
             self._publish_team_state()
 
@@ -214,9 +229,15 @@ class LeaderNode(Node):
             else:
                 self.get_logger().info(f'{order.robot}: partition {order.partition} '
                                        f'({order.reason.name.lower()}: {order.detail})')
-            self._assignment_pubs[order.robot].publish(order_to_msg(order, stamp))
+            self._assignment_pubs[order.robot].publish(self._seal(order_to_msg(order, stamp)))
         if orders:
             self._publish_team_state()
+
+    def _seal(self, message: Assignment) -> Assignment:
+        """Number an order and sign it if the team authenticates (members refuse replays)."""
+        message.sequence = self._order_sequence
+        self._order_sequence += 1
+        return message if self._auth is None else self._auth.sign(message)
 
     def _publish_team_state(self) -> None:
         message = team_to_msg(self._team, self.get_clock().now().to_msg(), self._last_action)

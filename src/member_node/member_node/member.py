@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TypeVar
 
 from builtin_interfaces.msg import Time
 from hrl_search_core.learners import EpsilonSchedule, LearnerConfig, RULES
@@ -13,9 +14,12 @@ from hrl_search_core.policy_cache import default_cache_dir, member_values
 from hrl_search_core.qtable_io import QTableError
 from hrl_search_core.vocabulary import Health, Move
 from hrl_search_msgs.msg import Assignment, BlockStatus, Heartbeat, MoveCommand, TeamState
+from hrl_search_ros.auth import ReplayGuard
 from hrl_search_ros.qos import CAMERA, COMMANDS, heartbeat_publisher, LATEST, REPORTS
 from hrl_search_ros.runner import (
-    building_from_parameter, robot_of_building, run_node, StartupError)
+    building_from_parameter, robot_of_building, run_node, StartupError, TEAM_KEY_DESCRIPTION,
+    team_auth_from_parameter)
+from hrl_search_ros.stamps import time_to_seconds
 from hrl_search_ros.validation import DropCounter, MalformedMessage
 from member_node.classifier import classify
 from member_node.conversions import (
@@ -29,6 +33,8 @@ from rclpy.context import Context
 from rclpy.node import Node
 from sensor_msgs.msg import BatteryState, Image
 from std_msgs.msg import Header
+
+Signed = TypeVar('Signed', Heartbeat, BlockStatus)
 
 WARN_THROTTLE_S = 5.0
 MODEL = 'member'
@@ -108,7 +114,11 @@ class MemberNode(Node):
         seed = declare('seed', 0, ParameterDescriptor(
             description='Seed of exploration', read_only=True,
             integer_range=[IntegerRange(from_value=0, to_value=2**31 - 1)])).value
+        key_file = declare('team_key_file', '', ParameterDescriptor(
+            description=TEAM_KEY_DESCRIPTION, read_only=True)).value
 
+        self._auth = team_auth_from_parameter(key_file)
+        self._order_guard = ReplayGuard()
         self._name = robot_name or self.get_namespace().rstrip('/').rsplit('/', 1)[-1]
         self._building = building_from_parameter(building_file)
         start = robot_of_building(
@@ -128,6 +138,7 @@ class MemberNode(Node):
         """The partition of the leader's last order (also of a standby order); 0 = none."""
         self._destroyed = False
         self._sequence = 0
+        self._report_sequence = 0
         self._moves = 0
         self.dropped = DropCounter(self.get_logger())
 
@@ -192,7 +203,10 @@ class MemberNode(Node):
         outcome = self._agent.step(Frame(result.status, result.survivor_seen, result.confidence,
                                          result.quality), self._now_s())
         if outcome.report:
-            self._status_pub.publish(block_status_msg(self._name, outcome.block, result, stamp))
+            report = block_status_msg(self._name, outcome.block, result, stamp)
+            report.sequence = self._report_sequence
+            self._report_sequence += 1
+            self._status_pub.publish(self._signed(report))
         self._send_move(outcome.move, stamp)
 
     def _send_move(self, move: Move, stamp: Time) -> None:
@@ -216,12 +230,17 @@ class MemberNode(Node):
         self._agent.battery(reading.percentage)
 
     def _on_assignment(self, message: Assignment) -> None:
+        sent = (message.sequence, time_to_seconds(message.header.stamp))
         try:
+            if self._auth is not None:  # signed orders: also refuse replays
+                self._auth.verify(message)
+                self._order_guard.check('leader', *sent)
             standby, partition = parse_assignment(message, self._name, self._building,
                                                   self._now_s())
         except MalformedMessage as error:
             self.dropped.drop('assignment', error)
             return
+        self._order_guard.accept('leader', *sent)
         self._order_partition = partition
         self._agent.order(partition, standby)
         self.get_logger().info(f'order: {"standby" if standby else "search"} '
@@ -239,16 +258,19 @@ class MemberNode(Node):
         # Runs on its own thread: it only reads the robot's state (each read is atomic).
         report = self._health.report(self._now_s())
         position = self._agent.position
-        self._heartbeat_pub.publish(Heartbeat(
+        self._heartbeat_pub.publish(self._signed(Heartbeat(
             header=Header(stamp=self.get_clock().now().to_msg()), robot_name=self._name,
             sequence=self._sequence, health=int(report.health), energy=report.energy,
             fault=int(report.fault), partition=position[0], block=position[1],
             assigned_partition=self._order_partition,
-            mode=Heartbeat.MODE_STANDBY if self._agent.standby else Heartbeat.MODE_ACTIVE))
+            mode=Heartbeat.MODE_STANDBY if self._agent.standby else Heartbeat.MODE_ACTIVE)))
         self._sequence += 1
         if report.health is not Health.OK:
             self.get_logger().warning(f'{report.health.name.lower()}: {report.detail}',
                                       throttle_duration_sec=WARN_THROTTLE_S)
+
+    def _signed(self, message: Signed) -> Signed:
+        return message if self._auth is None else self._auth.sign(message)
 
     def save_qtable(self) -> None:
         """Write the Q-table's changed rows now, atomically; the old file survives a crash."""
