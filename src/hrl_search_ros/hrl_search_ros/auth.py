@@ -70,8 +70,8 @@ def _encode(value: Any, kind: str, out: bytearray) -> None:
     elif isinstance(value, (bool, int)) and not isinstance(value, float):
         out += b'i' + int(value).to_bytes(8, 'big', signed=True)
     elif isinstance(value, float):
-        out += b'f' + (_NAN if math.isnan(value) else struct.pack(_FLOATS.get(kind, '>d'),
-                                                                 value))
+        packed = _NAN if math.isnan(value) else struct.pack(_FLOATS.get(kind, '>d'), value)
+        out += b'f' + packed
     else:  # an array or sequence: numpy array, array.array, list or bytes
         items = list(value)
         element = kind.split('[')[0].removeprefix('sequence<').rstrip('>')

@@ -160,7 +160,7 @@ def team_key() -> Path:
     """Return the team key file, written (mode 600) on the first run when there is none."""
     path = default_key_file()
     if make_key_file(path):
-        sys.stderr.write(f'made the team key {path} (mode 600): it signs the team\'s messages\n')
+        sys.stderr.write(f"made the team key {path} (mode 600): it signs the team's messages\n")
     return path
 
 

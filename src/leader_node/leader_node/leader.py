@@ -14,7 +14,7 @@ from hrl_search_msgs.msg import Assignment, BlockStatus, Heartbeat, TeamState
 from hrl_search_ros.auth import ReplayGuard
 from hrl_search_ros.qos import EVENTS, HEARTBEATS, LATCHED
 from hrl_search_ros.runner import (
-    building_from_parameter, run_node, TEAM_KEY_DESCRIPTION, team_auth_from_parameter)
+    building_from_parameter, run_node, team_auth_from_parameter, TEAM_KEY_DESCRIPTION)
 from hrl_search_ros.stamps import time_to_seconds
 from hrl_search_ros.subscriptions import subscribe_with_history
 from hrl_search_ros.validation import DropCounter, MalformedMessage
@@ -234,7 +234,7 @@ class LeaderNode(Node):
             self._publish_team_state()
 
     def _seal(self, message: Assignment) -> Assignment:
-        """Number an order and sign it if the team authenticates (members refuse replays)."""
+        """Give an order its sequence number and, if the team authenticates, its mac."""
         message.sequence = self._order_sequence
         self._order_sequence += 1
         return message if self._auth is None else self._auth.sign(message)

@@ -17,8 +17,8 @@ from hrl_search_msgs.msg import Assignment, BlockStatus, Heartbeat, MoveCommand,
 from hrl_search_ros.auth import ReplayGuard
 from hrl_search_ros.qos import CAMERA, COMMANDS, heartbeat_publisher, LATEST, REPORTS
 from hrl_search_ros.runner import (
-    building_from_parameter, robot_of_building, run_node, StartupError, TEAM_KEY_DESCRIPTION,
-    team_auth_from_parameter)
+    building_from_parameter, robot_of_building, run_node, StartupError, team_auth_from_parameter,
+    TEAM_KEY_DESCRIPTION)
 from hrl_search_ros.stamps import time_to_seconds
 from hrl_search_ros.validation import DropCounter, MalformedMessage
 from member_node.classifier import classify
