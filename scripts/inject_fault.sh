@@ -10,6 +10,10 @@
 #   sensor       the sim makes the robot's camera send noise
 #   destroy      the sim destroys the robot (its battery reads present = false)
 #   leader-kill  SIGKILL the leader process (ROBOT is ignored; give any name, e.g. -)
+#   cut-link / restore-link
+#                take the robot's network link down / up: the robot runs in a network
+#                namespace whose name ends in -ROBOT (e.g. hrl-1a2b3c-member_2, as
+#                tests/test_netns_system.py makes them) with its link named eth0 (needs root)
 # A member process is found by its namespace argument (__ns:=[NAMESPACE]/ROBOT) among the
 # processes on this shell's ROS_DOMAIN_ID (0 if unset); the sim's
 # service is [NAMESPACE]/sim/inject_fault. Restart a killed node with scripts/run_node.sh.
@@ -50,6 +54,26 @@ signal_member() {
   echo "sent SIG$1 to $robot (pid $pid)"
 }
 
+# netns_of: the one network namespace named *-ROBOT.
+netns_of() {
+  local spaces
+  spaces=$(ip netns list 2>/dev/null | awk '{ print $1 }' | grep -E -- "-${robot}\$" || true)
+  if [[ -z $spaces ]]; then
+    echo "inject_fault.sh: no network namespace named *-$robot (see --help)" >&2; exit 1
+  fi
+  if [[ $(wc -w <<<"$spaces") -gt 1 ]]; then
+    echo "inject_fault.sh: several network namespaces for $robot: $(echo $spaces)" >&2; exit 1
+  fi
+  echo "$spaces"
+}
+
+set_link() {
+  local space
+  space=$(netns_of)
+  ip netns exec "$space" ip link set eth0 "$1"
+  echo "link eth0 of $robot (network namespace $space) is $1"
+}
+
 case "$kind" in
   kill) signal_member KILL ;;
   freeze) signal_member STOP ;;
@@ -59,6 +83,8 @@ case "$kind" in
     [[ -n $ns ]] && pattern="lib/leader_node/leader .*__ns:=${ns}( |$)"
     pid=$(pid_of "$pattern" leader)
     kill -KILL "$pid"; echo "sent SIGKILL to the leader (pid $pid)" ;;
+  cut-link) set_link down ;;
+  restore-link) set_link up ;;
   drain | sensor | destroy)
     source "$(dirname "$0")/lib/env.sh"
     exec "$HRL_ROOT/ros_ws/install/hrl_search_tools/lib/hrl_search_tools/inject_fault" \

@@ -1,0 +1,136 @@
+"""
+System test over a real network stack: the leader and each member in its own network namespace.
+
+The test makes one namespace per node, ``hrl-<run>-<node>``, each with a veth pair whose
+inside end is ``eth0`` (10.77.0.x/24) and whose outside end is on a bridge in the namespace
+``hrl-<run>-hub``; it removes them all at the end, whatever happens. DDS discovers across the
+bridge (``ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET``, multicast). The leader's namespace also
+runs a /clock publisher (the sim's host, without the frames: heartbeats are enough to find a
+robot gone). ``scripts/inject_fault.sh member_2 cut-link`` takes member_2's ``eth0`` down (it
+finds the namespace by the name's ``-member_2`` ending); the leader must put it on standby
+within the heartbeat timeout plus one period of sim time, and after ``restore-link`` hear it
+again and give it work. Needs root and ``ip`` (iproute2).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+import os
+from pathlib import Path
+import re
+import secrets
+import shutil
+import subprocess
+import sys
+import time
+
+from harness import executable, Processes, SCRIPTS, SUPPORT
+from hrl_search_core.building import load_building
+from hrl_search_core.member import MemberMDP
+from hrl_search_core.policy_cache import default_cache_dir, member_values
+import pytest
+
+pytestmark = [pytest.mark.system, pytest.mark.skipif(
+    os.geteuid() != 0 or shutil.which('ip') is None,
+    reason='network namespaces need root and ip (iproute2)')]
+
+HEARTBEAT_TIMEOUT_S = 2.0
+HEARTBEAT_PERIOD_S = 0.5
+CLOCK_TICK_S = 0.04  # the clock publisher's sim-time step at rate 2
+NODES = ('leader', 'member_1', 'member_2')
+
+
+def _ip(*args: str) -> None:
+    subprocess.run(['ip', *args], check=True, capture_output=True)
+
+
+@pytest.fixture
+def netns() -> Iterator[dict[str, str]]:
+    """Yield node -> namespace, all bridged; every namespace is removed at the end."""
+    run = secrets.token_hex(3)
+    hub = f'hrl-{run}-hub'
+    spaces = {node: f'hrl-{run}-{node}' for node in NODES}
+    made: list[str] = []
+    try:
+        for name in (hub, *spaces.values()):
+            _ip('netns', 'add', name)
+            made.append(name)
+            _ip('-n', name, 'link', 'set', 'lo', 'up')
+        _ip('-n', hub, 'link', 'add', 'br0', 'type', 'bridge')
+        _ip('-n', hub, 'link', 'set', 'br0', 'up')
+        for index, (node, space) in enumerate(spaces.items()):
+            outside = f'v{run}{index}'
+            _ip('-n', hub, 'link', 'add', outside, 'type', 'veth', 'peer', 'name', 'eth0',
+                'netns', space)
+            _ip('-n', hub, 'link', 'set', outside, 'master', 'br0', 'up')
+            _ip('-n', space, 'addr', 'add', f'10.77.0.{index + 1}/24', 'dev', 'eth0')
+            _ip('-n', space, 'link', 'set', 'eth0', 'up', 'multicast', 'on')
+            # DDS discovery multicasts: route it out of eth0 (there is no default route)
+            _ip('-n', space, 'route', 'add', '224.0.0.0/4', 'dev', 'eth0')
+        yield spaces
+    finally:
+        for name in made:  # deleting a namespace deletes the veth ends inside it
+            subprocess.run(['ip', 'netns', 'del', name], capture_output=True)
+
+
+def _in(space: str, command: list[str]) -> list[str]:
+    return ['ip', 'netns', 'exec', space, *command]
+
+
+def _lines(log: str, pattern: str) -> list[re.Match[str]]:
+    return [m for m in (re.search(pattern, line) for line in log.splitlines()) if m]
+
+
+def _wait(condition: object, timeout_s: float) -> bool:
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        if condition():  # type: ignore[operator]
+            return True
+        time.sleep(0.2)
+    return bool(condition())  # type: ignore[operator]
+
+
+def test_a_cut_link_is_detected_in_time_and_a_restored_one_recovers(
+        processes: Processes, netns: dict[str, str], tmp_path: Path,
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv('ROS_AUTOMATIC_DISCOVERY_RANGE', 'SUBNET')
+    building = load_building()
+    cache = default_cache_dir()
+    member_values(MemberMDP(building), cache_dir=cache)  # solved once, before the members
+    timed = ['-p', 'use_sim_time:=true']
+    processes.start('clock', _in(netns['leader'], [sys.executable,
+                                                   str(SUPPORT / 'clock.py'), '2.0']))
+    leader = processes.start('leader', _in(netns['leader'], [
+        executable('leader_node', 'leader'), '--ros-args', *timed]))
+    for name in ('member_1', 'member_2'):
+        processes.start(name, _in(netns[name], [
+            executable('member_node', 'member'), '--ros-args', '-r', f'__ns:=/{name}', *timed,
+            '-p', 'camera_timeout:=600.0', '-p', f'cache_dir:={cache}',
+            '-p', f'qtable_dir:={tmp_path}']))
+
+    def ordered(robot: str, reason: str) -> list[re.Match[str]]:
+        return _lines(processes.log(leader), rf'\] \[leader\]: {robot}: (partition \d+|standby)'
+                                             rf' \({reason}: ([^)]*)\)')
+
+    try:
+        # heard across the bridge: both members get their first order from the leader
+        assert _wait(lambda: ordered('member_1', 'initial') and ordered('member_2', 'initial'),
+                     120.0), processes.log(leader)
+        time.sleep(3.0)  # a few heartbeats on the wire
+        assert not ordered('member_2', 'heartbeat_lost'), processes.log(leader)
+        cut = subprocess.run([str(SCRIPTS / 'inject_fault.sh'), 'member_2', 'cut-link'],
+                             capture_output=True, text=True)
+        assert cut.returncode == 0 and 'down' in cut.stdout, cut.stdout + cut.stderr
+        assert _wait(lambda: ordered('member_2', 'heartbeat_lost'), 30.0), processes.log(leader)
+        silence = ordered('member_2', 'heartbeat_lost')[0].group(2)
+        silent_s = float(re.search(r'no heartbeat for ([\d.]+) s', silence).group(1))
+        assert silent_s <= HEARTBEAT_TIMEOUT_S + HEARTBEAT_PERIOD_S + CLOCK_TICK_S, silence
+        assert not ordered('member_1', 'heartbeat_lost'), processes.log(leader)
+
+        restore = subprocess.run([str(SCRIPTS / 'inject_fault.sh'), 'member_2', 'restore-link'],
+                                 capture_output=True, text=True)
+        assert restore.returncode == 0 and 'up' in restore.stdout, restore.stdout + restore.stderr
+        assert _wait(lambda: ordered('member_2', 'recovered'), 60.0), processes.log(leader)
+        assert ordered('member_2', 'recovered')[0].group(1).startswith('partition')
+    finally:
+        processes.stop_all()  # before the namespaces go
