@@ -3,7 +3,8 @@
 #
 #   scripts/setup.sh [--force] [--quiet]
 #
-# 1. Debian packages (cmake, a C/C++ compiler, git) via apt-get, only if missing.
+# 1. Debian packages (cmake, a C/C++ compiler, git; iproute2 for the network-namespace test)
+#    via apt-get, only if missing.
 # 2. A virtual environment in ros_ws/venv with the pinned packages of ros_ws/requirements.txt:
 #    ROS 2 Jazzy from the ros-jazzy-* wheels, colcon, pybullet, OpenCV, numpy, test tools.
 #    With a real ROS 2 Jazzy install (/opt/ros/jazzy, or ROS_DISTRO=jazzy sourced), the venv
@@ -58,6 +59,7 @@ install_debian_packages() {
   command -v g++ >/dev/null || missing+=(g++)
   command -v make >/dev/null || missing+=(make)
   command -v git >/dev/null || missing+=(git)
+  command -v ip >/dev/null || missing+=(iproute2)  # tests/test_netns_system.py
   ((${#missing[@]})) || return 0
   say "installing Debian packages: ${missing[*]}"
   local sudo=()

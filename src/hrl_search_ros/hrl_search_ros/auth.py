@@ -115,9 +115,11 @@ class ReplayGuard:
     """
     Per sender, accept only messages newer than the last accepted one.
 
-    A message is a duplicate or a replay when neither its sequence nor its stamp is newer
-    than the sender's last accepted message. A restarted sender begins again at sequence 0
-    with newer stamps and is accepted.
+    A sender's stamps only grow (one sim clock), and its sequence grows with them: a message
+    whose (stamp, sequence) is not after the last accepted one's is a duplicate or a replay,
+    also one captured before the sender restarted with a sequence the restarted sender has
+    not reached yet. A restarted sender begins again at sequence 0 with newer stamps and is
+    accepted.
     """
 
     def __init__(self) -> None:
@@ -131,7 +133,7 @@ class ReplayGuard:
         :raises MalformedMessage: naming ``sequence``.
         """
         last = self._last.get(sender)
-        if last is not None and sequence <= last[0] and stamp_s <= last[1]:
+        if last is not None and (stamp_s, sequence) <= (last[1], last[0]):
             raise MalformedMessage('sequence', f'{sequence} at {stamp_s:.2f} s repeats or '
                                    f'precedes {last[0]} at {last[1]:.2f} s')
 

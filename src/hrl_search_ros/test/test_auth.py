@@ -70,7 +70,7 @@ def test_replays_and_duplicates_are_dropped_a_restarted_sender_is_not():
     guard = ReplayGuard()
     guard.check('member_1', 5, 10.0)
     guard.accept('member_1', 5, 10.0)
-    for sequence, stamp in ((5, 10.0), (4, 9.5), (5, 9.0)):
+    for sequence, stamp in ((5, 10.0), (4, 9.5), (5, 9.0), (900, 9.0)):  # 900: before a restart
         with pytest.raises(MalformedMessage) as caught:
             guard.check('member_1', sequence, stamp)
         assert caught.value.field == 'sequence'
