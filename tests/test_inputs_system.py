@@ -205,6 +205,10 @@ def test_a_member_takes_default_publishers_and_survives_bad_input(
     (['hrl_search_sim', 'sim', '-p', 'building_file:=/no/such.yaml'], 'building_file'),
     (['leader_node', 'leader', '--params-file', '/no/such/params.yaml'], 'params.yaml'),
     (['leader_node', 'leader', '-p', 'heartbeat_timeout:=two'], 'heartbeat_timeout'),
+    # a world-readable key file (any such file: the mode is checked before the content)
+    (['leader_node', 'leader', '-p', 'team_key_file:=/etc/hostname'], 'chmod 600'),
+    (['member_node', 'member', '-r', '__ns:=/member_1', '-p', 'team_key_file:=/etc/hostname'],
+     'chmod 600'),
 ])
 def test_a_bad_configuration_is_one_line_and_exit_code_2(
         ros_domain: int, tmp_path: Path, command: list[str], named: str) -> None:

@@ -11,3 +11,4 @@
     policy_dwell: 10.0        # a robot keeps a policy order at least this long [s, sim time]
     policy: q_learning        # q_learning (eq. 8 trained on the leader MDP) or mdp (value iteration) (read-only)
     cache_dir: ""             # folder of cached policies; "" = $XDG_CACHE_HOME/hrl_search (read-only)
+    team_key_file: ""         # team key (mode 600) signing heartbeats, block reports and orders; "" = no authentication (read-only)

@@ -19,3 +19,4 @@
     qtable_dir: ""            # folder of <robot>.npz; "" = <cache_dir>/qtables/<building name> (read-only)
     qtable_save_period: 30.0  # save the Q-table this often, and on shutdown [s, sim time] (read-only)
     seed: 0                   # seed of exploration (read-only)
+    team_key_file: ""         # team key (mode 600) signing heartbeats, block reports and orders; "" = no authentication (read-only)
