@@ -28,6 +28,8 @@ from harness import executable, Processes, SCRIPTS, SUPPORT
 from hrl_search_core.building import load_building
 from hrl_search_core.member import MemberMDP
 from hrl_search_core.policy_cache import default_cache_dir, member_values
+from hrl_search_core.team import order_source
+from hrl_search_core.vocabulary import Reason
 import pytest
 
 pytestmark = [pytest.mark.system, pytest.mark.skipif(
@@ -108,29 +110,29 @@ def test_a_cut_link_is_detected_in_time_and_a_restored_one_recovers(
             '-p', 'camera_timeout:=600.0', '-p', f'cache_dir:={cache}',
             '-p', f'qtable_dir:={tmp_path}']))
 
-    def ordered(robot: str, reason: str) -> list[re.Match[str]]:
+    def ordered(robot: str, reason: Reason) -> list[re.Match[str]]:
         return _lines(processes.log(leader), rf'\] \[leader\]: {robot}: (partition \d+|standby)'
-                                             rf' \({reason}: ([^)]*)\)')
+                                             rf' \({re.escape(order_source(reason))}: ([^)]*)\)')
 
     try:
         # heard across the bridge: both members get their first order from the leader
-        assert _wait(lambda: ordered('member_1', 'initial') and ordered('member_2', 'initial'),
+        assert _wait(lambda: ordered('member_1', Reason.INITIAL) and ordered('member_2', Reason.INITIAL),
                      120.0), processes.log(leader)
         time.sleep(3.0)  # a few heartbeats on the wire
-        assert not ordered('member_2', 'heartbeat_lost'), processes.log(leader)
+        assert not ordered('member_2', Reason.HEARTBEAT_LOST), processes.log(leader)
         cut = subprocess.run([str(SCRIPTS / 'inject_fault.sh'), 'member_2', 'cut-link'],
                              capture_output=True, text=True)
         assert cut.returncode == 0 and 'down' in cut.stdout, cut.stdout + cut.stderr
-        assert _wait(lambda: ordered('member_2', 'heartbeat_lost'), 30.0), processes.log(leader)
-        silence = ordered('member_2', 'heartbeat_lost')[0].group(2)
+        assert _wait(lambda: ordered('member_2', Reason.HEARTBEAT_LOST), 30.0), processes.log(leader)
+        silence = ordered('member_2', Reason.HEARTBEAT_LOST)[0].group(2)
         silent_s = float(re.search(r'no heartbeat for ([\d.]+) s', silence).group(1))
         assert silent_s <= HEARTBEAT_TIMEOUT_S + HEARTBEAT_PERIOD_S + CLOCK_TICK_S, silence
-        assert not ordered('member_1', 'heartbeat_lost'), processes.log(leader)
+        assert not ordered('member_1', Reason.HEARTBEAT_LOST), processes.log(leader)
 
         restore = subprocess.run([str(SCRIPTS / 'inject_fault.sh'), 'member_2', 'restore-link'],
                                  capture_output=True, text=True)
         assert restore.returncode == 0 and 'up' in restore.stdout, restore.stdout + restore.stderr
-        assert _wait(lambda: ordered('member_2', 'recovered'), 60.0), processes.log(leader)
-        assert ordered('member_2', 'recovered')[0].group(1).startswith('partition')
+        assert _wait(lambda: ordered('member_2', Reason.RECOVERED), 60.0), processes.log(leader)
+        assert ordered('member_2', Reason.RECOVERED)[0].group(1).startswith('partition')
     finally:
         processes.stop_all()  # before the namespaces go

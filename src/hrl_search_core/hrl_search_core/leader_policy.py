@@ -6,13 +6,15 @@ The leader node calls :meth:`LeaderPolicy.decide` every decision period. The sta
 best one by the policy's Q-table among those that can be carried out (a failed robot
 cannot be assigned, a robot already in a partition is not assigned to it again, and one
 on standby is not put on standby again), so the policy never stalls on an impossible
-order; NOOP is always possible. While goals remain, an action that would take the last
-working robot out of a partition is not possible either: the leader's other rule
-(:meth:`Team.cover_orphans`) would send a robot back, and the two would undo each other
-every decision. And a robot the policy has just ordered keeps that order for
-``dwell_s`` of sim time: a Q-table learned from samples is noisy, and where two
-assignments are nearly tied it would send a robot back and forth every decision
-(seen on the larger building) before it could drive anywhere.
+order; NOOP is always possible. Nothing else is masked: which partition keeps a searcher
+is the model's to say (the live team's model, :mod:`hrl_search_core.leader_extension`,
+penalises an open goal whose likely partition has none). A robot the policy has just
+ordered keeps that order for ``dwell_s`` of sim time: a Q-table learned from samples is
+noisy, and where two assignments are nearly tied it would send a robot back and forth
+every decision (seen on the larger building) before it could drive anywhere. The dwell
+holds only while the team is as it was when the order was given: once a robot fails or
+recovers (A) or a goal is achieved (G), every order may change at once (a lost searcher's
+partition is not left empty for the rest of a dwell).
 """
 
 from __future__ import annotations
@@ -47,8 +49,8 @@ class LeaderPolicy:
         self.mdp = mdp
         self.q = q
         self.dwell_s = dwell_s
-        self._ordered_at: dict[str, float] = {}
-        """Robot -> sim time of its last policy order."""
+        self._ordered_at: dict[str, tuple[float, tuple[int, ...], tuple[int, ...]]] = {}
+        """Robot -> (sim time, A, G) of its last policy order."""
 
     def state(self, team: Team) -> LeaderState:
         """
@@ -70,19 +72,23 @@ class LeaderPolicy:
         r = self.mdp.n_partitions
         mask = np.zeros(self.mdp.n_actions, dtype=bool)
         mask[self.mdp.noop] = True
-        searching = not all(team.goal_achieved)
+        state = self.state(team)
         for i, robot in enumerate(team.robots.values()):
             if robot.failed or robot.mode is RobotMode.UNKNOWN:
                 continue
-            if now_s - self._ordered_at.get(robot.name, -math.inf) < self.dwell_s:
+            if self._dwelling(robot.name, now_s, state):
                 continue
             working = robot.mode is RobotMode.WORKING
-            needed = searching and working and team.working_in(robot.partition) == [robot.name]
             for j in range(r):
-                mask[self.mdp.assign_actions[i, j]] = ((not working or robot.partition != j + 1)
-                                                       and not needed)
-            mask[self.mdp.standby_actions[i]] = working and not needed
+                mask[self.mdp.assign_actions[i, j]] = not working or robot.partition != j + 1
+            mask[self.mdp.standby_actions[i]] = working
         return mask
+
+    def _dwelling(self, name: str, now_s: float, state: LeaderState) -> bool:
+        """Return True while ``name`` keeps its last policy order (dwell, same A and G)."""
+        at, working, goals = self._ordered_at.get(name, (-math.inf, (), ()))
+        return (now_s - at < self.dwell_s and working == state.working
+                and goals == state.goals)
 
     def decide(self, team: Team, now_s: float) -> tuple[int, list[Order]]:
         """
@@ -93,8 +99,8 @@ class LeaderPolicy:
         :param now_s: sim time of the decision [s].
         :return: (the action, 0-based; the orders it gives, none for NOOP).
         """
-        values = np.where(self.possible(team, now_s),
-                          self.q[self.mdp.encode(self.state(team))], -np.inf)
+        state = self.state(team)
+        values = np.where(self.possible(team, now_s), self.q[self.mdp.encode(state)], -np.inf)
         action = int(greedy_actions(values[np.newaxis, :])[0])
         kind, agent, partition = self.mdp.decode_action(action)
         names = list(team.robots)
@@ -102,10 +108,10 @@ class LeaderPolicy:
         if kind is ActionKind.ASSIGN:
             name = names[agent]
             team.assign(name, partition + 1)
-            self._ordered_at[name] = now_s
+            self._ordered_at[name] = (now_s, state.working, state.goals)
             return action, [Order(name, partition + 1, False, Reason.POLICY, detail)]
         if kind is ActionKind.STANDBY:
             name = names[agent]
-            self._ordered_at[name] = now_s
+            self._ordered_at[name] = (now_s, state.working, state.goals)
             return action, [team.stand_by(name, detail)]
         return action, []
