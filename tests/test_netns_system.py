@@ -116,14 +116,15 @@ def test_a_cut_link_is_detected_in_time_and_a_restored_one_recovers(
 
     try:
         # heard across the bridge: both members get their first order from the leader
-        assert _wait(lambda: ordered('member_1', Reason.INITIAL) and ordered('member_2', Reason.INITIAL),
+        assert _wait(lambda: all(ordered(m, Reason.INITIAL) for m in ('member_1', 'member_2')),
                      120.0), processes.log(leader)
         time.sleep(3.0)  # a few heartbeats on the wire
         assert not ordered('member_2', Reason.HEARTBEAT_LOST), processes.log(leader)
         cut = subprocess.run([str(SCRIPTS / 'inject_fault.sh'), 'member_2', 'cut-link'],
                              capture_output=True, text=True)
         assert cut.returncode == 0 and 'down' in cut.stdout, cut.stdout + cut.stderr
-        assert _wait(lambda: ordered('member_2', Reason.HEARTBEAT_LOST), 30.0), processes.log(leader)
+        assert _wait(lambda: ordered('member_2', Reason.HEARTBEAT_LOST), 30.0), (
+            processes.log(leader))
         silence = ordered('member_2', Reason.HEARTBEAT_LOST)[0].group(2)
         silent_s = float(re.search(r'no heartbeat for ([\d.]+) s', silence).group(1))
         assert silent_s <= HEARTBEAT_TIMEOUT_S + HEARTBEAT_PERIOD_S + CLOCK_TICK_S, silence
