@@ -90,6 +90,19 @@ class LeaderPolicy:
         return (now_s - at < self.dwell_s and working == state.working
                 and goals == state.goals)
 
+    def keep(self, team: Team, name: str, now_s: float) -> None:
+        """
+        Start ``name``'s dwell as if its current order had just been given.
+
+        A restarted leader adopts each robot's order from its heartbeat; the order came from
+        the policy of the leader before it, so the same dwell protects it from being undone
+        at once: a restarted leader gives no order that contradicts its predecessor.
+
+        :param now_s: sim time of the adoption [s].
+        """
+        state = self.state(team)
+        self._ordered_at[name] = (now_s, state.working, state.goals)
+
     def decide(self, team: Team, now_s: float) -> tuple[int, list[Order]]:
         """
         Pick the best possible action for the team's state and carry it out on ``team``.

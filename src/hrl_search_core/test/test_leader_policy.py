@@ -94,3 +94,12 @@ def test_a_failure_or_a_goal_lifts_the_dwell() -> None:
     assert not policy.possible(team, 3.0)[1]  # dwelling again
     team.block_report((2, 4), BlockStatus.FRIENDLY, 0.9, True)  # G changed
     assert policy.possible(team, 3.0)[1]
+
+
+def test_an_adopted_order_is_kept_for_the_dwell_time() -> None:
+    team = team_heard()
+    policy = LeaderPolicy(MDP, policy_preferring(1).q, dwell_s=10.0)  # agent 1 -> partition 2
+    policy.keep(team, 'member_1', 5.0)  # a restarted leader adopted member_1's order
+    assert not policy.possible(team, 14.9)[1]
+    assert policy.decide(team, 14.9)[0] != 1
+    assert policy.decide(team, 15.0)[0] == 1

@@ -209,6 +209,8 @@ class LeaderNode(Node):
         if self._team.adopt(robot, beat.assigned_partition, beat.standby):
             self.get_logger().info(f'{robot}: adopted partition {beat.assigned_partition}'
                                    f'{" (standby)" if beat.standby else ""} from its heartbeat')
+            if self._policy is not None:
+                self._policy.keep(self._team, robot, now_s)
         order = self._team.heartbeat(robot, now_s, beat.health, beat.energy, beat.position)
         if order is not None:
             self._send([order])
