@@ -106,3 +106,12 @@ def test_an_order_tied_with_noop_is_not_given() -> None:
     assert LeaderPolicy(MDP, q, switch_rtol=0.1).decide(team_heard(), 0.0) == (MDP.noop, [])
     with pytest.raises(ValueError, match='switch_rtol'):
         LeaderPolicy(MDP, q, switch_rtol=-1.0)
+
+
+def test_an_adopted_order_is_kept_for_the_dwell_time() -> None:
+    team = team_heard()
+    policy = LeaderPolicy(MDP, policy_preferring(1).q, dwell_s=10.0)  # agent 1 -> partition 2
+    policy.keep(team, 'member_1', 5.0)  # a restarted leader adopted member_1's order
+    assert not policy.possible(team, 14.9)[1]
+    assert policy.decide(team, 14.9)[0] != 1
+    assert policy.decide(team, 15.0)[0] == 1
