@@ -18,9 +18,6 @@ import subprocess
 import time
 from typing import Any
 
-from fuzz import (
-    bad_assignment, bad_battery, bad_block_status, bad_heartbeat, bad_image, bad_move,
-    bad_team_state)
 from harness import executable, Processes
 from hrl_search_core.building import load_building
 from hrl_search_core.member import MemberMDP
@@ -30,6 +27,7 @@ from hrl_search_core.qtable_io import (
 from hrl_search_msgs.msg import (
     Assignment, BlockStatus, GroundTruth, Heartbeat, MoveCommand, RobotState, TeamState)
 from hrl_search_msgs.srv import InjectFault
+from hrl_search_tools.fuzz import fuzz_publishers, RATE_HZ
 import numpy as np
 import pytest
 import rclpy
@@ -281,24 +279,6 @@ def test_a_restarted_leader_adopts_the_team_and_fails_no_live_member(
 
 
 FUZZ_S = 20.0
-RATE_HZ = 150.0
-"""Fuzz messages per second over all topics (camera frames are a small share of them)."""
-
-
-def fuzz_publishers(node: Node, robot: str, rng: random.Random
-                    ) -> list[tuple[Any, Callable[[], Any], float]]:
-    """Return (publisher, make a bad message, weight) for each topic of ``robot``."""
-    def pub(kind: type, topic: str) -> Any:
-        return node.create_publisher(kind, f'/{robot}/{topic}', 10)
-
-    return [
-        (pub(Heartbeat, 'heartbeat'), lambda: bad_heartbeat(rng, robot), 3.0),
-        (pub(BlockStatus, 'block_status'), lambda: bad_block_status(rng, robot), 2.0),
-        (pub(BatteryState, 'battery'), lambda: bad_battery(rng), 2.0),
-        (pub(Assignment, 'assignment'), lambda: bad_assignment(rng, robot), 2.0),
-        (pub(TeamState, 'team_state'), lambda: bad_team_state(rng), 2.0),
-        (pub(Image, 'camera/image_raw'), lambda: bad_image(rng), 0.2),
-        (pub(MoveCommand, 'cmd_move'), lambda: bad_move(rng, robot), 2.0)]
 
 
 def test_malformed_messages_on_every_topic_kill_no_node(

@@ -224,21 +224,28 @@ class StatusDisplay:
 
 
 def team_processes(building: Building, options: argparse.Namespace, building_file: str,
-                   cache_dir: Path, run_dir: Path) -> list[TeamProcess]:
-    """Return the sim, leader and member processes for the building."""
+                   cache_dir: Path, run_dir: Path, ns: str = '',
+                   qtables: Path | None = None) -> list[TeamProcess]:
+    """
+    Return the sim, leader and member processes for the building.
+
+    :param ns: the team's namespace ('' = the root, else e.g. '/team_a'; /clock remapped).
+    :param qtables: the members' Q-table folder (default: the cache's, per building).
+    """
     common = ['-p', f'building_file:={building_file}']
-    timed = [*common, '-p', 'use_sim_time:=true']
+    timed = [*common, '-p', 'use_sim_time:=true', *(['-r', f'/clock:={ns}/clock'] if ns else [])]
+    team = ['-r', f'__ns:={ns}'] if ns else []
     processes = [
-        TeamProcess('sim', [executable('hrl_search_sim', 'sim'), '--ros-args', *common,
+        TeamProcess('sim', [executable('hrl_search_sim', 'sim'), '--ros-args', *team, *common,
                             '-p', f'seed:={options.seed}',
                             '-p', f'real_time_factor:={options.real_time_factor}'],
                     run_dir / 'sim.log'),
-        TeamProcess('leader', [executable('leader_node', 'leader'), '--ros-args', *timed,
+        TeamProcess('leader', [executable('leader_node', 'leader'), '--ros-args', *team, *timed,
                                '-p', f'cache_dir:={cache_dir}'], run_dir / 'leader.log')]
-    qtables = cache_dir / 'qtables' / building.name
+    qtables = qtables or cache_dir / 'qtables' / building.name
     for name in building.robot_names:
         processes.append(TeamProcess(
-            name, [executable('member_node', 'member'), '--ros-args', '-r', f'__ns:=/{name}',
+            name, [executable('member_node', 'member'), '--ros-args', '-r', f'__ns:={ns}/{name}',
                    *timed, '-p', f'seed:={options.seed}', '-p', f'cache_dir:={cache_dir}',
                    '-p', f'qtable_dir:={qtables}'], run_dir / f'{name}.log'))
     return processes
@@ -259,16 +266,24 @@ def truth_of(building: Building, message: GroundTruth, sim_time_s: float) -> Tru
 class MissionObserver(Node):
     """Listen to the mission (ground truth, reports, orders) and fill a MissionLog."""
 
-    def __init__(self, building: Building, context: Context) -> None:
+    def __init__(self, building: Building, context: Context, ns: str = '') -> None:
+        """
+        Subscribe to the team's topics.
+
+        :param ns: the team's namespace ('' = the root); the context's arguments remap
+            /clock to the team's clock.
+        """
         super().__init__('mission', context=context,
                          parameter_overrides=[Parameter('use_sim_time', value=True)])
         self.building = building
         self.log = MissionLog(building)
-        self.create_subscription(GroundTruth, '/sim/ground_truth', self._on_truth, LATCHED)
+        self.create_subscription(GroundTruth, f'{ns}/sim/ground_truth', self._on_truth,
+                                 LATCHED)
         for name in building.robot_names:
-            self.create_subscription(BlockStatus, f'/{name}/block_status', self._on_report,
-                                     REPORTS)
-            self.create_subscription(Assignment, f'/{name}/assignment', self._on_order, ORDERS)
+            self.create_subscription(BlockStatus, f'{ns}/{name}/block_status',
+                                     self._on_report, REPORTS)
+            self.create_subscription(Assignment, f'{ns}/{name}/assignment', self._on_order,
+                                     ORDERS)
 
     def sim_time_s(self) -> float:
         """Return the current sim time [s]."""

@@ -1,5 +1,7 @@
 """
-Malformed messages for the fuzz test: each is bad in at least one field.
+Malformed messages for the live fuzz: each is bad in at least one field.
+
+Used by the fuzz system test and by ``scripts/bench.sh faults``.
 
 A well-formed message from a stranger would be an intruder (issue 12 item 6), not bad input,
 so every message made here must be refused by the receiving node's checks.
@@ -7,15 +9,20 @@ so every message made here must be refused by the receiving node's checks.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 import math
 import random
+from typing import Any
 
 from builtin_interfaces.msg import Time
 from hrl_search_msgs.msg import (
     Assignment, BlockStatus, Heartbeat, MoveCommand, RobotState, TeamState)
 from sensor_msgs.msg import BatteryState, Image
+from rclpy.node import Node
 from std_msgs.msg import Header
 
+RATE_HZ = 150.0
+"""Fuzz messages per second over all topics (camera frames are a small share of them)."""
 NAMES = ['member_1', 'member_2', 'member_3']
 
 
@@ -25,6 +32,7 @@ def _now(rng: random.Random) -> Header:
 
 
 def bad_heartbeat(rng: random.Random, robot: str) -> Heartbeat:
+    """Return a heartbeat of ``robot`` that its receiver must drop."""
     good = Heartbeat(header=_now(rng), robot_name=robot, health=1, energy=0.5)
     return rng.choice([
         lambda: Heartbeat(),
@@ -43,6 +51,7 @@ def bad_heartbeat(rng: random.Random, robot: str) -> Heartbeat:
 
 
 def bad_block_status(rng: random.Random, robot: str) -> BlockStatus:
+    """Return a block report of ``robot`` that the leader must drop."""
     return rng.choice([
         lambda: BlockStatus(),
         lambda: BlockStatus(robot_name=robot, partition=rng.randrange(3, 99), block=1,
@@ -57,11 +66,13 @@ def bad_block_status(rng: random.Random, robot: str) -> BlockStatus:
 
 
 def bad_battery(rng: random.Random) -> BatteryState:
+    """Return a battery reading that the member must drop."""
     return BatteryState(percentage=rng.choice([math.nan, -0.5, 3.0, math.inf]),
                         present=rng.random() < 0.5)
 
 
 def bad_assignment(rng: random.Random, robot: str) -> Assignment:
+    """Return an order for ``robot`` that the member must drop."""
     return rng.choice([
         lambda: Assignment(robot_name=robot, partition=rng.randrange(3, 60_000)),
         lambda: Assignment(robot_name=robot, partition=1, mode=rng.randrange(2, 256)),
@@ -73,6 +84,7 @@ def bad_assignment(rng: random.Random, robot: str) -> Assignment:
 
 
 def bad_team_state(rng: random.Random) -> TeamState:
+    """Return a team state that every member must drop."""
     robots = [RobotState(robot_name=rng.choice(NAMES + ['ghost']), state=rng.randrange(4),
                          partition=rng.randrange(5)) for _ in range(rng.randrange(5))]
     return rng.choice([
@@ -87,6 +99,7 @@ def bad_team_state(rng: random.Random) -> TeamState:
 
 
 def bad_image(rng: random.Random) -> Image:
+    """Return a camera frame that the member must drop."""
     width, height = rng.randrange(0, 9000), rng.randrange(0, 9000)
     return rng.choice([
         lambda: Image(),
@@ -101,9 +114,30 @@ def bad_image(rng: random.Random) -> Image:
 
 
 def bad_move(rng: random.Random, robot: str) -> MoveCommand:
+    """Return a move command for ``robot`` that the sim must drop."""
     return rng.choice([
         lambda: MoveCommand(robot_name=robot, action=rng.choice([0, 6, 200])),
         lambda: MoveCommand(robot_name=robot + 'x', action=5),
         lambda: MoveCommand(header=Header(stamp=Time(sec=2_000_000_000)), robot_name=robot,
                             action=5),
     ])()
+
+
+def fuzz_publishers(node: Node, robot: str, rng: random.Random, ns: str = ''
+                    ) -> list[tuple[Any, Callable[[], Any], float]]:
+    """
+    Return (publisher, make a bad message, weight) for each topic ``robot`` subscribes to.
+
+    :param ns: the team's namespace ('' or e.g. '/team_a').
+    """
+    def pub(kind: type, topic: str) -> Any:
+        return node.create_publisher(kind, f'{ns}/{robot}/{topic}', 10)
+
+    return [
+        (pub(Heartbeat, 'heartbeat'), lambda: bad_heartbeat(rng, robot), 3.0),
+        (pub(BlockStatus, 'block_status'), lambda: bad_block_status(rng, robot), 2.0),
+        (pub(BatteryState, 'battery'), lambda: bad_battery(rng), 2.0),
+        (pub(Assignment, 'assignment'), lambda: bad_assignment(rng, robot), 2.0),
+        (pub(TeamState, 'team_state'), lambda: bad_team_state(rng), 2.0),
+        (pub(Image, 'camera/image_raw'), lambda: bad_image(rng), 0.2),
+        (pub(MoveCommand, 'cmd_move'), lambda: bad_move(rng, robot), 2.0)]
