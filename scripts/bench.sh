@@ -4,6 +4,9 @@
 #   scripts/bench.sh mission [--missions N] [--building FILE] [--policy NAME ...] [--draw]
 #                                       headless missions of each team policy, paired by
 #                                       seed: a table, then one JSON line (--help)
+#   scripts/bench.sh faults [--runs N] [--kinds K ...] [--fault-free N] [--building FILE]
+#                                       every fault kind against a live team, false alarms
+#                                       beside busy cores, a fuzz phase: one JSON line (--help)
 set -euo pipefail
 if [[ ${1:-} == -h || ${1:-} == --help ]]; then
   awk 'NR == 1 { next } /^#/ { sub(/^# ?/, ""); print; next } { exit }' "$0"; exit 0
@@ -18,7 +21,10 @@ case "$command" in
   mission)
     shift
     exec python -m hrl_search_tools.mission_bench "$@" ;;
+  faults)
+    shift
+    exec python -m hrl_search_tools.fault_bench "$@" ;;
   *)
-    sed -n '2,6p' "$0" | sed 's/^# \{0,1\}//' >&2
+    sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//' >&2
     exit 2 ;;
 esac

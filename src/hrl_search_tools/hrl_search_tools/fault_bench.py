@@ -1,0 +1,599 @@
+"""
+The fault benchmark: every fault kind against a live team, several times; false alarms; fuzz.
+
+    scripts/bench.sh faults [--runs N] [--kinds K ...] [--fault-free N] [--building FILE]
+
+Each run starts the demo's processes (sim, leader, one member per robot, as
+:mod:`hrl_search_tools.mission_run` does) on a DDS domain of its own with fresh Q-table
+files, waits until every robot works, injects one fault at a known sim time and watches
+with a probe node (orders, team state, heartbeats, ``/clock``, ground truth) until the
+mission ends or the run's wall-time limit. Even-numbered runs of a kind (the first
+included) put the whole team in a namespace (``/faults``, ``/clock`` remapped), the others
+run it in the root namespace as the demo does.
+
+Faults (what ``scripts/inject_fault.sh`` does, done here directly so the fault's sim time
+is known): ``kill`` (SIGKILL the member), ``freeze`` (SIGSTOP, never resumed),
+``thaw`` (SIGSTOP, then SIGCONT ``THAW_AFTER_S`` later), ``drain``, ``sensor``,
+``destroy`` (the sim's ``inject_fault`` service), ``leader-kill`` (SIGKILL the leader and
+start a new one ``LEADER_RESTART_AFTER_S`` later). ``cut-link``/``restore-link`` need the
+team's nodes in network namespaces (``inject_fault.sh``); see :data:`UNAVAILABLE`.
+
+Per kind: ``detected`` (a standby order for the robot, or for ``leader-kill`` the new
+leader's team state lists every live robot working), ``latency_*_s`` (sim seconds from the
+fault to that standby; for ``leader-kill`` from the restart to the rebuilt team state),
+``reassigned`` (another robot working in the robot's partition after the standby, out of
+``reassign_checked`` runs where goals were still open), ``recovered`` (thaw: the robot is
+working again and was given an active order after the thaw; leader-kill: rebuilt with no
+heartbeat-lost or initial order from the new leader), ``missions_completed`` (all
+survivors found within the run), ``qtables_intact`` (runs where every member's Q-table
+file loads and verifies with :mod:`hrl_search_core.qtable_io`).
+
+Over all runs and ``--fault-free`` missions run beside one busy process per core:
+``false_standbys`` (heartbeat-lost standby orders for robots that were alive and neither
+killed nor frozen), ``heartbeat_gap_p99_s`` (sim time between two beats of a robot not
+silenced), ``nodes_died`` (processes that ended before they were stopped, other than the
+ones killed on purpose). A fuzz phase (``--fuzz-s``) publishes the malformed messages of
+:mod:`hrl_search_tools.fuzz` on every topic while a team runs: ``bad_inputs_sent`` and
+``bad_inputs_dropped`` (the nodes' own counts, from their logs at shutdown).
+
+Progress goes to stderr; the last line of stdout is one JSON object.
+"""
+
+from __future__ import annotations
+
+import argparse
+from dataclasses import dataclass, field
+import json
+import math
+import os
+from pathlib import Path
+import random
+import re
+import shutil
+import signal
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from typing import Any, Callable
+
+from hrl_search_core.building import Building, default_building_path, load_building
+from hrl_search_core.policy_cache import default_cache_dir
+from hrl_search_core.qtable_io import load_qtable, load_qtable_delta, QTableError, read_header
+from hrl_search_msgs.msg import Assignment, Heartbeat, RobotState, TeamState
+from hrl_search_msgs.srv import InjectFault
+from hrl_search_tools.fuzz import fuzz_publishers, RATE_HZ
+from hrl_search_tools.mission import Interrupts
+from hrl_search_tools.mission_run import (
+    LATCHED, MissionObserver, prepare_policies, stop_all, team_processes, TeamProcess)
+import rclpy
+from rclpy.context import Context
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.signals import SignalHandlerOptions
+
+KINDS = ['kill', 'freeze', 'thaw', 'drain', 'sensor', 'destroy', 'leader-kill']
+UNAVAILABLE = {
+    'cut-link': 'not available: needs the team in network namespaces (inject_fault.sh '
+                'cut-link, branch h7), not on main when this bench was written',
+    'restore-link': 'not available: needs cut-link (see cut-link)'}
+SERVICE_FAULTS = {'drain': InjectFault.Request.FAULT_DRAIN_BATTERY,
+                  'sensor': InjectFault.Request.FAULT_SENSOR,
+                  'destroy': InjectFault.Request.FAULT_DESTROY}
+SILENCING = {'kill', 'freeze', 'thaw', 'destroy'}
+"""Faults after which the robot's heartbeat-lost standby is right (destroy: it may beat on)."""
+THAW_AFTER_S = 8.0
+"""Sim time between SIGSTOP and SIGCONT in a thaw run [s]."""
+LEADER_RESTART_AFTER_S = 4.0
+"""Sim time the team runs without a leader in a leader-kill run [s]."""
+SETTLE_S = 3.0
+"""Sim time after every robot works before the fault [s]."""
+WATCH_S = 30.0
+"""Sim time watched after the fault at least, for detection, cover and recovery [s]."""
+NAMESPACE = '/faults'
+
+
+@dataclass
+class Run:
+    """What one run saw."""
+
+    kind: str
+    robot: str
+    ns: str
+    fault_s: float | None = None
+    standby_s: float | None = None
+    rebuilt_s: float | None = None
+    reassigned: bool | None = None
+    recovered: bool | None = None
+    completed: bool = False
+    qtables_intact: bool = False
+    false_standbys: int = 0
+    nodes_died: list[str] = field(default_factory=list)
+    contradictory_orders: int = 0
+    exit_reason: str = ''
+
+    def latency(self) -> float | None:
+        """Return the detection latency [s sim], if detected."""
+        if self.kind == 'leader-kill':
+            return self.rebuilt_s
+        if self.fault_s is None or self.standby_s is None:
+            return None
+        return self.standby_s - self.fault_s
+
+
+class FaultProbe(MissionObserver):
+    """The mission observer, plus every order, the team state and the heartbeats."""
+
+    def __init__(self, building: Building, context: Context, ns: str) -> None:
+        """Subscribe to the team's topics in namespace ``ns``."""
+        super().__init__(building, context, ns)
+        self.orders: list[Assignment] = []
+        self.team: TeamState | None = None
+        self.beats: dict[str, list[float]] = {name: [] for name in building.robot_names}
+        self.create_subscription(TeamState, f'{ns}/leader/team_state', self._on_team, LATCHED)
+        for name in building.robot_names:
+            self.create_subscription(Heartbeat, f'{ns}/{name}/heartbeat',
+                                     lambda m, n=name: self.beats[n].append(stamp_s(m)), 10)
+
+    def _on_order(self, message: Assignment) -> None:
+        super()._on_order(message)
+        self.orders.append(message)
+
+    def _on_team(self, message: TeamState) -> None:
+        self.team = message
+
+    def robot_state(self, name: str) -> RobotState | None:
+        """Return the robot's line of the last team state."""
+        if self.team is None:
+            return None
+        return next((r for r in self.team.robots if r.robot_name == name), None)
+
+    def working(self) -> set[str]:
+        """Return the robots the last team state calls working."""
+        if self.team is None:
+            return set()
+        return {r.robot_name for r in self.team.robots if r.state == RobotState.STATE_WORKING}
+
+    def alive(self) -> set[str]:
+        """Return the robots the sim's ground truth calls alive (all, before any truth)."""
+        truth = self.log.truth
+        if truth is None:
+            return set(self.building.robot_names)
+        return {name for name in self.building.robot_names if truth.alive.get(name, True)}
+
+
+def stamp_s(message: Any) -> float:
+    """Return a message's header stamp [s]."""
+    return message.header.stamp.sec + message.header.stamp.nanosec * 1e-9
+
+
+def qtables_intact(folder: Path) -> bool:
+    """Return True when every Q-table file in ``folder`` loads and verifies."""
+    for path in sorted(folder.glob('*.npz')):
+        try:
+            header = read_header(path)
+            if 'base' in header:
+                load_qtable_delta(path, 'member', header['base'], header['sizes'])
+            else:
+                load_qtable(path, 'member')
+        except (QTableError, OSError, KeyError, ValueError) as error:
+            progress(f'  Q-table {path} does not load: {error}')
+            return False
+    return True
+
+
+def progress(line: str) -> None:
+    """Write a progress line on stderr."""
+    sys.stderr.write(line + '\n')
+    sys.stderr.flush()
+
+
+class Team:
+    """One live team on its own domain, with a probe spinning in this process."""
+
+    def __init__(self, building: Building, building_file: str, options: argparse.Namespace,
+                 domain: int, ns: str, run_dir: Path, cache_dir: Path,
+                 interrupts: Interrupts) -> None:
+        """Start the team's processes and the probe."""
+        self.building = building
+        self.interrupts = interrupts
+        os.environ['ROS_DOMAIN_ID'] = str(domain)  # the processes inherit it
+        os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+        self.qtables = run_dir / 'qtables'
+        mission = argparse.Namespace(seed=options.seed, real_time_factor=options.real_time_factor)
+        self.processes = team_processes(building, mission, building_file, cache_dir, run_dir,
+                                        ns, self.qtables)
+        self.by_name = {p.name: p for p in self.processes}
+        self.context = Context()
+        args = ['--ros-args', '-r', f'/clock:={ns}/clock'] if ns else None
+        rclpy.init(args=args, context=self.context, domain_id=domain,
+                   signal_handler_options=SignalHandlerOptions.NO)
+        self.probe = FaultProbe(building, self.context, ns)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.probe)
+        self.ns = ns
+        self.expected_exits: set[str] = set()
+        for process in self.processes:
+            process.start()
+
+    def wait_for(self, condition: Callable[[], bool], timeout_s: float) -> bool:
+        """Spin the probe until ``condition`` holds, the wall timeout or an interrupt."""
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline and not self.interrupts.count:
+            self.executor.spin_once(timeout_sec=0.05)
+            if condition():
+                return True
+        return condition()
+
+    def sim_s(self) -> float:
+        """Return the probe's sim time [s]."""
+        return self.probe.sim_time_s()
+
+    def died(self) -> list[str]:
+        """Return the processes that ended though nobody meant them to."""
+        return [p.name for p in self.processes
+                if not p.running() and p.name not in self.expected_exits]
+
+    def close(self) -> None:
+        """Resume stopped members, stop every process, end the probe."""
+        for process in self.processes:
+            process.signal(signal.SIGCONT)
+        stop_all(self.processes, self.interrupts)
+        self.probe.destroy_node()
+        rclpy.try_shutdown(context=self.context)
+
+
+def false_standbys(team: Team, silenced: dict[str, float]) -> int:
+    """
+    Count heartbeat-lost standby orders for robots that were alive and not silenced.
+
+    :param silenced: robot -> sim time from which we silenced it (killed or frozen).
+    """
+    count = 0
+    alive = team.probe.alive()
+    for order in team.probe.orders:
+        if order.mode != Assignment.MODE_STANDBY or (
+                order.reason != Assignment.REASON_HEARTBEAT_LOST):
+            continue
+        name = order.robot_name
+        if name in alive and stamp_s(order) < silenced.get(name, math.inf):
+            count += 1
+            progress(f'  false standby: {name} at {stamp_s(order):.2f} s ({order.detail})')
+    return count
+
+
+def beat_gaps(team: Team, silenced: dict[str, float]) -> list[float]:
+    """Return the gaps between two beats of a robot, before any silence of it [s sim]."""
+    gaps: list[float] = []
+    for name, stamps in team.probe.beats.items():
+        until = silenced.get(name, math.inf)
+        kept = sorted(s for s in stamps if s < until)
+        gaps += [b - a for a, b in zip(kept, kept[1:]) if b > a]
+    return gaps
+
+
+def inject(team: Team, kind: str, robot: str, run: Run, silenced: dict[str, float]) -> bool:
+    """Inject the fault now; return False if it could not be."""
+    probe = team.probe
+    run.fault_s = team.sim_s()
+    if kind in SERVICE_FAULTS:
+        client = probe.create_client(InjectFault, f'{team.ns}/sim/inject_fault')
+        if not client.wait_for_service(timeout_sec=20.0):
+            return False
+        future = client.call_async(InjectFault.Request(robot_name=robot,
+                                                       fault=SERVICE_FAULTS[kind]))
+        if not team.wait_for(future.done, 20.0) or not future.result().success:
+            return False
+        if kind == 'destroy':
+            silenced[robot] = run.fault_s
+        return True
+    if kind == 'leader-kill':
+        team.by_name['leader'].signal(signal.SIGKILL)
+        team.expected_exits.add('leader')
+        return True
+    team.by_name[robot].signal(signal.SIGKILL if kind == 'kill' else signal.SIGSTOP)
+    if kind == 'kill':
+        team.expected_exits.add(robot)
+    silenced[robot] = run.fault_s
+    return True
+
+
+def watch_member_fault(team: Team, run: Run, partition: int) -> None:
+    """Wait for the standby, the cover of the robot's partition and (thaw) the recovery."""
+    probe, robot = team.probe, run.robot
+
+    def standby() -> Assignment | None:
+        return next((o for o in probe.orders if o.robot_name == robot
+                     and o.mode == Assignment.MODE_STANDBY
+                     and stamp_s(o) >= (run.fault_s or 0.0) - 0.1), None)
+
+    assert run.fault_s is not None
+    end_s = run.fault_s + WATCH_S
+    thawed_s: float | None = None
+    while not team.interrupts.count:
+        team.wait_for(lambda: False, 0.2)
+        now = team.sim_s()
+        order = standby()
+        if order is not None and run.standby_s is None:
+            run.standby_s = stamp_s(order)
+        if run.kind == 'thaw' and thawed_s is None and now >= run.fault_s + THAW_AFTER_S:
+            team.by_name[robot].signal(signal.SIGCONT)
+            thawed_s = now
+        team_state = probe.team
+        if run.standby_s is not None and run.reassigned is None and team_state is not None \
+                and stamp_s(team_state) > run.standby_s and partition > 0 \
+                and not all(team_state.goal_achieved) and any(
+                    r.partition == partition and r.state == RobotState.STATE_WORKING
+                    and r.robot_name != robot for r in team_state.robots):
+            run.reassigned = True
+        if thawed_s is not None and not run.recovered:
+            state = probe.robot_state(robot)
+            given = any(o.robot_name == robot and o.mode == Assignment.MODE_ACTIVE
+                        and stamp_s(o) >= thawed_s for o in probe.orders)
+            run.recovered = bool(state is not None and given
+                                 and state.state == RobotState.STATE_WORKING)
+        if now >= end_s or probe.log.exit_reason() is not None:
+            break
+    if run.reassigned is None and run.standby_s is not None and probe.team is not None \
+            and not all(probe.team.goal_achieved):
+        run.reassigned = False
+
+
+def watch_leader_fault(team: Team, run: Run, leader: TeamProcess, run_dir: Path) -> None:
+    """Restart the leader after a while; wait until it has rebuilt the team."""
+    probe = team.probe
+    assert run.fault_s is not None
+    team.wait_for(lambda: team.sim_s() >= (run.fault_s or 0.0) + LEADER_RESTART_AFTER_S, 60.0)
+    seen = len(probe.orders)
+    probe.team = None
+    restarted = TeamProcess('leader-restarted', leader.command, run_dir / 'leader-restarted.log')
+    restarted.start()
+    team.processes.append(restarted)
+    restarted_s = team.sim_s()
+
+    def rebuilt() -> bool:
+        return bool(probe.team is not None and probe.working() >= probe.alive())
+
+    if team.wait_for(rebuilt, 60.0):
+        run.rebuilt_s = team.sim_s() - restarted_s
+    team.wait_for(lambda: team.sim_s() >= restarted_s + WATCH_S, 90.0)
+    run.contradictory_orders = sum(o.reason in (Assignment.REASON_HEARTBEAT_LOST,
+                                                Assignment.REASON_INITIAL)
+                                   for o in probe.orders[seen:])
+    run.recovered = run.rebuilt_s is not None and run.contradictory_orders == 0
+
+
+def run_one(kind: str, index: int, options: argparse.Namespace, building: Building,
+            building_file: str, cache_dir: Path, out: Path, domain: int,
+            interrupts: Interrupts) -> tuple[Run, list[float]]:
+    """Run one mission with one fault of ``kind`` (or none: kind 'none')."""
+    robot = building.robot_names[index % len(building.robot_names)]
+    ns = NAMESPACE if index % 2 == 0 and kind != 'none' else ''
+    run_dir = out / f'{kind}-{index}'
+    run_dir.mkdir(parents=True)
+    run = Run(kind, robot, ns)
+    silenced: dict[str, float] = {}
+    team = Team(building, building_file, options, domain, ns, run_dir, cache_dir, interrupts)
+    start = time.monotonic()
+    try:
+        everyone = set(building.robot_names)
+        if not team.wait_for(lambda: team.probe.working() == everyone, 150.0):
+            progress(f'  the team never worked (working: {sorted(team.probe.working())})')
+        settle = team.sim_s() + SETTLE_S
+        team.wait_for(lambda: team.sim_s() >= settle, 30.0)
+        if kind != 'none':
+            state = team.probe.robot_state(robot)
+            partition = state.partition if state is not None else 0
+            if inject(team, kind, robot, run, silenced):
+                if kind == 'leader-kill':
+                    watch_leader_fault(team, run, team.by_name['leader'], run_dir)
+                else:
+                    watch_member_fault(team, run, partition)
+            else:
+                progress(f'  could not inject {kind} into {robot}')
+        remaining = options.run_timeout - (time.monotonic() - start)
+        team.wait_for(lambda: team.probe.log.exit_reason() is not None, max(0.0, remaining))
+        run.exit_reason = team.probe.log.exit_reason() or 'timeout'
+        run.completed = run.exit_reason == 'all survivors found'
+        run.nodes_died = team.died()
+        run.false_standbys = false_standbys(team, silenced)
+        gaps = beat_gaps(team, silenced)
+    finally:
+        team.close()
+    run.qtables_intact = qtables_intact(team.qtables)
+    return run, gaps
+
+
+def fuzz_phase(options: argparse.Namespace, building: Building, building_file: str,
+               cache_dir: Path, out: Path, domain: int,
+               interrupts: Interrupts) -> tuple[int, int, list[str]]:
+    """Publish malformed messages on every topic while a team runs; return sent, dropped."""
+    run_dir = out / 'fuzz'
+    run_dir.mkdir(parents=True)
+    team = Team(building, building_file, options, domain, '', run_dir, cache_dir, interrupts)
+    sent = 0
+    try:
+        team.wait_for(lambda: team.probe.working() == set(building.robot_names), 150.0)
+        rng = random.Random(12)
+        makers = []
+        for robot in building.robot_names:
+            makers += fuzz_publishers(team.probe, robot, rng)
+        team.wait_for(lambda: all(p.get_subscription_count() for p, _, _ in makers), 10.0)
+        weights = [w for _, _, w in makers]
+        end = time.monotonic() + options.fuzz_s
+        while time.monotonic() < end and not interrupts.count:
+            publisher, make, _ = rng.choices(makers, weights)[0]
+            publisher.publish(make())
+            sent += 1
+            team.wait_for(lambda: False, 1.0 / RATE_HZ)
+        team.wait_for(lambda: False, 2.0)
+        died = team.died()
+    finally:
+        team.close()
+    dropped = 0
+    for process in team.processes:
+        found = re.search(r'dropped (\d+) malformed messages', process.log_path.read_text())
+        dropped += int(found.group(1)) if found else 0
+    return sent, dropped, died
+
+
+def summarise(runs: list[Run]) -> dict[str, object]:
+    """Return one kind's figures."""
+    latencies = [x for x in (r.latency() for r in runs) if x is not None]
+    checked = [r for r in runs if r.reassigned is not None]
+    recover = [r for r in runs if r.recovered is not None]
+    return {
+        'runs': len(runs),
+        'namespaced_runs': sum(bool(r.ns) for r in runs),
+        'detected': len(latencies),
+        'latency_median_s': round(statistics.median(latencies), 3) if latencies else None,
+        'latency_max_s': round(max(latencies), 3) if latencies else None,
+        'reassigned': sum(bool(r.reassigned) for r in checked),
+        'reassign_checked': len(checked),
+        'recovered': sum(bool(r.recovered) for r in recover) if recover else None,
+        'missions_completed': sum(r.completed for r in runs),
+        'qtables_intact': sum(r.qtables_intact for r in runs),
+        'false_standbys': sum(r.false_standbys for r in runs),
+        'contradictory_orders': sum(r.contradictory_orders for r in runs),
+    }
+
+
+def leader_load() -> tuple[float | None, str]:
+    """Return the leader's CPU under 50 members, if ``bench.sh leader-load`` exists here."""
+    return None, ('not available: needs scripts/bench.sh leader-load (branch h6), not on '
+                  'main when this bench was written')
+
+
+def intruders() -> tuple[int | None, int | None, str]:
+    """Return the intruder figures, if the team authenticates its traffic here."""
+    return None, None, ('not available: needs the HMAC authentication of heartbeats, '
+                        'reports and orders (branch h7), not on main when this bench was '
+                        'written')
+
+
+def busy_processes() -> list[subprocess.Popen[bytes]]:
+    """Start one busy loop per core."""
+    return [subprocess.Popen([sys.executable, '-c', 'while True: pass'])
+            for _ in range(os.cpu_count() or 1)]
+
+
+def parse_args(argv: list[str]) -> argparse.Namespace:
+    """Parse the bench's command line."""
+    parser = argparse.ArgumentParser(
+        prog='bench.sh faults', description='Inject every fault kind into a live team, '
+        'several times; count false alarms beside busy processes; fuzz the inputs. '
+        'Progress on stderr, one JSON line last on stdout.')
+    parser.add_argument('--runs', type=int, default=3, metavar='N',
+                        help='runs per fault kind (default 3); even ones in a namespace')
+    parser.add_argument('--kinds', nargs='+', default=KINDS, metavar='K',
+                        choices=KINDS + list(UNAVAILABLE),
+                        help=f'fault kinds (default all: {" ".join(KINDS)})')
+    parser.add_argument('--fault-free', type=int, default=10, metavar='N',
+                        help='fault-free missions beside one busy process per core '
+                             '(default 10)')
+    parser.add_argument('--fuzz-s', type=float, default=10.0, metavar='S',
+                        help='seconds of malformed messages on every topic (default 10; 0: '
+                             'no fuzz phase)')
+    parser.add_argument('--building', default='', metavar='FILE',
+                        help='building YAML (default: the embedded paper building)')
+    parser.add_argument('--seed', type=int, default=0, metavar='N', help='world seed')
+    parser.add_argument('--real-time-factor', type=float, default=2.0, metavar='X',
+                        help='sim seconds per wall second (default 2)')
+    parser.add_argument('--run-timeout', type=float, default=150.0, metavar='S',
+                        help='wall seconds a run may take (default 150): a mission not '
+                             'ended then counts as not completed')
+    parser.add_argument('--domains', type=int, nargs='+', metavar='ID',
+                        default=[int(os.environ.get('ROS_DOMAIN_ID', '0') or 0)],
+                        help='ROS_DOMAIN_IDs, one per run in turn (default: $ROS_DOMAIN_ID)')
+    parser.add_argument('--out', default='', metavar='DIR',
+                        help='node logs and Q-tables (default: a temporary folder, removed)')
+    parser.add_argument('--cache-dir', default='', metavar='DIR',
+                        help='policy cache (default: $XDG_CACHE_HOME/hrl_search)')
+    return parser.parse_args(argv)
+
+
+def main(args: list[str] | None = None) -> int:
+    """Run the benchmark; print the JSON line."""
+    options = parse_args(sys.argv[1:] if args is None else args)
+    interrupts = Interrupts()
+    interrupts.install()
+    building_file = str(Path(options.building).resolve() if options.building
+                        else default_building_path())
+    building = load_building(building_file)
+    cache_dir = Path(options.cache_dir) if options.cache_dir else default_cache_dir()
+    out = Path(options.out) if options.out else Path(tempfile.mkdtemp(prefix='faults-'))
+    out.mkdir(parents=True, exist_ok=True)
+    if not prepare_policies(building, cache_dir, interrupts):
+        return 1
+    domains = iter(options.domains * 1000)
+    start = time.monotonic()
+    by_kind: dict[str, list[Run]] = {}
+    gaps: list[float] = []
+    runs: list[Run] = []
+    kinds = [k for k in options.kinds if k not in UNAVAILABLE]
+    for kind in kinds:
+        for index in range(options.runs):
+            if interrupts.count:
+                break
+            run, run_gaps = run_one(kind, index, options, building, building_file, cache_dir,
+                                    out, next(domains), interrupts)
+            by_kind.setdefault(kind, []).append(run)
+            runs.append(run)
+            gaps += run_gaps
+            progress(f'{kind} #{index} ({run.robot}{", ns " + run.ns if run.ns else ""}): '
+                     f'latency {run.latency()}, reassigned {run.reassigned}, recovered '
+                     f'{run.recovered}, {run.exit_reason}, Q-tables intact '
+                     f'{run.qtables_intact}, false standbys {run.false_standbys}, died '
+                     f'{run.nodes_died} ({time.monotonic() - start:.0f} s)')
+    busy = busy_processes() if options.fault_free else []
+    try:
+        for index in range(options.fault_free):
+            if interrupts.count:
+                break
+            run, run_gaps = run_one('none', index, options, building, building_file, cache_dir,
+                                    out, next(domains), interrupts)
+            runs.append(run)
+            gaps += run_gaps
+            progress(f'fault-free #{index} beside {len(busy)} busy processes: '
+                     f'{run.exit_reason}, false standbys {run.false_standbys}, died '
+                     f'{run.nodes_died} ({time.monotonic() - start:.0f} s)')
+    finally:
+        for process in busy:
+            process.kill()
+            process.wait()
+    sent = dropped = None
+    died_in_fuzz: list[str] = []
+    if options.fuzz_s > 0 and not interrupts.count:
+        sent, dropped, died_in_fuzz = fuzz_phase(options, building, building_file, cache_dir,
+                                                 out, next(domains), interrupts)
+        progress(f'fuzz: {sent} sent, {dropped} dropped, died {died_in_fuzz}')
+    cpu, cpu_reason = leader_load()
+    intruder_sent, intruder_accepted, intruder_reason = intruders()
+    gaps.sort()
+    result: dict[str, object] = {
+        'bench': 'faults', 'building': building.name, 'seed': options.seed,
+        'real_time_factor': options.real_time_factor,
+        'kinds': {kind: summarise(kind_runs) for kind, kind_runs in by_kind.items()},
+        'unavailable_kinds': {k: v for k, v in UNAVAILABLE.items()},
+        'fault_free_missions': sum(r.kind == 'none' for r in runs),
+        'busy_processes': len(busy),
+        'false_standbys': sum(r.false_standbys for r in runs),
+        'heartbeat_gap_p99_s': round(gaps[int(0.99 * (len(gaps) - 1))], 3) if gaps else None,
+        'heartbeat_gap_max_s': round(gaps[-1], 3) if gaps else None,
+        'bad_inputs_sent': sent, 'bad_inputs_dropped': dropped,
+        'intruder_sent': intruder_sent, 'intruder_accepted': intruder_accepted,
+        'intruder_reason': intruder_reason,
+        'nodes_died': sum(len(r.nodes_died) for r in runs) + len(died_in_fuzz),
+        'leader_cpu_50_members': cpu, 'leader_cpu_reason': cpu_reason,
+        'interrupted': bool(interrupts.count),
+        'wall_s': round(time.monotonic() - start, 1)}
+    if not options.out:
+        shutil.rmtree(out, ignore_errors=True)
+    else:
+        progress(f'node logs in {out}')
+    print(json.dumps(result))
+    return 1 if interrupts.count else 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
