@@ -42,6 +42,7 @@ Progress goes to stderr; the last line of stdout is one JSON object.
 from __future__ import annotations
 
 import argparse
+import importlib.util
 from dataclasses import dataclass, field
 import json
 import math
@@ -458,10 +459,26 @@ def summarise(runs: list[Run]) -> dict[str, object]:
     }
 
 
-def leader_load() -> tuple[float | None, str]:
-    """Return the leader's CPU under 50 members, if ``bench.sh leader-load`` exists here."""
-    return None, ('not available: needs scripts/bench.sh leader-load (branch h6), not on '
-                  'main when this bench was written')
+def leader_load(options: argparse.Namespace, domain: int) -> tuple[float | None, str]:
+    """
+    Return the leader's CPU under 50 members (``bench.sh leader-load``), or why there is none.
+
+    :return: (fraction of one core, '') or (None, the reason).
+    """
+    if options.leader_load_s <= 0:
+        return None, 'skipped: --leader-load-s 0'
+    if importlib.util.find_spec('hrl_search_tools.leader_load') is None:
+        return None, ('not available: needs scripts/bench.sh leader-load '
+                      '(hrl_search_tools.leader_load, branch h6), not on main yet')
+    env = dict(os.environ, ROS_DOMAIN_ID=str(domain))
+    result = subprocess.run(
+        [sys.executable, '-m', 'hrl_search_tools.leader_load', '--members', '50',
+         '--duration', str(options.leader_load_s)], capture_output=True, text=True, env=env)
+    try:
+        figures = json.loads(result.stdout.strip().splitlines()[-1])
+        return figures['leader_cpu_fraction'], ''
+    except (IndexError, KeyError, ValueError):
+        return None, f'leader-load failed (exit {result.returncode}): {result.stderr[-300:]}'
 
 
 def intruders() -> tuple[int | None, int | None, str]:
@@ -494,6 +511,9 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
     parser.add_argument('--fuzz-s', type=float, default=10.0, metavar='S',
                         help='seconds of malformed messages on every topic (default 10; 0: '
                              'no fuzz phase)')
+    parser.add_argument('--leader-load-s', type=float, default=30.0, metavar='S',
+                        help='wall seconds of bench.sh leader-load (50 fake members) for '
+                             'leader_cpu_50_members (default 30; 0: skip)')
     parser.add_argument('--building', default='', metavar='FILE',
                         help='building YAML (default: the embedded paper building)')
     parser.add_argument('--seed', type=int, default=0, metavar='N', help='world seed')
@@ -567,7 +587,8 @@ def main(args: list[str] | None = None) -> int:
         sent, dropped, died_in_fuzz = fuzz_phase(options, building, building_file, cache_dir,
                                                  out, next(domains), interrupts)
         progress(f'fuzz: {sent} sent, {dropped} dropped, died {died_in_fuzz}')
-    cpu, cpu_reason = leader_load()
+    cpu, cpu_reason = leader_load(options, next(domains))
+    progress(f'leader under 50 members: {cpu} {cpu_reason}')
     intruder_sent, intruder_accepted, intruder_reason = intruders()
     gaps.sort()
     result: dict[str, object] = {
