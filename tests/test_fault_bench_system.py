@@ -23,8 +23,8 @@ HEARTBEAT_PERIOD_S = 0.5
 CLOCK_SKEW_S = 0.3  # the probe's /clock trails the sim's by a tick or two
 
 
-def test_bench_faults_short_form_detects_kill_and_freeze(ros_domain: int,
-                                                         tmp_path: Path) -> None:
+def test_bench_faults_short_form_detects_kill_and_freeze(
+        ros_domain: int, tmp_path: Path) -> None:
     command = [str(SCRIPTS / 'bench.sh'), 'faults', '--runs', '1', '--kinds', 'kill',
                'freeze', '--fault-free', '0', '--fuzz-s', '4', '--leader-load-s', '0', '--run-timeout', '45',
                '--domains', str(ros_domain), '--out', str(tmp_path / 'runs')]

@@ -25,7 +25,7 @@ from hrl_search_core.policy_cache import default_cache_dir, member_values
 from hrl_search_core.qtable_io import (
     DELTA_FORMAT_VERSION, load_qtable_delta, read_header, save_qtable_delta)
 from hrl_search_msgs.msg import (
-    Assignment, BlockStatus, GroundTruth, Heartbeat, MoveCommand, RobotState, TeamState)
+    Assignment, BlockStatus, GroundTruth, RobotState, TeamState)
 from hrl_search_msgs.srv import InjectFault
 from hrl_search_tools.fuzz import fuzz_publishers, RATE_HZ
 import numpy as np
@@ -36,7 +36,6 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-from sensor_msgs.msg import BatteryState, Image
 
 pytestmark = pytest.mark.system
 

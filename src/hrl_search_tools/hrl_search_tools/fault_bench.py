@@ -42,8 +42,10 @@ Progress goes to stderr; the last line of stdout is one JSON object.
 from __future__ import annotations
 
 import argparse
-import importlib.util
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import partial
+import importlib.util
 import json
 import math
 import os
@@ -57,7 +59,7 @@ import subprocess
 import sys
 import tempfile
 import time
-from typing import Any, Callable
+from typing import Any
 
 from hrl_search_core.building import Building, default_building_path, load_building
 from hrl_search_core.policy_cache import default_cache_dir
@@ -134,11 +136,14 @@ class FaultProbe(MissionObserver):
         self.create_subscription(TeamState, f'{ns}/leader/team_state', self._on_team, LATCHED)
         for name in building.robot_names:
             self.create_subscription(Heartbeat, f'{ns}/{name}/heartbeat',
-                                     lambda m, n=name: self.beats[n].append(stamp_s(m)), 10)
+                                     partial(self._on_beat, name), 10)
 
     def _on_order(self, message: Assignment) -> None:
         super()._on_order(message)
         self.orders.append(message)
+
+    def _on_beat(self, name: str, message: Heartbeat) -> None:
+        self.beats[name].append(stamp_s(message))
 
     def _on_team(self, message: TeamState) -> None:
         self.team = message
@@ -156,7 +161,7 @@ class FaultProbe(MissionObserver):
         return {r.robot_name for r in self.team.robots if r.state == RobotState.STATE_WORKING}
 
     def alive(self) -> set[str]:
-        """Return the robots the sim's ground truth calls alive (all, before any truth)."""
+        """Return the robots living in the ground truth; every robot before any truth."""
         truth = self.log.truth
         if truth is None:
             return set(self.building.robot_names)
@@ -595,7 +600,7 @@ def main(args: list[str] | None = None) -> int:
         'bench': 'faults', 'building': building.name, 'seed': options.seed,
         'real_time_factor': options.real_time_factor,
         'kinds': {kind: summarise(kind_runs) for kind, kind_runs in by_kind.items()},
-        'unavailable_kinds': {k: v for k, v in UNAVAILABLE.items()},
+        'unavailable_kinds': dict(UNAVAILABLE),
         'fault_free_missions': sum(r.kind == 'none' for r in runs),
         'busy_processes': len(busy),
         'false_standbys': sum(r.false_standbys for r in runs),

@@ -17,8 +17,8 @@ from typing import Any
 from builtin_interfaces.msg import Time
 from hrl_search_msgs.msg import (
     Assignment, BlockStatus, Heartbeat, MoveCommand, RobotState, TeamState)
-from sensor_msgs.msg import BatteryState, Image
 from rclpy.node import Node
+from sensor_msgs.msg import BatteryState, Image
 from std_msgs.msg import Header
 
 RATE_HZ = 150.0
