@@ -2,25 +2,34 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from dataclasses import replace
 from functools import partial
 from pathlib import Path
 
+from diagnostic_msgs.msg import DiagnosticStatus
 from hrl_search_core.building import Building
 from hrl_search_core.leader_extension import team_leader_mdp
 from hrl_search_core.leader_policy import LeaderPolicy
+from hrl_search_core.map_frame import BLOCK_SIZE_M
 from hrl_search_core.policy_cache import default_cache_dir, LEADER_POLICIES, leader_q
 from hrl_search_core.team import Order, order_source, Team, TeamConfig
 from hrl_search_msgs.msg import Assignment, BlockStatus, Heartbeat, TeamState
+from hrl_search_ros.diagnostics import (
+    Diagnostics, drop_values, heartbeat_values, status)
+from hrl_search_ros.live_parameters import below, LiveParameters
 from hrl_search_ros.qos import EVENTS, HEARTBEATS, LATCHED
 from hrl_search_ros.runner import building_from_parameter, run_node
 from hrl_search_ros.subscriptions import subscribe_with_history
 from hrl_search_ros.validation import DropCounter, MalformedMessage
 from leader_node.conversions import (
     HeartbeatReport, order_to_msg, parse_block_status, parse_heartbeat, team_to_msg)
+from leader_node.markers import team_markers
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from rclpy.context import Context
 from rclpy.node import Node
 from rclpy.publisher import Publisher
+from visualization_msgs.msg import MarkerArray
 
 
 def _seconds(low: float, high: float, description: str, read_only: bool = True
@@ -41,10 +50,11 @@ class LeaderNode(Node):
     ``hrl_search_core.leader_extension``): every other order is the policy's, and each
     order names its source (policy or which rule). Robot topics are relative to the
     leader's namespace: orders go out on ``<robot>/assignment`` (latched), the team state
-    on ``~/team_state`` and, for each member, ``<robot>/team_state``. A leader started (or
-    restarted) late counts no silence until its clock is valid, adopts each robot's
-    assignment from its first heartbeat, and takes no decision until every robot is heard
-    or one heartbeat timeout has passed.
+    on ``~/team_state`` and, for each member, ``<robot>/team_state``; its picture as RViz
+    markers on ``~/markers`` (frame ``map``) and its heartbeat ages and drops on
+    ``/diagnostics``. A leader started (or restarted) late counts no silence until its
+    clock is valid, adopts each robot's assignment from its first heartbeat, and takes no
+    decision until every robot is heard or one heartbeat timeout has passed.
     """
 
     def __init__(self, context: Context | None = None) -> None:
@@ -57,17 +67,18 @@ class LeaderNode(Node):
         timeout = self.declare_parameter(
             'heartbeat_timeout', 2.0, _seconds(
                 0.1, 600.0, 'A member not heard for this long is failed and put on '
-                'standby [s, sim time]')).value
+                'standby [s, sim time]', read_only=False)).value
         check_period = self.declare_parameter(
             'heartbeat_period', 0.5, _seconds(
                 0.01, 60.0, "Members' heartbeat period; the leader checks for silent "
-                'members this often [s, sim time]')).value
+                'members this often [s, sim time]', read_only=False)).value
         state_period = self.declare_parameter(
             'team_state_period', 1.0, _seconds(
-                0.05, 60.0, 'Period of the team state [s, sim time]')).value
+                0.05, 60.0, 'Period of the team state [s, sim time]', read_only=False)).value
         decision_period = self.declare_parameter(
             'decision_period', 1.0, _seconds(
-                0.05, 600.0, "Period of the leader policy's decisions [s, sim time]")).value
+                0.05, 600.0, "Period of the leader policy's decisions [s, sim time]",
+                read_only=False)).value
         dwell = self.declare_parameter(
             'policy_dwell', 10.0, _seconds(
                 0.0, 600.0, 'A robot keeps a policy order at least this long before the '
@@ -96,6 +107,11 @@ class LeaderNode(Node):
         """Robot -> its last order and the sim time it was sent."""
         """Robot -> (sequence, stamp) of its last accepted heartbeat."""
         self.dropped = DropCounter(self.get_logger())
+        self._block_size = self.declare_parameter(
+            'block_size', BLOCK_SIZE_M, ParameterDescriptor(
+                description="Side of one block in the markers' map frame, as the sim's "
+                            'block_size [m]', read_only=True,
+                floating_point_range=[FloatingPointRange(from_value=3.0, to_value=20.0)])).value
 
         names = self._building.robot_names
         self._assignment_pubs: dict[str, Publisher] = {
@@ -104,6 +120,8 @@ class LeaderNode(Node):
         self._team_pubs: list[Publisher] = [
             self.create_publisher(TeamState, '~/team_state', LATCHED)] + [
             self.create_publisher(TeamState, f'{name}/team_state', LATCHED) for name in names]
+        self._markers_pub = self.create_publisher(MarkerArray, '~/markers', LATCHED)
+        self._diagnostics = Diagnostics(self, self._diagnostic_status)
         for name in names:
             self.create_subscription(Heartbeat, f'{name}/heartbeat',
                                      partial(self._on_heartbeat, name), HEARTBEATS)
@@ -112,12 +130,28 @@ class LeaderNode(Node):
         self._check_timer = self.create_timer(check_period, self._on_check)
         self._state_timer = self.create_timer(state_period, self._publish_team_state)
         self._decision_timer = self.create_timer(decision_period, self._on_decide)
+        self._live = LiveParameters(self, {
+            'heartbeat_timeout': self._set_timeout,
+            'heartbeat_period': partial(self._retime, '_check_timer', self._on_check),
+            'team_state_period': partial(self._retime, '_state_timer',
+                                         self._publish_team_state),
+            'decision_period': partial(self._retime, '_decision_timer', self._on_decide),
+        }, (below('heartbeat_period', 'heartbeat_timeout'),))
         self.get_logger().info(
             f'leading {len(self._building.robots)} robots in building '
             f'{self._building.name!r} ({self._building.n_partitions} partitions, '
             f'{self._building.n_goals} goals); heartbeat timeout {timeout} s; '
             f'{policy_kind} policy over {mdp.n_states:,} states'
             f'{" (computed now, cached)" if computed else " (from cache)"}')
+
+    def _set_timeout(self, timeout: float) -> None:
+        self._timeout_s = timeout
+        self._team.config = replace(self._team.config, heartbeat_timeout_s=timeout)
+
+    def _retime(self, attribute: str, callback: Callable[[], None], period: float) -> None:
+        """Replace the timer in ``attribute`` with one of the new period."""
+        self.destroy_timer(getattr(self, attribute))
+        setattr(self, attribute, self.create_timer(period, callback))
 
     @property
     def team(self) -> Team:
@@ -219,6 +253,17 @@ class LeaderNode(Node):
         message = team_to_msg(self._team, self.get_clock().now().to_msg(), self._last_action)
         for publisher in self._team_pubs:
             publisher.publish(message)
+        self._markers_pub.publish(team_markers(self._team, message.header.stamp,
+                                               self._block_size))
+
+    def _diagnostic_status(self) -> DiagnosticStatus:
+        nanoseconds = self.get_clock().now().nanoseconds
+        level, text, values = heartbeat_values(
+            nanoseconds * 1e-9 if nanoseconds > 0 else None,
+            {name: robot.last_heard_s for name, robot in self._team.robots.items()},
+            self._timeout_s)
+        return status(f'{self.get_fully_qualified_name()}: team', 'leader', level, text,
+                      values + drop_values(self.dropped.counts))
 
     def destroy_node(self) -> None:
         """Log what was dropped, then destroy the node."""
