@@ -206,7 +206,8 @@ class Team:
         os.environ['ROS_DOMAIN_ID'] = str(domain)  # the processes inherit it
         os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
         self.qtables = run_dir / 'qtables'
-        mission = argparse.Namespace(seed=options.seed, real_time_factor=options.real_time_factor)
+        mission = argparse.Namespace(seed=options.seed, real_time_factor=options.real_time_factor,
+                                     record='')
         self.processes = team_processes(building, mission, building_file, cache_dir, run_dir,
                                         ns, self.qtables)
         self.by_name = {p.name: p for p in self.processes}
