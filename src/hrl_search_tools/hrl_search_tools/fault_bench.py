@@ -77,8 +77,9 @@ from rclpy.signals import SignalHandlerOptions
 
 KINDS = ['kill', 'freeze', 'thaw', 'drain', 'sensor', 'destroy', 'leader-kill']
 UNAVAILABLE = {
-    'cut-link': 'not available: needs the team in network namespaces (inject_fault.sh '
-                'cut-link, branch h7), not on main when this bench was written',
+    'cut-link': 'not run here yet: needs each node in a network namespace of its own '
+                '(tests/test_netns_system.py builds them; inject_fault.sh cut-link takes the '
+                "link down); the bench's team runs on one network stack",
     'restore-link': 'not available: needs cut-link (see cut-link)'}
 SERVICE_FAULTS = {'drain': InjectFault.Request.FAULT_DRAIN_BATTERY,
                   'sensor': InjectFault.Request.FAULT_SENSOR,
@@ -475,7 +476,7 @@ def leader_load(options: argparse.Namespace, domain: int) -> tuple[float | None,
         return None, 'skipped: --leader-load-s 0'
     if importlib.util.find_spec('hrl_search_tools.leader_load') is None:
         return None, ('not available: needs scripts/bench.sh leader-load '
-                      '(hrl_search_tools.leader_load, branch h6), not on main yet')
+                      '(hrl_search_tools.leader_load)')
     env = dict(os.environ, ROS_DOMAIN_ID=str(domain))
     result = subprocess.run(
         [sys.executable, '-m', 'hrl_search_tools.leader_load', '--members', '50',
@@ -489,9 +490,10 @@ def leader_load(options: argparse.Namespace, domain: int) -> tuple[float | None,
 
 def intruders() -> tuple[int | None, int | None, str]:
     """Return the intruder figures, if the team authenticates its traffic here."""
-    return None, None, ('not available: needs the HMAC authentication of heartbeats, '
-                        'reports and orders (branch h7), not on main when this bench was '
-                        'written')
+    return None, None, ('not measured here yet: the team authenticates its traffic (HMAC, '
+                        'hrl_search_ros.auth); tests/test_intruder_system.py checks an '
+                        'intruder without the key steers nothing; no intruder phase in this '
+                        'bench')
 
 
 def busy_processes() -> list[subprocess.Popen[bytes]]:

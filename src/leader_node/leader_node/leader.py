@@ -15,11 +15,14 @@ from hrl_search_core.map_frame import BLOCK_SIZE_M
 from hrl_search_core.policy_cache import default_cache_dir, LEADER_POLICIES, leader_q
 from hrl_search_core.team import Order, order_source, Team, TeamConfig
 from hrl_search_msgs.msg import Assignment, BlockStatus, Heartbeat, TeamState
+from hrl_search_ros.auth import ReplayGuard
 from hrl_search_ros.diagnostics import (
     Diagnostics, drop_values, heartbeat_values, status)
 from hrl_search_ros.live_parameters import below, LiveParameters
 from hrl_search_ros.qos import EVENTS, HEARTBEATS, LATCHED
-from hrl_search_ros.runner import building_from_parameter, run_node
+from hrl_search_ros.runner import (
+    building_from_parameter, run_node, team_auth_from_parameter, TEAM_KEY_DESCRIPTION)
+from hrl_search_ros.stamps import time_to_seconds
 from hrl_search_ros.subscriptions import subscribe_with_history
 from hrl_search_ros.validation import DropCounter, MalformedMessage
 from leader_node.conversions import (
@@ -37,6 +40,10 @@ def _seconds(low: float, high: float, description: str, read_only: bool = True
     return ParameterDescriptor(
         description=description, read_only=read_only,
         floating_point_range=[FloatingPointRange(from_value=low, to_value=high)])
+
+
+NO_POLICY = 'none'
+"""The ``policy`` value that switches decisions off (the rules still run)."""
 
 
 class LeaderNode(Node):
@@ -86,19 +93,33 @@ class LeaderNode(Node):
         policy_kind = self.declare_parameter(
             'policy', 'q_learning', ParameterDescriptor(
                 description='Leader policy: q_learning (eq. 8 trained on the leader MDP, '
-                            'from its solution) or mdp (value iteration)', read_only=True,
-                additional_constraints=f'one of {", ".join(LEADER_POLICIES)}')).value
+                            'from its solution), mdp (value iteration), or none (no '
+                            'decisions: heartbeats, rules, orders and team state only, for '
+                            'teams too large for the leader MDP, e.g. load tests)',
+                read_only=True,
+                additional_constraints=f'one of {", ".join(LEADER_POLICIES)}, '
+                                       f'{NO_POLICY}')).value
         cache_dir = self.declare_parameter(
             'cache_dir', '', ParameterDescriptor(
                 description='Folder of cached policies; empty = $XDG_CACHE_HOME/hrl_search',
                 read_only=True)).value
+        key_file = self.declare_parameter('team_key_file', '', ParameterDescriptor(
+            description=TEAM_KEY_DESCRIPTION, read_only=True)).value
         self._building: Building = building_from_parameter(building_file)
+        self._auth = team_auth_from_parameter(key_file)
+        self._report_guard = ReplayGuard()
+        self._order_sequence = 0
         self._timeout_s = timeout
         self._team = Team(self._building, TeamConfig(heartbeat_timeout_s=timeout))
-        mdp = team_leader_mdp(self._building)
-        q, computed = leader_q(mdp, policy_kind,
-                               cache_dir=Path(cache_dir) if cache_dir else default_cache_dir())
-        self._policy = LeaderPolicy(mdp, q, dwell)
+        self._policy: LeaderPolicy | None = None
+        described = 'no policy'
+        if policy_kind != NO_POLICY:
+            mdp = team_leader_mdp(self._building)
+            q, computed = leader_q(
+                mdp, policy_kind, cache_dir=Path(cache_dir) if cache_dir else default_cache_dir())
+            self._policy = LeaderPolicy(mdp, q, dwell)
+            described = (f'{policy_kind} policy over {mdp.n_states:,} states'
+                         f'{" (computed now, cached)" if computed else " (from cache)"}')
         self._last_action = 0
         self._clock_start_s: float | None = None
         """The leader's first valid clock reading: silence and decisions count from here."""
@@ -141,8 +162,7 @@ class LeaderNode(Node):
             f'leading {len(self._building.robots)} robots in building '
             f'{self._building.name!r} ({self._building.n_partitions} partitions, '
             f'{self._building.n_goals} goals); heartbeat timeout {timeout} s; '
-            f'{policy_kind} policy over {mdp.n_states:,} states'
-            f'{" (computed now, cached)" if computed else " (from cache)"}')
+            f'{described}')
 
     def _set_timeout(self, timeout: float) -> None:
         self._timeout_s = timeout
@@ -178,6 +198,8 @@ class LeaderNode(Node):
         if now_s is None:
             return  # no clock yet: a heartbeat could not be timed
         try:
+            if self._auth is not None:
+                self._auth.verify(message)
             beat = parse_heartbeat(message, self._building, robot, now_s, self._timeout_s,
                                    self._last_beat.get(robot))
         except MalformedMessage as error:
@@ -187,6 +209,8 @@ class LeaderNode(Node):
         if self._team.adopt(robot, beat.assigned_partition, beat.standby):
             self.get_logger().info(f'{robot}: adopted partition {beat.assigned_partition}'
                                    f'{" (standby)" if beat.standby else ""} from its heartbeat')
+            if self._policy is not None:
+                self._policy.keep(self._team, robot, now_s)
         order = self._team.heartbeat(robot, now_s, beat.health, beat.energy, beat.position)
         if order is not None:
             self._send([order])
@@ -211,11 +235,16 @@ class LeaderNode(Node):
         now_s = self._now_s()
         if now_s is None:
             return
+        sent = (message.sequence, time_to_seconds(message.header.stamp))
         try:
+            if self._auth is not None:  # signed reports: also refuse replays
+                self._auth.verify(message)
+                self._report_guard.check(robot, *sent)
             report = parse_block_status(message, self._building, robot, now_s)
         except MalformedMessage as error:
             self.dropped.drop('block_status', error, robot)
             return
+        self._report_guard.accept(robot, *sent)
         if self._team.block_report(*report):
             self._publish_team_state()
 
@@ -226,6 +255,8 @@ class LeaderNode(Node):
         self._send(self._team.check_timeouts(now_s))
 
     def _on_decide(self) -> None:
+        if self._policy is None:
+            return  # policy:=none: the rules alone
         now_s = self._now_s()
         if now_s is None or not self._settled(now_s) or all(
                 robot.last_heard_s is None for robot in self._team.robots.values()):
@@ -245,9 +276,15 @@ class LeaderNode(Node):
             else:
                 self.get_logger().info(f'{order.robot}: partition {order.partition} '
                                        f'({source}: {order.detail})')
-            self._assignment_pubs[order.robot].publish(order_to_msg(order, stamp))
+            self._assignment_pubs[order.robot].publish(self._seal(order_to_msg(order, stamp)))
         if orders:
             self._publish_team_state()
+
+    def _seal(self, message: Assignment) -> Assignment:
+        """Give an order its sequence number and, if the team authenticates, its mac."""
+        message.sequence = self._order_sequence
+        self._order_sequence += 1
+        return message if self._auth is None else self._auth.sign(message)
 
     def _publish_team_state(self) -> None:
         message = team_to_msg(self._team, self.get_clock().now().to_msg(), self._last_action)
