@@ -10,6 +10,9 @@
 #   scripts/bench.sh leader-load [--members N] [--duration S]
 #                                       the leader's failure detector with N fake members
 #                                       (policy off): one JSON line (--help)
+#   scripts/bench.sh faults [--runs N] [--kinds K ...] [--fault-free N] [--building FILE]
+#                                       every fault kind against a live team, false alarms
+#                                       beside busy cores, a fuzz phase: one JSON line (--help)
 set -euo pipefail
 if [[ ${1:-} == -h || ${1:-} == --help ]]; then
   awk 'NR == 1 { next } /^#/ { sub(/^# ?/, ""); print; next } { exit }' "$0"; exit 0
@@ -32,7 +35,11 @@ case "$command" in
     shift
     export ROS_AUTOMATIC_DISCOVERY_RANGE=${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}
     exec python -m hrl_search_tools.leader_load "$@" ;;
+  faults)
+    shift
+    export ROS_AUTOMATIC_DISCOVERY_RANGE=${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}
+    exec python -m hrl_search_tools.fault_bench "$@" ;;
   *)
-    sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//' >&2
+    sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//' >&2
     exit 2 ;;
 esac
