@@ -14,6 +14,7 @@
   <exec_depend>ament_index_python</exec_depend>
   <exec_depend>hrl_search_core</exec_depend>
 
+  <test_depend>std_msgs</test_depend>
   <test_depend>hrl_search_msgs</test_depend>
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>

@@ -19,6 +19,10 @@
   <exec_depend>python3-mcap-pip</exec_depend>
   <exec_depend>hrl_search_sim</exec_depend>
   <exec_depend>leader_node</exec_depend>
+  <exec_depend>builtin_interfaces</exec_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>
