@@ -157,8 +157,12 @@ def test_an_intruder_without_the_key_steers_nothing(
             if time.monotonic() - last[0] >= INTRUDER_PERIOD_S:
                 last[0] = time.monotonic()
                 rounds[0] += 1
-                _intrude(watcher, rounds[0])
-                watcher.order.publish(first_order)  # a replay of the leader's own order
+                # Rounds alternate: the member keeps only the latest order of a burst, so a
+                # replay sent right after the forged orders would hide them.
+                if rounds[0] % 2:
+                    _intrude(watcher, rounds[0])
+                else:
+                    watcher.order.publish(first_order)  # a replay of the leader's own order
 
         # 10 s of sim time (several heartbeat timeouts) under attack
         start = watcher.now_s()
