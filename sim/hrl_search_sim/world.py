@@ -21,6 +21,9 @@ The dynamics and the block truth are not this module's: they are
 renders (flames where it burns, wrecks where it destroyed a robot, bodies
 where its robots are), so the headless missions run the very same world.
 
+Over 400 lines: the scene (walls, doors, flames, smoke, survivors, distractors,
+robots, cameras) is one concern, and its geometry reads best in one place.
+
 Layout of a block (seen from above, +y is Straight, one block is
 ``block_size`` metres square)::
 

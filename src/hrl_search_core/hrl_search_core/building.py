@@ -12,6 +12,8 @@ find and where each is likely). What only the sim knows: the true ``survivors``,
 the initial ``hazards`` and the fire's rate. Leader and members build their
 models from the first kind only (:attr:`Building.goal_priors`,
 :func:`goal_found_at`, :func:`likely_partition`).
+
+Over 400 lines: most of it is the parser, whose every check names its line.
 """
 
 from __future__ import annotations

@@ -23,6 +23,8 @@ of ``scripts/bench.sh mission`` (computed by the same :func:`mission_bench.summa
 ``fire_same_as_headless`` per mission (the live fire against the headless world of the
 same seed, :func:`headless_fire`) and ``foreign_traffic`` per mission (a second publisher
 of the clock, the truth or the team state: another team on the domain).
+
+Over 400 lines: the probe node and the per-mission bookkeeping belong together.
 """
 
 from __future__ import annotations

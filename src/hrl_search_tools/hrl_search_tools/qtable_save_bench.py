@@ -26,7 +26,7 @@ import time
 
 from hrl_search_core.building import load_building
 from hrl_search_core.learners import LearnerConfig
-from hrl_search_core.member_mdp import MemberMDP
+from hrl_search_core.member import MemberMDP
 from hrl_search_core.policy_cache import default_cache_dir, member_values
 from hrl_search_core.qtable_io import save_qtable
 from member_node.qtable_store import JournaledQLearner, QTableStore

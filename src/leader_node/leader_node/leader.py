@@ -149,6 +149,8 @@ class LeaderNode(Node):
             subscribe_with_history(self, BlockStatus, f'{name}/block_status',
                                    partial(self._on_block_status, name), EVENTS)
         self._check_timer = self.create_timer(check_period, self._on_check)
+        self._last_check_s: float | None = None
+        """Sim time of the last silence check [s]."""
         self._state_timer = self.create_timer(state_period, self._publish_team_state)
         self._decision_timer = self.create_timer(decision_period, self._on_decide)
         self._live = LiveParameters(self, {
@@ -251,6 +253,12 @@ class LeaderNode(Node):
     def _on_check(self) -> None:
         now_s = self._now_s()
         if now_s is None:
+            return
+        last, self._last_check_s = self._last_check_s, now_s
+        if last is not None and now_s - last > 2.0 * self._check_timer.timer_period_ns * 1e-9:
+            # This check comes late: the executor (or its clock) was stalled, and rclpy runs
+            # a due timer before the messages waiting beside it. Silence measured while the
+            # leader was not listening is no evidence: let the queued heartbeats in first.
             return
         self._send(self._team.check_timeouts(now_s))
 

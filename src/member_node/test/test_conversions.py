@@ -44,7 +44,7 @@ def test_a_team_state_gives_companions_the_member_mdp_accepts_or_is_refused(
     except MalformedMessage as error:
         assert error.field
         return
-    # member_mdp.encode takes a companion in 0..r: this is what crashed every member.
+    # MemberMDP.encode takes a companion in 0..r: this is what crashed every member.
     assert all(1 <= p <= BUILDING.n_partitions for p in companions)
     assert len(statuses) == BUILDING.n_partitions and len(goals) == len(BUILDING.survivors)
 
