@@ -16,5 +16,5 @@
     tick_period: 0.02           # wall time between /clock ticks [s]
     world_step_period: 1.0      # sim time between world steps (fire spread, destruction) [s]
     battery_period: 1.0         # sim time between battery reports [s] (writable at run time)
-    reply_timeout: 5.0          # sim time to wait for a member's answer to a frame before the next one [s] (writable at run time)
     move_duration: 8.0          # sim time a robot takes to drive into the next block (no frames on the way) [s] (writable at run time)
+    pose_period: 0.5            # sim time between two pose reports of each robot, one more at each arrival [s] (writable at run time)

@@ -5,6 +5,9 @@ from __future__ import annotations
 import math
 
 from builtin_interfaces.msg import Time
+from geometry_msgs.msg import Point, Pose, PoseStamped
+from hrl_search_core.building import BlockId, Building
+from hrl_search_core.map_frame import block_centre, MAP_FRAME
 from hrl_search_core.vocabulary import Move
 from hrl_search_msgs.msg import GroundTruth, MoveCommand
 from hrl_search_ros.validation import check_stamp, MalformedMessage
@@ -37,6 +40,14 @@ def image_to_msg(rgb: NDArray[np.uint8], stamp: Time, frame_id: str) -> Image:
     return Image(header=Header(stamp=stamp, frame_id=frame_id), height=height, width=width,
                  encoding='rgb8', is_bigendian=0, step=3 * width,
                  data=np.ascontiguousarray(rgb).tobytes())
+
+
+def pose_msg(building: Building, block: BlockId, stamp: Time,
+             block_size: float) -> PoseStamped:
+    """Return a robot's pose: the centre of its block in ``map`` (orientation unused)."""
+    x, y = block_centre(building, block, block_size)
+    return PoseStamped(header=Header(stamp=stamp, frame_id=MAP_FRAME),
+                       pose=Pose(position=Point(x=x, y=y)))
 
 
 def battery_to_msg(state: RobotState, stamp: Time, frame_id: str) -> BatteryState:

@@ -6,6 +6,7 @@ from functools import partial
 
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticStatus
+from geometry_msgs.msg import PoseStamped
 from hrl_search_core.building import Building
 from hrl_search_core.vocabulary import Move
 from hrl_search_msgs.msg import GroundTruth, MoveCommand
@@ -13,11 +14,12 @@ from hrl_search_msgs.srv import InjectFault
 from hrl_search_ros.diagnostics import (
     Diagnostics, drop_values, OK, rate_value, RateMeter, status)
 from hrl_search_ros.live_parameters import LiveParameters
-from hrl_search_ros.qos import CAMERA, CLOCK, COMMANDS, LATCHED
+from hrl_search_ros.qos import CAMERA, CLOCK, COMMANDS, LATCHED, LATEST
 from hrl_search_ros.runner import building_from_parameter, run_node
 from hrl_search_ros.stamps import seconds_to_time
 from hrl_search_ros.validation import DropCounter, MalformedMessage
-from hrl_search_sim.conversions import battery_to_msg, image_to_msg, parse_move, truth_to_msg
+from hrl_search_sim.conversions import (
+    battery_to_msg, image_to_msg, parse_move, pose_msg, truth_to_msg)
 from hrl_search_sim.world import BurningBuildingWorld, SensorFault, WorldParams
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rclpy.clock import Clock, ClockType
@@ -48,8 +50,14 @@ class SimNode(Node):
     a team in ``/team_a`` remaps its nodes' ``/clock`` to ``/team_a/clock``), each robot's
     ``<robot>/camera/image_raw``, ``<robot>/battery``, ``<robot>/destroyed`` (latched
     ``std_msgs/Bool``, true once the robot is destroyed: what its own computer would learn
-    from its hardware) and ``<robot>/cmd_move``, and the sim's own ``~/ground_truth`` and
-    ``~/inject_fault`` service.
+    from its hardware), ``<robot>/pose`` (``geometry_msgs/PoseStamped`` in ``map``: the
+    centre of the robot's block, every ``pose_period`` and at each arrival, as a
+    localisation would report it) and ``<robot>/cmd_move``, and the sim's own
+    ``~/ground_truth`` and ``~/inject_fault`` service.
+
+    The cameras run on their own period, answered or not (a member steps once per block);
+    a robot on its way between blocks sends no frames and arrives ``move_duration`` after
+    its move command: its pose then jumps to the new block's centre.
     """
 
     def __init__(self) -> None:
@@ -87,21 +95,19 @@ class SimNode(Node):
         self._move_duration_s = declare('move_duration', 8.0, _float(
             0.0, 600.0, 'Sim time a robot takes to drive into the next block; its camera '
             'sends no frames on the way [s]', read_only=False)).value
-        self._reply_timeout_s = declare('reply_timeout', 5.0, _float(
-            0.1, 600.0, 'Sim time to wait for the answer to a frame before the next frame '
-            '(a member answers every frame; this covers lost messages) [s]',
-            read_only=False)).value
+        self._pose_period_s = declare('pose_period', 0.5, _float(
+            0.01, 60.0, "Sim time between two reports of each robot's pose (one more at "
+            'each arrival) [s]', read_only=False)).value
 
         self._building: Building = building_from_parameter(building_file)
         self._world = BurningBuildingWorld(self._building, params)
         self._names = self._building.robot_names
         self._sim_time_s = 0.0
-        self._next_frame_s = self._next_step_s = self._next_battery_s = 0.0
+        self._next_frame_s = self._next_step_s = self._next_battery_s = self._next_pose_s = 0.0
+        self._block_size = params.block_size
         self._moves = dict.fromkeys(self._names, 0)
         self._in_transit: dict[str, tuple[float, Move]] = {}
         """Robot -> (sim time it arrives, the move it is making)."""
-        self._awaiting: dict[str, float] = {}
-        """Robot -> sim time of its last frame, until its member answers it."""
         self._truth_dirty = True
         self.dropped = DropCounter(self.get_logger())
         self._frames = RateMeter()
@@ -112,6 +118,7 @@ class SimNode(Node):
         self._image_pubs: dict[str, Publisher] = {}
         self._battery_pubs: dict[str, Publisher] = {}
         self._destroyed_pubs: dict[str, Publisher] = {}
+        self._pose_pubs: dict[str, Publisher] = {}
         for name in self._names:
             self._image_pubs[name] = self.create_publisher(
                 Image, f'{name}/camera/image_raw', CAMERA)
@@ -120,6 +127,7 @@ class SimNode(Node):
             self._destroyed_pubs[name] = self.create_publisher(
                 Bool, f'{name}/destroyed', LATCHED)
             self._destroyed_pubs[name].publish(Bool(data=False))
+            self._pose_pubs[name] = self.create_publisher(PoseStamped, f'{name}/pose', LATEST)
             self.create_subscription(MoveCommand, f'{name}/cmd_move',
                                      partial(self._on_move, name), COMMANDS)
         self._fault_srv = self.create_service(InjectFault, '~/inject_fault', self._on_fault)
@@ -129,7 +137,7 @@ class SimNode(Node):
             name: partial(setattr, self, attribute) for name, attribute in (
                 ('real_time_factor', '_real_time_factor'), ('camera_period', '_camera_period_s'),
                 ('battery_period', '_battery_period_s'), ('move_duration', '_move_duration_s'),
-                ('reply_timeout', '_reply_timeout_s'))})
+                ('pose_period', '_pose_period_s'))})
         # The sim makes sim time, so its own timer runs on the steady wall clock.
         self._tick_timer = self.create_timer(
             self._tick_s, self._on_tick, clock=Clock(clock_type=ClockType.STEADY_TIME))
@@ -146,6 +154,10 @@ class SimNode(Node):
         stamp = self._stamp()
         self._clock_pub.publish(ClockMsg(clock=stamp))
         self._arrive()
+        if self._sim_time_s >= self._next_pose_s:
+            self._next_pose_s += self._pose_period_s
+            for name in self._names:
+                self._publish_pose(name)
         if self._sim_time_s >= self._next_step_s:
             self._next_step_s += self._step_period_s
             self._world_step()
@@ -174,15 +186,12 @@ class SimNode(Node):
                 del self._in_transit[name]
                 self._world.move(name, move)
                 self._truth_dirty = True
+                self._publish_pose(name)
 
     def _publish_frames(self) -> None:
         stamp = self._stamp()
         for name in self._names:
-            sent = self._awaiting.get(name)
-            if sent is not None and self._sim_time_s - sent < self._reply_timeout_s:
-                continue  # a frame a robot answers after its next one would be ambiguous
             if self._world.model.sees(name) and name not in self._in_transit:
-                self._awaiting[name] = self._sim_time_s
                 self._frames.tick(self._sim_time_s)
                 self._image_pubs[name].publish(
                     image_to_msg(self._world.render(name), stamp, f'{name}/camera'))
@@ -192,6 +201,12 @@ class SimNode(Node):
         for name in self._names:
             self._battery_pubs[name].publish(
                 battery_to_msg(self._world.robot_state(name), stamp, name))
+
+    def _publish_pose(self, name: str) -> None:
+        state = self._world.robot_state(name)
+        if state.alive:  # a wreck reports nothing
+            self._pose_pubs[name].publish(pose_msg(
+                self._building, state.position, self._stamp(), self._block_size))
 
     def _publish_destroyed(self, name: str) -> None:
         self._destroyed_pubs[name].publish(Bool(data=True))
@@ -206,11 +221,11 @@ class SimNode(Node):
             return
         if not self._world.model.sees(robot) or robot in self._in_transit:
             return  # a hung robot executes nothing; one on its way finishes its move first
-        self._awaiting.pop(robot, None)
         self._moves[robot] += 1
         if move is Move.STAY or self._move_duration_s == 0.0:
             self._world.move(robot, move)
             self._truth_dirty = True
+            self._publish_pose(robot)
         else:
             self._in_transit[robot] = (self._sim_time_s + self._move_duration_s, move)
 

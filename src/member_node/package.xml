@@ -11,6 +11,7 @@
   <exec_depend>hrl_search_msgs</exec_depend>
   <exec_depend>hrl_search_ros</exec_depend>
   <exec_depend>hrl_search_core</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>

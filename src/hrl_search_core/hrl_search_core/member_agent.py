@@ -1,12 +1,27 @@
 """
-The member robot's decisions: one step per camera frame, from the frame to the move.
+The member robot's decisions: one MDP step per block, from a camera frame to the move.
 
 Pure code for the member node and the headless missions. The caller hands the agent
 the news as it arrives (:meth:`MemberAgent.battery`, :meth:`MemberAgent.order`,
-:meth:`MemberAgent.team`) and, per classified camera frame, calls
+:meth:`MemberAgent.team`) and where the robot reports it is
+(:meth:`MemberAgent.located`: the block at whose centre its pose is), and, for a
+camera frame when :meth:`MemberAgent.due` says a step is due, classifies it and calls
 :meth:`MemberAgent.step`, which feeds the health monitor, folds the frame into the
 member MDP state, applies the learner's update for the last move, and returns the next
 move (Stay on standby, on a fault, or for a frame not to act on).
+
+The loop (issue 11): frames may come at any rate (our sim's every 0.5 s, a real camera's
+30 a second); the robot steps once per block. A move into another block is underway from
+the step that chose it until the robot reports being in another block (its pose at that
+block's centre): no step is due meanwhile, so no second move is sent, whatever the frame
+rate; after ``move_timeout_s`` without an arrival (a lost command, a blocked robot) the
+next frame is a step again, from the block the robot last reported. Stay (or a move into
+a wall) keeps the robot where it is and lasts ``stay_period_s``: the paper's time step is
+one action, and our sim's, one frame period (0.5 s). News that changes the robot's MDP
+state (an order, a companion entering or leaving its partition) ends a Stay at once. The
+agent never moves itself: its block is the one the robot reports (dead reckoning from its
+own moves was right only in lockstep with our sim, and wrong for a member restarted
+while its robot is elsewhere).
 
 Revisit (issue 10): the world changes while a robot searches (fire spreads), so what a
 robot knows of a block ages. A friendly block last seen more than ``knowledge_ttl_s``
@@ -38,6 +53,11 @@ STAY = int(Move.STAY) - 1
 """Action index of Stay (paper's action 5)."""
 DEFAULT_KNOWLEDGE_TTL_S = 60.0
 """Sim time after which a friendly block counts as unknown again [s] (module docstring)."""
+DEFAULT_STAY_PERIOD_S = 0.3
+"""How long a Stay step lasts [s, sim time]: under our sim's 0.5 s frame period with room
+for the jitter of a loaded machine, so each of its frames after a Stay is a step."""
+DEFAULT_MOVE_TIMEOUT_S = 30.0
+"""A move not reported done after this long is given up [s, sim time]; our sim's take 8 s."""
 
 
 def preferred_action(q_values: NDArray[np.float64]) -> int:
@@ -93,7 +113,7 @@ class StepOutcome:
     """What one :meth:`MemberAgent.step` decided."""
 
     move: Move
-    """The move to send (Stay included: every frame is answered)."""
+    """The move to send (Stay included: every step is sent)."""
     report: bool
     """True when the frame was acted on: the caller reports it as the block's status."""
     block: BlockId
@@ -138,15 +158,23 @@ class MemberAgent:
     :param min_confidence: frames classified below this confidence are not acted on [0, 1].
     :param knowledge_ttl_s: a friendly block seen longer ago than this is unknown again
         [s, sim time]; ``math.inf`` never forgets.
+    :param stay_period_s: how long a Stay step lasts [s, sim time].
+    :param move_timeout_s: a move not reported done after this long is given up
+        [s, sim time].
     """
 
     def __init__(self, mdp: MemberMDP, start: BlockId, learner: Learner | None = None,
                  health: HealthMonitor | None = None, rng: np.random.Generator | None = None,
                  min_confidence: float = 0.5,
-                 knowledge_ttl_s: float = DEFAULT_KNOWLEDGE_TTL_S) -> None:
+                 knowledge_ttl_s: float = DEFAULT_KNOWLEDGE_TTL_S,
+                 stay_period_s: float = DEFAULT_STAY_PERIOD_S,
+                 move_timeout_s: float = DEFAULT_MOVE_TIMEOUT_S) -> None:
         """Start with nothing known, full energy, no companion (``MemberMDP.initial_state``)."""
-        if not knowledge_ttl_s > 0.0:
-            raise ValueError(f'knowledge_ttl_s must be > 0, got {knowledge_ttl_s}')
+        for name, value in (('knowledge_ttl_s', knowledge_ttl_s),
+                            ('stay_period_s', stay_period_s),
+                            ('move_timeout_s', move_timeout_s)):
+            if not value > 0.0:
+                raise ValueError(f'{name} must be > 0, got {value}')
         self.mdp = mdp
         self.state: MemberState = mdp.initial_state(start)
         self.assignment = 0
@@ -158,6 +186,16 @@ class MemberAgent:
         self.rng = rng
         self.min_confidence = min_confidence
         self.knowledge_ttl_s = knowledge_ttl_s
+        self.stay_period_s = stay_period_s
+        self.move_timeout_s = move_timeout_s
+        self.target: BlockId | None = None
+        """The block of the move underway, until the robot reports another block; else None."""
+        self._stepped_s = -math.inf
+        """Sim time of the last step [s]."""
+        self._news = False
+        """True when news changed the state since the last step (it ends a Stay)."""
+        self._companions: tuple[int, ...] = ()
+        """The other working members' partitions, as last reported (``cs`` follows them)."""
         self._seen_at: dict[int, float] = {}
         """Block (of the current partition) -> sim time its status was last observed [s]."""
         self._previous: tuple[int, int] | None = None
@@ -172,14 +210,56 @@ class MemberAgent:
 
     def order(self, partition: int, standby: bool) -> None:
         """Record a leader's order: search ``partition`` (1-based), or stand by."""
+        before = (self.standby, self.assignment)
         self.standby = standby
         self.observe(MemberObservation(assignment=0 if standby else partition))
+        self._news |= (self.standby, self.assignment) != before
 
     def team(self, companion_partitions: tuple[int, ...]) -> None:
         """Record the partitions (1-based) of the other working members."""
-        self.observe(MemberObservation(companion_partitions=companion_partitions))
+        before = self.state.companion
+        self._companions = tuple(companion_partitions)
+        self.observe(MemberObservation(companion_partitions=self._companions))
+        self._news |= self.state.companion != before
+
+    def located(self, block: BlockId) -> bool:
+        """
+        Record the block the robot reports it is in (its pose at that block's centre).
+
+        Entering another partition forgets Bc and ps (Fig. 3: the robot crossed a door);
+        the block entered stays unknown until a frame classifies it. A report of a block
+        other than the one the robot was in ends the move underway (at its target, or
+        wherever the robot stopped).
+
+        :param block: (partition, block) of the report.
+        :return: True if the report ended a move.
+        :raises KeyError: if the building has no such block.
+        """
+        if block not in self.mdp.building.cells:
+            raise KeyError(f'no block {block} in building {self.mdp.building.name!r}')
+        if block == self.position:
+            return False
+        s = self.state
+        if block[0] != s.partition:
+            s = replace(s, partition_explored=0, block_status=(BlockStatus.UNKNOWN,) * self.mdp.x)
+            self._seen_at.clear()
+        self.state = replace(s, partition=block[0], block=block[1])
+        self.observe(MemberObservation(companion_partitions=self._companions))
+        ended, self.target = self.target is not None, None
+        return ended
 
     # -- the step --------------------------------------------------------------------------
+
+    def due(self, now_s: float) -> bool:
+        """
+        Return True when a frame at ``now_s`` should be a step (module docstring: the loop).
+
+        :param now_s: sim time of the frame [s].
+        """
+        since = now_s - self._stepped_s
+        if self.target is not None:
+            return since >= self.move_timeout_s
+        return self._news or since >= self.stay_period_s
 
     def step(self, frame: Frame, now_s: float) -> StepOutcome:
         """
@@ -188,7 +268,9 @@ class MemberAgent:
         A frame that is unusable (low quality) or not confident enough is answered with
         Stay and not reported. Otherwise the frame is folded into the state, the learner
         updates the last move's (s, a) with this state's reward (6), and on standby or a
-        diagnosed fault the robot stays; else it moves by :meth:`choose_move`.
+        diagnosed fault the robot stays; else it moves by :meth:`choose_move`. A move into
+        another block is then underway (:attr:`target`) until :meth:`located` reports
+        another block.
 
         :param frame: the classification of the frame.
         :param now_s: sim time of the frame [s].
@@ -198,6 +280,7 @@ class MemberAgent:
         if self.learner is None or self.health is None:
             raise ValueError('MemberAgent.step needs a learner and a health monitor')
         block = self.position
+        self._stepped_s, self._news, self.target = now_s, False, None
         usable = self.health.frame(now_s, frame.quality)
         if not usable or frame.confidence < self.min_confidence:
             return StepOutcome(Move.STAY, False, block)
@@ -214,7 +297,8 @@ class MemberAgent:
         if self.standby or self.health.faulty:
             return StepOutcome(Move.STAY, True, block)
         move = self.choose_move()
-        self.moved(move)
+        dest = self.mdp.building.move(block, move)
+        self.target = dest if dest != block else None
         self._previous = (state, int(move) - 1)
         return StepOutcome(move, True, block)
 
@@ -297,23 +381,6 @@ class MemberAgent:
         self.state = replace(s, partition_explored=explored, goals=tuple(goals), energy=energy,
                              companion=companion, block_status=tuple(status), fault=fault)
         return self.index
-
-    def moved(self, move: Move | int) -> BlockId:
-        """
-        Record that the robot made a move (Fig. 3); crossing a door forgets Bc and ps.
-
-        The block entered stays unknown until the next camera frame classifies it.
-
-        :param move: the move executed, :class:`Move` (1-5).
-        :return: the new position.
-        """
-        s = self.state
-        dest = self.mdp.building.move(self.position, move)
-        if dest[0] != s.partition:
-            s = replace(s, partition_explored=0, block_status=(BlockStatus.UNKNOWN,) * self.mdp.x)
-            self._seen_at.clear()
-        self.state = replace(s, partition=dest[0], block=dest[1])
-        return dest
 
     def route_to(self, partition: int) -> Move | None:
         """

@@ -75,12 +75,20 @@ class HealthMonitor:
         :param now_s: sim time of the frame [s].
         :param quality: the classifier's frame quality [0, 1].
         """
-        self._last_frame_s = max(self._last_frame_s or now_s, now_s)
+        self.camera_alive(now_s)
         usable = quality >= self.config.min_frame_quality
         self._bad_frames = 0 if usable else self._bad_frames + 1
         if self._bad_frames >= self.config.bad_frames_for_fault:
             self._sensor_fault = True
         return usable
+
+    def camera_alive(self, now_s: float) -> None:
+        """
+        Record that a frame arrived, classified or not: the camera watchdog's input.
+
+        :param now_s: sim time of the frame [s].
+        """
+        self._last_frame_s = max(self._last_frame_s or now_s, now_s)
 
     def battery(self, energy: float) -> None:
         """Record a battery reading, a fraction of full charge [0, 1]."""

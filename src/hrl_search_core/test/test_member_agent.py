@@ -38,7 +38,7 @@ def test_partition_becomes_explored_when_every_block_is_known(mdp: MemberMDP) ->
     agent = MemberAgent(mdp, (1, 1))
     for move in (None, Move.RIGHT, Move.BACK, Move.LEFT, Move.BACK, Move.RIGHT, Move.BACK):
         if move is not None:
-            agent.moved(move)
+            agent.located(mdp.building.move(agent.position, move))
         agent.observe(MemberObservation(block_status=1))
     assert agent.state.paper_row() == '1 1 00 2 0 7 1111111 0'
 
@@ -46,8 +46,13 @@ def test_partition_becomes_explored_when_every_block_is_known(mdp: MemberMDP) ->
 def test_crossing_forgets_the_old_partition(mdp: MemberMDP) -> None:
     agent = MemberAgent(mdp, (1, 7))
     agent.observe(MemberObservation(block_status=1))
-    assert agent.moved(Move.RIGHT) == (2, 7)
-    assert agent.state.block_status == (0,) * 7
+    agent.team((2,))
+    assert agent.state.companion == 2
+    agent.located((2, 7))
+    assert agent.position == (2, 7) and agent.state.block_status == (0,) * 7
+    assert agent.state.companion == 2, 'cs is recomputed for the new partition'
+    with pytest.raises(KeyError):
+        agent.located((3, 1))
 
 
 def test_greedy_move_prefers_stay_on_ties() -> None:
@@ -69,11 +74,11 @@ def test_select_move_follows_q_table_and_assignment(mdp: MemberMDP) -> None:
     agent.observe(MemberObservation(assignment=2))
     # From 1.3 the shortest way into partition 2 is 1.5, 1.7, then the door.
     assert agent.select_move(OneRow()) is Move.BACK
-    agent.moved(Move.BACK)
+    agent.located(mdp.building.move(agent.position, Move.BACK))
     assert agent.select_move(OneRow()) is Move.BACK
-    agent.moved(Move.BACK)
+    agent.located(mdp.building.move(agent.position, Move.BACK))
     assert agent.select_move(OneRow()) is Move.RIGHT
-    agent.moved(Move.RIGHT)
+    agent.located(mdp.building.move(agent.position, Move.RIGHT))
     assert agent.select_move(OneRow()) is Move.STRAIGHT, 'in the assigned partition: Q again'
 
 
@@ -123,8 +128,10 @@ def test_step_waits_for_an_order_then_moves_and_learns(mdp: MemberMDP) -> None:
     assert agent.state.block_status[0] == 1 and learner.updates == []
     agent.order(1, standby=False)
     second = agent.step(Frame(1, False, 0.9), 0.5)
-    assert second.move is Move.RIGHT and agent.position == (1, 2)
-    before = mdp.encode(replace(agent.state, block=1))
+    assert second.move is Move.RIGHT and agent.target == (1, 2)
+    assert agent.position == (1, 1), 'the robot has not reported arriving yet'
+    before = agent.index
+    assert agent.located((1, 2)) and agent.target is None
     third = agent.step(Frame(2, False, 0.9), 9.0)
     assert third.block == (1, 2) and agent.state.block_status[:2] == (1, 2)
     s_next = mdp.encode(replace(agent.state, block=2))
@@ -150,7 +157,7 @@ def test_friendly_knowledge_ages_and_the_partition_is_searched_again(mdp: Member
     for block, move in ((1, Move.RIGHT), (2, Move.BACK), (4, Move.LEFT), (3, Move.BACK),
                         (5, Move.RIGHT), (6, Move.BACK)):
         agent.step(Frame(2 if block == 3 else 1, False, 0.9), 10.0 * block)
-        agent.moved(move)
+        agent.located(mdp.building.move(agent.position, move))
     agent.step(Frame(1, False, 0.9), 70.0)
     assert agent.state.paper_row() == '1 1 00 2 0 7 1121111 0', 'all known: explored'
     agent.step(Frame(1, False, 0.9), 75.0)
@@ -163,3 +170,33 @@ def test_friendly_knowledge_ages_and_the_partition_is_searched_again(mdp: Member
 def test_knowledge_ttl_is_checked(mdp: MemberMDP) -> None:
     with pytest.raises(ValueError, match='knowledge_ttl_s'):
         MemberAgent(mdp, (1, 1), knowledge_ttl_s=0.0)
+
+
+def test_one_step_per_block_however_fast_frames_come(mdp: MemberMDP) -> None:
+    agent, _ = _agent(mdp, (1, 1), int(Move.RIGHT) - 1)
+    agent.order(1, standby=False)
+    assert agent.due(0.0)
+    assert agent.step(Frame(1, False, 0.9), 0.0).move is Move.RIGHT
+    frames = [t / 30.0 for t in range(1, 30 * 29)]  # 29 s of a 30 Hz camera, no arrival
+    assert not any(agent.due(t) for t in frames if t < 30.0)
+    assert agent.due(30.0), 'a move not reported done in move_timeout_s is given up'
+    agent.located((1, 1))
+    assert not agent.due(1.0), 'a report of the block it left does not end the move'
+    agent.located((1, 2))
+    assert agent.due(1.0), 'the first frame after the arrival is a step'
+
+
+def test_a_stay_lasts_its_period_and_news_ends_it(mdp: MemberMDP) -> None:
+    agent, _ = _agent(mdp, (1, 1), int(Move.STAY) - 1)
+    agent.order(1, standby=False)
+    assert agent.step(Frame(1, False, 0.9), 0.0).move is Move.STAY
+    assert agent.target is None and not agent.due(0.2) and agent.due(0.3)
+    agent.team(())
+    assert not agent.due(0.1), 'the same news is no news'
+    agent.team((1,))
+    assert agent.due(0.1), 'a companion entering the partition changes cs'
+    agent.step(Frame(1, False, 0.9), 0.1)
+    agent.order(2, standby=False)
+    assert agent.due(0.2), 'a new order ends a Stay'
+    with pytest.raises(ValueError, match='stay_period_s'):
+        MemberAgent(mdp, (1, 1), stay_period_s=0.0)

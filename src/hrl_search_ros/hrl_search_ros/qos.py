@@ -27,8 +27,9 @@ def _profile(depth: int, reliable: bool = True, latched: bool = False,
 # --- Publishers --------------------------------------------------------------------------
 
 LATCHED = _profile(1, latched=True)
-"""Orders, the team state, batteries, ground truth: only the latest value matters, and a node
-that starts or restarts late must still get it (Nav2's amcl_pose_qos)."""
+"""Orders, the team state, batteries, ground truth, a member's navigation goal: only the latest
+value matters, and a node that starts or restarts late must still get it (Nav2's
+amcl_pose_qos)."""
 
 REPORTS = _profile(100, latched=True)
 """Block reports: events the leader must not miss; the last 100 are kept for a leader or tool
@@ -62,7 +63,13 @@ def heartbeat_publisher(period_s: float) -> QoSProfile:
 
 LATEST = _profile(1)
 """The latest value of a state topic (assignment, team state, battery), reliable: an order
-must not be lost on the way."""
+must not be lost on the way. The sim also publishes its robots' poses so: reliable, so a
+default subscriber (an echo, RViz) matches."""
+
+POSES = _profile(1, reliable=False)
+"""A robot's pose, latest only, best effort: every localisation publisher matches (amcl's
+reliable, odometry's best effort), and the next pose replaces a lost one (the sim sends one
+per pose period and one at each arrival)."""
 
 HEARTBEATS = _profile(10)
 """Heartbeats: reliable, no deadline requested (a default publisher offers none)."""

@@ -12,7 +12,9 @@ from dataclasses import dataclass
 import math
 
 from builtin_interfaces.msg import Time
+from geometry_msgs.msg import Point, Pose, PoseStamped, Quaternion
 from hrl_search_core.building import BlockId, Building
+from hrl_search_core.map_frame import block_at, block_centre, MAP_FRAME
 from hrl_search_core.vocabulary import Move
 from hrl_search_msgs.msg import Assignment, BlockStatus, MoveCommand, RobotState, TeamState
 from hrl_search_ros.validation import check_stamp, MalformedMessage
@@ -136,6 +138,38 @@ def parse_team_state(message: TeamState, building: Building, exclude: str,
     return tuple(robot.partition for robot in message.robots
                  if robot.robot_name != exclude and robot.state == RobotState.STATE_WORKING
                  and robot.partition > 0)
+
+
+def parse_pose(message: PoseStamped, building: Building, tolerance_m: float,
+               now_s: float) -> BlockId | None:
+    """
+    Check a pose report of the robot; return the block at whose centre it stands.
+
+    :param tolerance_m: how far from a block's centre still counts as at it [m].
+    :param now_s: the member's clock [s]; a pose stamped ahead of it is refused.
+    :return: the block, or None while the robot is between blocks (on its way).
+    :raises MalformedMessage: for a frame other than ``map``, a position that is not a
+        number, or a stamp from the future.
+    """
+    if message.header.frame_id != MAP_FRAME:
+        raise MalformedMessage('header.frame_id', f'{message.header.frame_id!r} is not '
+                               f'{MAP_FRAME!r}')
+    x, y = float(message.pose.position.x), float(message.pose.position.y)
+    if not (math.isfinite(x) and math.isfinite(y)):
+        raise MalformedMessage('pose.position', f'({x}, {y}) is not a position')
+    check_stamp(message.header.stamp, now_s, math.inf)
+    return block_at(building, x, y, tolerance_m)
+
+
+HEADING = Quaternion(z=math.sin(math.pi / 4), w=math.cos(math.pi / 4))
+"""A goal's heading: facing +y (Straight), the way the sim's cameras look into a block."""
+
+
+def goal_msg(building: Building, block: BlockId, stamp: Time) -> PoseStamped:
+    """Return the navigation goal of a block: its centre in ``map``, facing Straight."""
+    x, y = block_centre(building, block)
+    return PoseStamped(header=Header(stamp=stamp, frame_id=MAP_FRAME),
+                       pose=Pose(position=Point(x=x, y=y), orientation=HEADING))
 
 
 def block_status_msg(robot: str, block: BlockId, result: Classification,

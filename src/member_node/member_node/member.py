@@ -3,14 +3,17 @@
 from __future__ import annotations
 
 from dataclasses import replace
+from functools import partial
 from pathlib import Path
 from typing import TypeVar
 
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticStatus
+from geometry_msgs.msg import PoseStamped
 from hrl_search_core.learners import EpsilonSchedule, LearnerConfig, RULES
 from hrl_search_core.member import MemberMDP
-from hrl_search_core.member_agent import DEFAULT_KNOWLEDGE_TTL_S, Frame, MemberAgent
+from hrl_search_core.member_agent import (
+    DEFAULT_KNOWLEDGE_TTL_S, DEFAULT_MOVE_TIMEOUT_S, DEFAULT_STAY_PERIOD_S, Frame, MemberAgent)
 from hrl_search_core.member_health import HealthConfig, HealthMonitor
 from hrl_search_core.policy_cache import default_cache_dir, member_values
 from hrl_search_core.qtable_io import QTableError
@@ -20,7 +23,8 @@ from hrl_search_ros.auth import ReplayGuard
 from hrl_search_ros.diagnostics import (
     Diagnostics, drop_values, qtable_values, rate_value, RateMeter, status)
 from hrl_search_ros.live_parameters import LiveParameters
-from hrl_search_ros.qos import CAMERA, COMMANDS, heartbeat_publisher, LATEST, REPORTS
+from hrl_search_ros.qos import (
+    CAMERA, COMMANDS, heartbeat_publisher, LATCHED, LATEST, POSES, REPORTS)
 from hrl_search_ros.runner import (
     building_from_parameter, robot_of_building, run_node, StartupError, team_auth_from_parameter,
     TEAM_KEY_DESCRIPTION)
@@ -28,8 +32,8 @@ from hrl_search_ros.stamps import time_to_seconds
 from hrl_search_ros.subscriptions import subscribe_with_history
 from hrl_search_ros.validation import DropCounter, MalformedMessage
 from member_node.conversions import (
-    block_status_msg, image_to_rgb, move_msg, parse_assignment, parse_battery,
-    parse_team_state)
+    block_status_msg, goal_msg, image_to_rgb, move_msg, parse_assignment, parse_battery,
+    parse_pose, parse_team_state)
 from member_node.perception import (
     check_classification, ClassifierError, DEFAULT as DEFAULT_CLASSIFIER, load_classifier)
 from member_node.qtable_store import JournaledQLearner, QTableStore
@@ -63,11 +67,16 @@ class MemberNode(Node):
     Started in the robot's namespace (``-r __ns:=/member_1``, or ``/fleet/member_1``); its
     name in the building file is the ``robot_name`` parameter, by default the namespace's
     last token. All its topics are relative to that namespace, the leader's team state
-    included (``team_state``, which the leader publishes for each robot). Each camera frame
-    is classified into the status of the block the robot is in (reported on
+    included (``team_state``, which the leader publishes for each robot). The robot's block
+    is the one its ``pose`` (``geometry_msgs/PoseStamped`` in ``map``, from the sim or a
+    localisation) stands at the centre of, within ``arrival_tolerance``. One step per block
+    (``hrl_search_core.member_agent``: the loop), whatever the camera's rate: a frame when a
+    step is due is classified into the status of the robot's block (reported on
     ``block_status``), folded into the member MDP state, used for one eq. (8) (or eq. (7))
-    update of the robot's own Q-table, and answered with the next move on ``cmd_move``. The
-    robot keeps track of its block by applying the building's move rules to its own moves.
+    update of the robot's own Q-table, and answered with the next move on ``cmd_move`` (our
+    sim's input) and, for a move into another block, that block's centre on ``goal_pose``
+    (``PoseStamped`` in ``map``, for a navigation stack). No further step is due until the
+    pose reports another block (or ``move_timeout``); a Stay lasts ``stay_period``.
     A robot waits in its start block for the leader's first order; a robot on standby stays
     put and keeps its heartbeat; a robot told it is destroyed (``destroyed``, a
     ``std_msgs/Bool``, true) falls silent; its battery's ``present`` flag is not read. The
@@ -115,6 +124,15 @@ class MemberNode(Node):
         knowledge_ttl = declare('knowledge_ttl', DEFAULT_KNOWLEDGE_TTL_S, _float(
             0.1, 1e6, 'A friendly block seen longer ago than this counts as unknown again, '
             'so the robot revisits it [s, sim time]', read_only=False)).value
+        stay_period = declare('stay_period', DEFAULT_STAY_PERIOD_S, _float(
+            0.01, 600.0, 'How long a Stay step lasts: the next frame after it is a step '
+            '(news such as an order ends it sooner) [s, sim time]', read_only=False)).value
+        move_timeout = declare('move_timeout', DEFAULT_MOVE_TIMEOUT_S, _float(
+            0.1, 3600.0, 'A move whose arrival the pose has not reported after this long is '
+            'given up: the next frame is a step again [s, sim time]', read_only=False)).value
+        self._arrival_tolerance = declare('arrival_tolerance', 1.0, _float(
+            0.01, 100.0, "How far from a block's centre the pose may be for the robot to be "
+                         'in that block [m]', read_only=False)).value
         classifier = declare('classifier', DEFAULT_CLASSIFIER, ParameterDescriptor(
             description='Camera classifier: a built-in name (hrl_search_opencv) or a '
                         'module:Name entry point of a class or object with classify(rgb)',
@@ -155,13 +173,15 @@ class MemberNode(Node):
         self._agent = MemberAgent(
             self._mdp, start, self._learner, self._health,
             np.random.default_rng([seed, self._building.robot_names.index(self._name)]),
-            min_confidence, knowledge_ttl)
+            min_confidence, knowledge_ttl, stay_period, move_timeout)
         self._order_partition = 0
         """The partition of the leader's last order (also of a standby order); 0 = none."""
         self._destroyed = False
         self._sequence = 0
         self._report_sequence = 0
         self._moves = 0
+        self._held: Image | None = None
+        """The latest frame that came while a move was underway (it may show the arrival)."""
         self.dropped = DropCounter(self.get_logger())
         self._frames = RateMeter()
         """Camera frames received, per second of the node's clock."""
@@ -173,6 +193,10 @@ class MemberNode(Node):
             Heartbeat, 'heartbeat', heartbeat_publisher(period), callback_group=beat_group)
         self._status_pub = self.create_publisher(BlockStatus, 'block_status', REPORTS)
         self._move_pub = self.create_publisher(MoveCommand, 'cmd_move', COMMANDS)
+        self._goal_pub = self.create_publisher(PoseStamped, 'goal_pose', LATCHED)
+        # The pose first: the executor takes ready callbacks in creation order, and the frame
+        # of an arrival should find the robot arrived.
+        self.create_subscription(PoseStamped, 'pose', self._on_pose, POSES)
         self.create_subscription(Image, 'camera/image_raw', self._on_image, CAMERA)
         # Volatile, so any publisher connects: battery and team state come every second, and
         # the leader re-sends an order a heartbeat shows was missed (a member restarted).
@@ -189,6 +213,9 @@ class MemberNode(Node):
             'epsilon': self._set_epsilon,
             'min_confidence': lambda value: setattr(self._agent, 'min_confidence', value),
             'knowledge_ttl': lambda value: setattr(self._agent, 'knowledge_ttl_s', value),
+            'stay_period': lambda value: setattr(self._agent, 'stay_period_s', value),
+            'move_timeout': lambda value: setattr(self._agent, 'move_timeout_s', value),
+            'arrival_tolerance': partial(setattr, self, '_arrival_tolerance'),
             'camera_timeout': lambda value: self._set_health(replace(
                 self._health.config, camera_timeout_s=value)),
             'low_fuel_threshold': lambda value: self._set_health(replace(
@@ -240,16 +267,25 @@ class MemberNode(Node):
     def _on_image(self, message: Image) -> None:
         if self._destroyed:
             return
-        self._frames.tick(self._now_s())
+        now_s = self._now_s()
+        self._frames.tick(now_s)
+        self._health.camera_alive(now_s)
+        if not self._agent.due(now_s):
+            # Not classified: one step per block, however fast the camera (the class docstring).
+            self._held = message if self._agent.target is not None else None
+            return
+        self._step(message, now_s)
+
+    def _step(self, message: Image, now_s: float) -> None:
+        self._held = None
         stamp = message.header.stamp
         try:
             result = check_classification(self._classifier.classify(image_to_rgb(message)))
         except ValueError as error:
             self._drop('a camera frame', error)
-            self._send_move(Move.STAY, stamp)
             return
         outcome = self._agent.step(Frame(result.status, result.survivor_seen, result.confidence,
-                                         result.quality), self._now_s())
+                                         result.quality), now_s)
         if outcome.report:
             report = block_status_msg(self._name, outcome.block, result, stamp)
             report.sequence = self._report_sequence
@@ -258,11 +294,27 @@ class MemberNode(Node):
         self._send_move(outcome.move, stamp)
 
     def _send_move(self, move: Move, stamp: Time) -> None:
-        # Every frame gets an answer, Stay included: the sim renders a robot's next frame
-        # only after it has executed the answer to the last, so a frame always shows the
-        # block the robot believes it is in.
+        # Every step is sent, Stay included (our sim charges a Stay's energy); a move into
+        # another block also as its centre, the goal of a navigation stack.
         self._move_pub.publish(move_msg(self._name, move, self._moves, stamp))
         self._moves += 1
+        if self._agent.target is not None:
+            self._goal_pub.publish(goal_msg(self._building, self._agent.target, stamp))
+
+    def _on_pose(self, message: PoseStamped) -> None:
+        if self._destroyed:
+            return
+        try:
+            block = parse_pose(message, self._building, self._arrival_tolerance, self._now_s())
+        except MalformedMessage as error:
+            self.dropped.drop('pose', error)
+            return
+        if block is None or not self._agent.located(block):
+            return
+        held, now_s = self._held, self._now_s()
+        if held is not None and self._agent.due(now_s) and time_to_seconds(
+                held.header.stamp) >= time_to_seconds(message.header.stamp):
+            self._step(held, now_s)  # the frame of the arrival came before its pose
 
     def _on_battery(self, message: BatteryState) -> None:
         try:

@@ -15,7 +15,8 @@ graph's order within a tick is the executor's; this one is fixed):
    member learns it from its battery and falls silent (no frames, no heartbeats);
 3. every ``frame_period_s``: each robot that sees (alive, not hung) and is not on its way
    gets a frame; its agent steps; a frame acted on is reported to the leader's
-   :class:`Team`; Stay is executed at once, any other move takes ``move_duration_s``;
+   :class:`Team`; Stay is executed at once, any other move takes ``move_duration_s``
+   (the member learns its new block when the world has moved it, as from a pose);
 4. every ``battery_period_s``: battery readings to the members;
 5. every ``heartbeat_period_s`` (from the first period on): heartbeats of the live
    members to the team, then the leader's timeout check;
@@ -204,7 +205,7 @@ class _Mission:
         for name, (arrival, move) in list(self.in_transit.items()):
             if tick >= arrival:
                 del self.in_transit[name]
-                self.world.move(name, move)
+                self.agents[name].located(self.world.move(name, move))
 
     def _world_step(self, now: float) -> None:
         changed = self.world.step(self.rngs)
@@ -236,7 +237,7 @@ class _Mission:
                     result.events.append((now, 'found', f'{outcome.block[0]}.'
                                                         f'{outcome.block[1]} by {name}'))
             if outcome.move is Move.STAY or self.config.move_duration_s == 0.0:
-                world.move(name, outcome.move)
+                agent.located(world.move(name, outcome.move))
             else:
                 self.in_transit[name] = (tick + self.config.ticks(self.config.move_duration_s),
                                          outcome.move)
