@@ -182,7 +182,7 @@ def test_a_member_takes_default_publishers_and_survives_bad_input(
         assert spin.wait_for(lambda: bool(beats) and beats[-1].assigned_partition == 2
                              and beats[-1].mode == Heartbeat.MODE_ACTIVE
                              and abs(beats[-1].energy - 0.75) < 1e-6), beats[-1:]
-        assert spin.wait_for(lambda: len(moves) >= 3), processes.log(member)  # frames answered
+        assert spin.wait_for(lambda: len(moves) >= 1), processes.log(member)  # a step sent
         assert member.poll() is None, processes.log(member)
     finally:
         spin.close()

@@ -14,6 +14,14 @@ launch:
     default: $(find-pkg-share leader_node)/config/leader.yaml
     description: the leader's parameters
 - arg:
+    name: cache_dir
+    default: ''
+    description: folder of the cached MDP solutions ('' = $XDG_CACHE_HOME/hrl_search)
+- arg:
+    name: team_key_file
+    default: ''
+    description: team key (mode 600) signing heartbeats, reports and orders ('' = no authentication)
+- arg:
     name: use_sim_time
     default: 'true'
     description: follow /clock (true with the sim)
@@ -31,6 +39,10 @@ launch:
         value: $(var building_file)
       - name: use_sim_time
         value: $(var use_sim_time)
+      - name: cache_dir
+        value: $(var cache_dir)
+      - name: team_key_file
+        value: $(var team_key_file)
       remap:
       - from: /clock
         to: $(var namespace)/clock

@@ -27,6 +27,18 @@ launch:
     default: '0'
     description: seed of exploration
 - arg:
+    name: cache_dir
+    default: ''
+    description: folder of the cached MDP solutions ('' = $XDG_CACHE_HOME/hrl_search)
+- arg:
+    name: team_key_file
+    default: ''
+    description: team key (mode 600) signing heartbeats, reports and orders ('' = no authentication)
+- arg:
+    name: qtable_dir
+    default: ''
+    description: folder of the robot's Q-table <robot>.npz ('' = <cache_dir>/qtables/<building name>)
+- arg:
     name: use_sim_time
     default: 'true'
     description: follow /clock (true with the sim)
@@ -48,6 +60,12 @@ launch:
         value: $(var seed)
       - name: use_sim_time
         value: $(var use_sim_time)
+      - name: cache_dir
+        value: $(var cache_dir)
+      - name: qtable_dir
+        value: $(var qtable_dir)
+      - name: team_key_file
+        value: $(var team_key_file)
       remap:
       - from: camera/image_raw
         to: $(var camera_topic)

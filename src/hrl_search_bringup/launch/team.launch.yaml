@@ -1,6 +1,7 @@
-# The whole team, as scripts/demo.sh runs it: the sim, the leader and one member per robot.
-# The paper building has three robots; give other names (or another building's) as
-# robot_1..robot_3, and sim:=false to run the team on real robots.
+# The whole team: the sim, the leader and one member per robot. scripts/demo.sh reads this
+# file to start its team (hrl_search_tools.launch_file), so the demo runs what ros2 launch
+# runs. Up to four robots: robot_1..robot_4 name them (none = no such robot; the paper
+# building has three, large.yaml four); sim:=false runs the team on real robots.
 #   ros2 launch hrl_search_bringup team.launch.yaml namespace:=/team_a seed:=1
 launch:
 - arg:
@@ -23,6 +24,10 @@ launch:
     name: robot_3
     default: member_3
     description: third robot's name in the building file
+- arg:
+    name: robot_4
+    default: none
+    description: fourth robot's name in the building file (none = the building has three)
 - arg:
     name: seed
     default: '0'
@@ -47,6 +52,18 @@ launch:
     name: member_params_file
     default: $(find-pkg-share member_node)/config/member.yaml
     description: every member's parameters
+- arg:
+    name: cache_dir
+    default: ''
+    description: folder of the cached MDP solutions ('' = $XDG_CACHE_HOME/hrl_search)
+- arg:
+    name: team_key_file
+    default: ''
+    description: team key (mode 600) signing heartbeats, reports and orders ('' = no authentication)
+- arg:
+    name: qtable_dir
+    default: ''
+    description: folder of the members' Q-tables ('' = <cache_dir>/qtables/<building name>)
 - let:
     name: launch_dir
     value: $(find-pkg-share hrl_search_bringup)/launch
@@ -79,9 +96,14 @@ launch:
       value: $(var building_file)
     - name: params_file
       value: $(var leader_params_file)
+    - name: cache_dir
+      value: $(var cache_dir)
+    - name: team_key_file
+      value: $(var team_key_file)
     - name: use_sim_time
       value: $(var sim)
 - include:
+    if: $(not-equals $(var robot_1) none)
     file: $(var launch_dir)/member.launch.yaml
     arg:
     - name: robot
@@ -92,11 +114,18 @@ launch:
       value: $(var building_file)
     - name: params_file
       value: $(var member_params_file)
+    - name: cache_dir
+      value: $(var cache_dir)
+    - name: qtable_dir
+      value: $(var qtable_dir)
+    - name: team_key_file
+      value: $(var team_key_file)
     - name: seed
       value: $(var seed)
     - name: use_sim_time
       value: $(var sim)
 - include:
+    if: $(not-equals $(var robot_2) none)
     file: $(var launch_dir)/member.launch.yaml
     arg:
     - name: robot
@@ -107,11 +136,18 @@ launch:
       value: $(var building_file)
     - name: params_file
       value: $(var member_params_file)
+    - name: cache_dir
+      value: $(var cache_dir)
+    - name: qtable_dir
+      value: $(var qtable_dir)
+    - name: team_key_file
+      value: $(var team_key_file)
     - name: seed
       value: $(var seed)
     - name: use_sim_time
       value: $(var sim)
 - include:
+    if: $(not-equals $(var robot_3) none)
     file: $(var launch_dir)/member.launch.yaml
     arg:
     - name: robot
@@ -122,6 +158,34 @@ launch:
       value: $(var building_file)
     - name: params_file
       value: $(var member_params_file)
+    - name: cache_dir
+      value: $(var cache_dir)
+    - name: qtable_dir
+      value: $(var qtable_dir)
+    - name: team_key_file
+      value: $(var team_key_file)
+    - name: seed
+      value: $(var seed)
+    - name: use_sim_time
+      value: $(var sim)
+- include:
+    if: $(not-equals $(var robot_4) none)
+    file: $(var launch_dir)/member.launch.yaml
+    arg:
+    - name: robot
+      value: $(var robot_4)
+    - name: namespace
+      value: $(var namespace)
+    - name: building_file
+      value: $(var building_file)
+    - name: params_file
+      value: $(var member_params_file)
+    - name: cache_dir
+      value: $(var cache_dir)
+    - name: qtable_dir
+      value: $(var qtable_dir)
+    - name: team_key_file
+      value: $(var team_key_file)
     - name: seed
       value: $(var seed)
     - name: use_sim_time

@@ -6,13 +6,17 @@ use, with the tags and attributes the Jazzy parsers (``launch``, ``launch_ros``)
 ``arg``, ``let``, ``node``, ``group``, ``push_ros_namespace``, ``include``, a node's
 ``param`` and ``remap``, ``if``/``unless`` on every action. It refuses anything else, and
 what ``ros2 launch`` would refuse only at run time: a ``$(var X)`` used before X is
-declared, an unknown substitution, an include of a file it cannot name. It evaluates
-``$(var)`` and ``$(find-pkg-share)``; a value with another substitution stays unknown.
+declared, an unknown substitution, an include of a file it cannot name, a condition that
+is not true or false. It evaluates ``$(var)``, ``$(find-pkg-share)``, ``$(equals A B)``
+and ``$(not-equals A B)`` (nested too); a value with another substitution stays unknown.
+An action whose ``if`` is false (or ``unless`` true) is skipped, as ``ros2 launch`` skips
+it. :meth:`LaunchNode.ros_args` is the command line ``ros2 launch`` gives a node, so
+``scripts/demo.sh`` starts its team from the same file.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 import re
 from typing import Any
@@ -66,10 +70,40 @@ def _strings(value: Any) -> list[str]:
 
 @dataclass
 class LaunchNode:
-    """A node the file starts: its attributes as written and its resolved namespace."""
+    """A node the file starts: its attributes as written, namespace, params and remaps."""
 
     attributes: dict[str, Any]
     namespace: str
+    param_files: list[str | None] = field(default_factory=list)
+    params: list[tuple[str, str | None]] = field(default_factory=list)
+    remaps: list[tuple[str | None, str | None]] = field(default_factory=list)
+    """Evaluated when the file reached the node; None where a value cannot be known."""
+
+    def ros_args(self) -> list[str]:
+        """
+        Return the node's arguments after ``--ros-args``, as ``ros2 launch`` sets them.
+
+        Namespace and name, remaps, then the parameter files and the parameters in file
+        order (a later one wins, as in ``ros2 launch``).
+
+        :raises LaunchFileError: if a value cannot be known (another substitution).
+        """
+        args = ['-r', f'__ns:={self.namespace}'] if self.namespace != '/' else []
+        if 'name' in self.attributes:
+            args += ['-r', f'__node:={self.attributes["name"]}']
+        for source, target in self.remaps:
+            _require(source is not None and target is not None,
+                     f'node {self.attributes["exec"]}: a remap cannot be known')
+            args += ['-r', f'{source}:={target}']
+        for path in self.param_files:
+            _require(path is not None, f'node {self.attributes["exec"]}: a params file '
+                     'cannot be known')
+            args += ['--params-file', str(path)]
+        for name, value in self.params:
+            _require(value is not None, f'node {self.attributes["exec"]}: param {name} '
+                     'cannot be known')
+            args += ['-p', f'{name}:={value if value else repr("")}']
+        return args
 
 
 @dataclass
@@ -97,7 +131,7 @@ class LaunchFile:
         self._walk(document['launch'], [])
 
     def evaluate(self, text: str) -> str | None:
-        """Return ``text`` with var and find-pkg-share substituted, None if it cannot be."""
+        """Return ``text`` with its substitutions made (innermost first), None if unknown."""
         unknown = False
 
         def substitute(match: re.Match[str]) -> str:
@@ -107,10 +141,29 @@ class LaunchFile:
                 return self.values[argument]
             if kind == 'find-pkg-share':
                 return get_package_share_directory(argument)
+            operands = argument.split()
+            if kind in ('equals', 'not-equals') and len(operands) == 2:
+                return str((operands[0] == operands[1]) == (kind == 'equals')).lower()
             unknown = True
             return ''
-        result = SUBSTITUTION.sub(substitute, text)
-        return None if unknown else result
+        previous = None
+        while text != previous and not unknown:
+            previous, text = text, SUBSTITUTION.sub(substitute, text)
+        return None if unknown else text
+
+    def _active(self, entity: dict[str, Any]) -> bool:
+        """Return False for an action its ``if``/``unless`` skips."""
+        for key, runs_when in (('if', True), ('unless', False)):
+            if key in entity:
+                value = self.evaluate(str(entity[key]))
+                _require(value is not None, f'{self.path.name}: {key} {entity[key]!r} '
+                         'cannot be known')
+                truth = str(value).strip().lower()
+                _require(truth in ('true', 'false', '1', '0'),
+                         f'{self.path.name}: {key} is {value!r}, not true or false')
+                if (truth in ('true', '1')) != runs_when:
+                    return False
+        return True
 
     def _use(self, value: Any) -> None:
         for text in _strings(value):
@@ -134,7 +187,8 @@ class LaunchFile:
             required, optional = ACTIONS[tag]
             _check_attributes(tag, entity, required, optional | CONDITIONS)
             self._use(entity)
-            getattr(self, f'_on_{tag}')(entity, namespaces)
+            if self._active(entity):
+                getattr(self, f'_on_{tag}')(entity, namespaces)
 
     def _on_arg(self, entity: dict[str, Any], namespaces: list[str]) -> None:
         default = entity.get('default')
@@ -158,19 +212,25 @@ class LaunchFile:
         namespaces.append(self.evaluate(str(entity['namespace'])) or '')
 
     def _on_node(self, entity: dict[str, Any], namespaces: list[str]) -> None:
+        parts = [n.strip('/') for n in namespaces if n.strip('/')]
+        node = LaunchNode(entity, '/' + '/'.join(parts))
         for param in entity.get('param', []):
             if 'from' in param:
                 _check_attributes('param', param, {'from'}, {'allow_substs'})
+                node.param_files.append(self.evaluate(str(param['from'])))
             else:
                 _check_attributes('param', param, {'name'}, {'value', 'type', 'param'})
                 _require(('value' in param) != ('param' in param),
                          f'{self.path.name}: param {param["name"]} needs value or param')
+                node.params.append((param['name'], self.evaluate(str(param.get('value', '')))
+                                    if 'value' in param else None))
         for remap in entity.get('remap', []):
             _check_attributes('remap', remap, {'from', 'to'}, set())
+            node.remaps.append((self.evaluate(str(remap['from'])),
+                                self.evaluate(str(remap['to']))))
         for env in entity.get('env', []):
             _check_attributes('env', env, {'name', 'value'}, set())
-        parts = [n.strip('/') for n in namespaces if n.strip('/')]
-        self.nodes.append(LaunchNode(entity, '/' + '/'.join(parts)))
+        self.nodes.append(node)
 
     def _on_include(self, entity: dict[str, Any], namespaces: list[str]) -> None:
         given = {}
@@ -189,5 +249,5 @@ class LaunchFile:
         for path, given, namespace in self.includes:
             for node in LaunchFile(path, given).all_nodes():
                 inner = f'{namespace.rstrip("/")}/{node.namespace.lstrip("/")}'
-                nodes.append(LaunchNode(node.attributes, inner.rstrip('/') or '/'))
+                nodes.append(replace(node, namespace=inner.rstrip('/') or '/'))
         return nodes

@@ -4,8 +4,12 @@ The mission runner behind ``scripts/demo.sh`` (entry point :mod:`hrl_search_tool
 Start the team, watch it, stop it, report.
 
 Solves (once, then cached) the policies every node will load, starts the sim, the leader
-and one member per robot of the building as separate processes (the installed
-executables, exactly what ``ros2 run`` would exec), watches the mission until every
+and one member per robot of the building as separate processes, as the bringup package's
+``team.launch.yaml`` says (read with :mod:`hrl_search_tools.launch_file`: the installed
+executables with the command lines ``ros2 launch`` would give them; the building, its
+robots, the seed and the mission's cache, Q-table and key paths are the file's launch
+arguments; each node's output goes to its log file in the run folder), watches the
+mission until every
 survivor is found, every robot is lost, or the timeout, stops every process it started
 (also on Ctrl-C) and prints a summary, then one JSON object as the last line. ``--kill
 ROBOT@SECONDS`` SIGKILLs a member's process at that sim time, to show the leader noticing.
@@ -26,13 +30,14 @@ import json
 import math
 import os
 from pathlib import Path
+import re
 import signal
 import subprocess
 import sys
 import threading
 import time
 
-from ament_index_python.packages import get_package_prefix
+from ament_index_python.packages import get_package_prefix, get_package_share_directory
 from hrl_search_core.building import Building, BuildingError, default_building_path
 from hrl_search_core.building import load_building
 from hrl_search_core.leader_extension import team_leader_mdp
@@ -41,6 +46,7 @@ from hrl_search_core.policy_cache import default_cache_dir, leader_q, member_val
 from hrl_search_core.team import order_source
 from hrl_search_msgs.msg import Assignment, BlockStatus, GroundTruth
 from hrl_search_ros.auth import default_key_file, make_key_file
+from hrl_search_tools.launch_file import LaunchFile, LaunchFileError
 from hrl_search_tools.map_picture import draw_map
 from hrl_search_tools.mission import Interrupts
 from hrl_search_tools.mission_log import BadTruth, make_truth, MissionLog, Truth
@@ -63,6 +69,15 @@ STOP_GRACE_S = 15.0
 PROGRESS_WIDTH = 30
 STATUS_PERIOD_S = 10.0
 """Wall time between two plain status lines when stderr is not a terminal [s]."""
+ROBOT_ARG = re.compile(r'robot_(\d+)')
+"""The team launch file's robot arguments, robot_1, robot_2, ...; ``none`` = no robot."""
+NO_ROBOT = 'none'
+
+
+def team_launch_file() -> Path:
+    """Return the installed team launch file the demo starts its team from."""
+    return Path(get_package_share_directory('hrl_search_bringup')) / 'launch' / \
+        'team.launch.yaml'
 
 
 def executable(package: str, name: str) -> str:
@@ -235,33 +250,53 @@ def team_key() -> Path:
     return path
 
 
+def team_launch(building: Building, options: argparse.Namespace, building_file: str,
+                cache_dir: Path, ns: str = '', qtables: Path | None = None) -> LaunchFile:
+    """
+    Return the team launch file read with the mission's launch arguments.
+
+    :param ns: the team's namespace ('' = the root, else e.g. '/team_a'; /clock remapped).
+    :param qtables: the members' Q-table folder (default: the cache's, per building).
+    :raises LaunchFileError: if the building has more robots than the file has arguments.
+    """
+    path = team_launch_file()
+    slots = sorted((int(m.group(1)) for m in map(ROBOT_ARG.fullmatch, LaunchFile(path).args)
+                    if m), reverse=True)
+    robots = building.robot_names
+    if len(robots) > len(slots):
+        raise LaunchFileError(f'{path.name} starts at most {len(slots)} robots; building '
+                              f'{building.name!r} has {len(robots)}')
+    given = {f'robot_{k}': NO_ROBOT for k in slots}
+    given.update({f'robot_{k}': name for k, name in enumerate(robots, 1)})
+    # The leader and members sign their heartbeats, reports and orders with the team key.
+    given.update(namespace=ns, building_file=building_file, seed=str(options.seed),
+                 real_time_factor=str(options.real_time_factor), cache_dir=str(cache_dir),
+                 qtable_dir=str(qtables or cache_dir / 'qtables' / building.name),
+                 team_key_file=str(team_key()))
+    return LaunchFile(path, given)
+
+
 def team_processes(building: Building, options: argparse.Namespace, building_file: str,
                    cache_dir: Path, run_dir: Path, ns: str = '',
                    qtables: Path | None = None) -> list[TeamProcess]:
     """
-    Return the sim, leader and member processes for the building.
+    Return the sim, leader and member processes the team launch file starts.
+
+    A member's process is named after its robot (its namespace's last token).
 
     :param ns: the team's namespace ('' = the root, else e.g. '/team_a'; /clock remapped).
     :param qtables: the members' Q-table folder (default: the cache's, per building).
+    :raises LaunchFileError: if the building has more robots than the file has arguments.
     """
-    common = ['-p', f'building_file:={building_file}']
-    # The leader and members sign their heartbeats, reports and orders with the team key.
-    timed = [*common, '-p', 'use_sim_time:=true', '-p', f'team_key_file:={team_key()}',
-             *(['-r', f'/clock:={ns}/clock'] if ns else [])]
-    team = ['-r', f'__ns:={ns}'] if ns else []
-    processes = [
-        TeamProcess('sim', [executable('hrl_search_sim', 'sim'), '--ros-args', *team, *common,
-                            '-p', f'seed:={options.seed}',
-                            '-p', f'real_time_factor:={options.real_time_factor}'],
-                    run_dir / 'sim.log'),
-        TeamProcess('leader', [executable('leader_node', 'leader'), '--ros-args', *team, *timed,
-                               '-p', f'cache_dir:={cache_dir}'], run_dir / 'leader.log')]
-    qtables = qtables or cache_dir / 'qtables' / building.name
-    for name in building.robot_names:
-        processes.append(TeamProcess(
-            name, [executable('member_node', 'member'), '--ros-args', '-r', f'__ns:={ns}/{name}',
-                   *timed, '-p', f'seed:={options.seed}', '-p', f'cache_dir:={cache_dir}',
-                   '-p', f'qtable_dir:={qtables}'], run_dir / f'{name}.log'))
+    processes = []
+    for node in team_launch(building, options, building_file, cache_dir, ns,
+                            qtables).all_nodes():
+        package, name = node.attributes['pkg'], node.attributes['name']
+        if package == 'member_node':
+            name = node.namespace.rsplit('/', 1)[-1]
+        processes.append(TeamProcess(name, [executable(package, node.attributes['exec']),
+                                            '--ros-args', *node.ros_args()],
+                                     run_dir / f'{name}.log'))
     if options.record:
         # First, so it subscribes before the team talks; stopped (SIGINT) like the nodes.
         processes.insert(0, TeamProcess('recorder', [executable('hrl_search_tools', 'record'),
@@ -405,7 +440,7 @@ def main(args: list[str] | None, interrupts: Interrupts) -> int:
     options = parse_args(sys.argv[1:] if args is None else args)
     try:
         summary, report = run(options, interrupts)
-    except (BuildingError, FileNotFoundError, KeyError) as error:
+    except (BuildingError, FileNotFoundError, KeyError, LaunchFileError) as error:
         print(f'demo: {error}', file=sys.stderr)
         return 2
     print(report)

@@ -1,0 +1,179 @@
+"""
+A real robot's loop (issue 11, item 3): one step per block, however fast frames come.
+
+A member process gets a 30 Hz camera (a real rclpy publisher sending frames the sim's
+world renders) and a pose at its start block's centre: it moves once, sends that move's
+goal (the target block's centre in ``map``), and sends nothing more while no arrival is
+reported; a pose at the goal is the arrival, and the next frame is a step again. The sim
+reports each robot's pose in ``map`` at its block's centre, and a pose at the new block
+after an executed move.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+import time
+
+from geometry_msgs.msg import Point, Pose, PoseStamped
+from harness import executable, Processes
+from hrl_search_core.building import load_building
+from hrl_search_core.map_frame import block_centre
+from hrl_search_core.vocabulary import Move
+from hrl_search_msgs.msg import Assignment, Heartbeat, MoveCommand
+from hrl_search_sim.conversions import image_to_msg
+from hrl_search_sim.world import BurningBuildingWorld, WorldParams
+import pytest
+import rclpy
+from rclpy.context import Context
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from sensor_msgs.msg import Image
+from std_msgs.msg import Header
+
+pytestmark = pytest.mark.system
+DEFAULT_QOS = 10
+CAMERA_HZ = 30.0
+DEADLINE_S = 90.0
+
+
+class Probe:
+    """A node of the test's own, in a context of its own, spun by :meth:`spin_for`."""
+
+    def __init__(self) -> None:
+        """Start the context and the node."""
+        self.context = Context()
+        rclpy.init(context=self.context)
+        self.node: Node = rclpy.create_node('probe', context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+
+    def header(self) -> Header:
+        """Return a header stamped now (wall time: no sim here), frame map."""
+        return Header(stamp=self.node.get_clock().now().to_msg(), frame_id='map')
+
+    def wait_for(self, condition: Callable[[], bool], timeout_s: float = DEADLINE_S) -> bool:
+        """Spin until ``condition`` holds or the timeout passes."""
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            self.executor.spin_once(timeout_sec=0.01)
+            if condition():
+                return True
+        return condition()
+
+    def spin_for(self, seconds: float) -> None:
+        """Spin (timers and callbacks) for ``seconds``."""
+        self.wait_for(lambda: False, seconds)
+
+    def close(self) -> None:
+        """Destroy the node and the context."""
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.context)
+
+
+def pose_at(probe: Probe, xy: tuple[float, float]) -> PoseStamped:
+    """Return a pose in map at ``xy``."""
+    return PoseStamped(header=probe.header(), pose=Pose(position=Point(x=xy[0], y=xy[1])))
+
+
+def test_a_30_hz_camera_gives_one_move_per_block(
+        processes: Processes, tmp_path: Path) -> None:
+    building = load_building()
+    start = building.robot('member_1').start
+    world = BurningBuildingWorld(building, WorldParams())
+    try:
+        rgb = world.render('member_1')  # what the robot's camera shows in its start block
+    finally:
+        world.close()
+    member = processes.start('member', [
+        executable('member_node', 'member'), '--ros-args', '-r', '__ns:=/member_1',
+        '-p', f'qtable_dir:={tmp_path}', '-p', 'epsilon:=0.0'])
+    probe = Probe()
+    try:
+        node = probe.node
+        camera = node.create_publisher(Image, '/member_1/camera/image_raw', DEFAULT_QOS)
+        poses = node.create_publisher(PoseStamped, '/member_1/pose', DEFAULT_QOS)
+        orders = node.create_publisher(Assignment, '/member_1/assignment', DEFAULT_QOS)
+        beats: list[Heartbeat] = []
+        moves: list[MoveCommand] = []
+        goals: list[PoseStamped] = []
+        node.create_subscription(Heartbeat, '/member_1/heartbeat', beats.append, DEFAULT_QOS)
+        node.create_subscription(MoveCommand, '/member_1/cmd_move', moves.append, DEFAULT_QOS)
+        node.create_subscription(PoseStamped, '/member_1/goal_pose', goals.append, DEFAULT_QOS)
+        assert probe.wait_for(lambda: camera.get_subscription_count() > 0
+                              and orders.get_subscription_count() > 0 and bool(beats)), \
+            processes.log(member)
+        # Searching its partition (before the first order a robot stays), at its start block.
+        orders.publish(Assignment(header=probe.header(), robot_name='member_1',
+                                  partition=start[0], mode=Assignment.MODE_ACTIVE))
+        assert probe.wait_for(lambda: beats[-1].assigned_partition == start[0])
+        here = pose_at(probe, block_centre(building, start))
+        poses.publish(here)
+        sent = 0
+
+        def frame() -> None:
+            nonlocal sent
+            camera.publish(image_to_msg(rgb, probe.header().stamp, 'member_1/camera'))
+            sent += 1
+
+        def pose() -> None:  # the robot stays where it is: 10 Hz poses of its start block
+            here.header = probe.header()
+            poses.publish(here)
+
+        node.create_timer(1.0 / CAMERA_HZ, frame)
+        pose_timer = node.create_timer(0.1, pose)
+        assert probe.wait_for(lambda: any(m.action != Move.STAY for m in moves), 30.0), moves
+        first = len(moves)
+        probe.spin_for(5.0)  # 150 frames; no arrival reported
+        assert sent >= 5.0 * CAMERA_HZ * 0.8, sent
+        assert [m.action for m in moves[first - 1:]] == [moves[first - 1].action], \
+            'no step while the move is underway'
+        target = building.move(start, Move(moves[-1].action))
+        assert target != start
+        assert len(goals) == 1 and goals[0].header.frame_id == 'map'
+        assert (goals[0].pose.position.x, goals[0].pose.position.y) == block_centre(
+            building, target)
+
+        # The robot arrives (its pose at the goal): the next frame is a step again.
+        node.destroy_timer(pose_timer)
+        poses.publish(pose_at(probe, block_centre(building, target)))
+        assert probe.wait_for(lambda: len(moves) > first, 10.0), processes.log(member)
+        assert probe.wait_for(lambda: bool(beats) and (beats[-1].partition,
+                                                       beats[-1].block) == target)
+        assert member.poll() is None, processes.log(member)
+    finally:
+        probe.close()
+    assert processes.stop(member, timeout_s=60.0) == 0, processes.log(member)
+    assert 'Traceback' not in processes.log(member)
+
+
+def test_the_sim_reports_each_pose_in_map_at_its_block_centre(processes: Processes) -> None:
+    building = load_building()
+    sim = processes.start('sim', [executable('hrl_search_sim', 'sim'), '--ros-args',
+                                  '-p', 'move_duration:=1.0', '-p', 'real_time_factor:=4.0'])
+    probe = Probe()
+    try:
+        node = probe.node
+        seen: dict[str, list[PoseStamped]] = {name: [] for name in building.robot_names}
+        for name in building.robot_names:
+            node.create_subscription(PoseStamped, f'/{name}/pose', seen[name].append,
+                                     DEFAULT_QOS)
+        assert probe.wait_for(lambda: all(seen.values())), processes.log(sim)
+        for name, poses in seen.items():
+            pose = poses[-1]
+            assert pose.header.frame_id == 'map'
+            assert (pose.pose.position.x, pose.pose.position.y) == block_centre(
+                building, building.robot(name).start)
+        moves = node.create_publisher(MoveCommand, '/member_1/cmd_move', DEFAULT_QOS)
+        assert probe.wait_for(lambda: moves.get_subscription_count() > 0)
+        start = building.robot('member_1').start
+        target = building.move(start, Move.BACK)
+        assert target != start
+        moves.publish(MoveCommand(robot_name='member_1', action=int(Move.BACK)))
+        arrived = block_centre(building, target)
+        assert probe.wait_for(lambda: (seen['member_1'][-1].pose.position.x,
+                                       seen['member_1'][-1].pose.position.y) == arrived,
+                              30.0), processes.log(sim)
+    finally:
+        probe.close()
+    assert processes.stop(sim, timeout_s=30.0) == 0, processes.log(sim)
