@@ -159,6 +159,9 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
                         help='where node logs and the map go (default: runs/<time>-seed<N>)')
     parser.add_argument('--cache-dir', default='', metavar='DIR',
                         help='policy and Q-table cache (default: $XDG_CACHE_HOME/hrl_search)')
+    parser.add_argument('--namespace', default='', metavar='NS',
+                        help="the team's namespace, absolute (/fleet; default: the root): "
+                        'robots in NS/<robot>, the clock on NS/clock')
     parser.add_argument('--record', default='', metavar='FILE.mcap',
                         help='record every topic of the mission to an MCAP file (a relative '
                         'path is under the repository root, where demo.sh runs)')
@@ -384,12 +387,15 @@ def run(options: argparse.Namespace, interrupts: Interrupts) -> tuple[dict[str, 
     display = StatusDisplay()
     try:
         if not interrupts.count and prepare_policies(building, cache_dir, interrupts):
-            processes = team_processes(building, options, building_file, cache_dir, run_dir)
+            ns = options.namespace.rstrip('/')
+            processes = team_processes(building, options, building_file, cache_dir, run_dir,
+                                       ns)
             members = {p.name: p for p in processes if p.name in building.robot_names}
             kills = sorted((seconds, robot) for robot, seconds in options.kill)
             # Our own signal handling (Interrupts), not rclpy's: it would raise anywhere.
-            rclpy.init(context=context, signal_handler_options=SignalHandlerOptions.NO)
-            observer = MissionObserver(building, context)
+            rclpy.init(args=['--ros-args', '-r', f'/clock:={ns}/clock'] if ns else None,
+                       context=context, signal_handler_options=SignalHandlerOptions.NO)
+            observer = MissionObserver(building, context, ns)
             executor = SingleThreadedExecutor(context=context)
             executor.add_node(observer)
             for process in processes:
