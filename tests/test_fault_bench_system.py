@@ -3,9 +3,8 @@ System test of ``scripts/bench.sh faults``: the short form, on every CI run.
 
 One run each of a kill and a freeze (both in the bench's namespaced team), and a short
 fuzz phase, against the real processes: the JSON line must show both faults detected
-within the heartbeat timeout plus one period, intact Q-tables, counted false standbys and
-no node that died. The target of no false standby is the benchmark's figure, measured and
-reported in docs/reliability.md (it is missed today), not asserted by this timed test.
+within the heartbeat timeout plus one period, intact Q-tables, no false standby and no
+node that died.
 """
 
 from __future__ import annotations
@@ -40,7 +39,7 @@ def test_bench_faults_short_form_detects_kill_and_freeze(
         assert 0.0 < kind_figures['latency_max_s'] <= (
             HEARTBEAT_TIMEOUT_S + HEARTBEAT_PERIOD_S + CLOCK_SKEW_S), kind_figures
         assert kind_figures['qtables_intact'] == 1, (kind, result.stderr[-4000:])
-    assert isinstance(figures['false_standbys'], int) and figures['false_standbys'] >= 0
+    assert figures['false_standbys'] == 0, result.stderr[-4000:]
     assert figures['nodes_died'] == 0, result.stderr[-4000:]
     assert figures['heartbeat_gap_p99_s'] is not None
     assert figures['heartbeat_gap_p99_s'] < HEARTBEAT_TIMEOUT_S

@@ -278,14 +278,10 @@ def test_a_restarted_leader_adopts_the_team_and_fails_no_live_member(
     # No order undoes the team's work while the leader rebuilds (a few heartbeat periods).
     assert wait_for(lambda: node.sim_time_s() > restarted_at + 3 * HEARTBEAT_TIMEOUT_S, 30.0)
     log = processes.log(leader)
-    assert log.count('adopted partition') == 3, log
+    assert 'no heartbeat' not in log and log.count('adopted partition') == 3, log
     after = node.orders[seen:]
-    assert not [o for o in after if o.reason == Assignment.REASON_INITIAL], after
-    # A live member's heartbeats may still come late once (a false standby, counted by
-    # scripts/bench.sh faults and reported in docs/reliability.md); none may stay failed.
-    assert wait_for(lambda: not [robot for robot in BUILDING.robot_names if (
-        order := last_order(node, robot)) is not None
-        and order.reason == Assignment.REASON_HEARTBEAT_LOST], 10.0), after
+    assert not [o for o in after if o.reason in (
+        Assignment.REASON_INITIAL, Assignment.REASON_HEARTBEAT_LOST)], after
 
 
 FUZZ_S = 20.0
@@ -427,7 +423,10 @@ def test_diagnostics_and_markers_show_the_mission(
         leader, member, sim = values('/leader'), values('/member_1/member'), values('/sim')
         return (leader.get('heartbeat age member_1', 'never heard').endswith(' s')
                 and float(member.get('frames received /s', '0')) > 0.0
-                and float(sim.get('frames sent /s', '0')) > 0.0 and len(node.reports) >= 3)
+                and float(sim.get('frames sent /s', '0')) > 0.0 and len(node.reports) >= 3
+                # The statuses are a second apart: wait for ones that count the frames.
+                and int(member.get('frames received', '0')) >= 3
+                and int(sim.get('frames sent', '0')) >= 3)
 
     assert wait_for(seen, 120.0), (statuses, processes.log(started['member_1']))
     leader, member, sim = values('/leader'), values('/member_1/member'), values('/sim')

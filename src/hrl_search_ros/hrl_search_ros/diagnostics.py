@@ -13,6 +13,7 @@ from collections.abc import Callable, Mapping
 import math
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from hrl_search_ros.after_pending import AfterPending
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
@@ -126,7 +127,9 @@ class Diagnostics:
         self._node = node
         self._status_of = status_of
         self._publisher = node.create_publisher(DiagnosticArray, TOPIC, QOS_DEPTH)
-        self._timer = node.create_timer(PERIOD_S, self._publish,
+        # After the messages waiting beside the timer: a node that was delayed reports the
+        # heartbeats and frames it has received, not its own backlog.
+        self._timer = node.create_timer(PERIOD_S, AfterPending(node, self._publish),
                                         clock=Clock(clock_type=ClockType.STEADY_TIME))
 
     def _publish(self) -> None:

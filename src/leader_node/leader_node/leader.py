@@ -15,6 +15,7 @@ from hrl_search_core.map_frame import BLOCK_SIZE_M
 from hrl_search_core.policy_cache import default_cache_dir, LEADER_POLICIES, leader_q
 from hrl_search_core.team import Order, order_source, Team, TeamConfig
 from hrl_search_msgs.msg import Assignment, BlockStatus, Heartbeat, TeamState
+from hrl_search_ros.after_pending import AfterPending
 from hrl_search_ros.auth import ReplayGuard
 from hrl_search_ros.diagnostics import (
     Diagnostics, drop_values, heartbeat_values, status)
@@ -148,14 +149,15 @@ class LeaderNode(Node):
                                      partial(self._on_heartbeat, name), HEARTBEATS)
             subscribe_with_history(self, BlockStatus, f'{name}/block_status',
                                    partial(self._on_block_status, name), EVENTS)
-        self._check_timer = self.create_timer(check_period, self._on_check)
-        self._last_check_s: float | None = None
-        """Sim time of the last silence check [s]."""
+        # Silence is judged after the heartbeats waiting beside the due timer are taken: a
+        # leader that was itself delayed must not fail a robot whose beats came in time.
+        self._check_soon = AfterPending(self, self._on_check)
+        self._check_timer = self.create_timer(check_period, self._check_soon)
         self._state_timer = self.create_timer(state_period, self._publish_team_state)
         self._decision_timer = self.create_timer(decision_period, self._on_decide)
         self._live = LiveParameters(self, {
             'heartbeat_timeout': self._set_timeout,
-            'heartbeat_period': partial(self._retime, '_check_timer', self._on_check),
+            'heartbeat_period': partial(self._retime, '_check_timer', self._check_soon),
             'team_state_period': partial(self._retime, '_state_timer',
                                          self._publish_team_state),
             'decision_period': partial(self._retime, '_decision_timer', self._on_decide),
@@ -253,12 +255,6 @@ class LeaderNode(Node):
     def _on_check(self) -> None:
         now_s = self._now_s()
         if now_s is None:
-            return
-        last, self._last_check_s = self._last_check_s, now_s
-        if last is not None and now_s - last > 2.0 * self._check_timer.timer_period_ns * 1e-9:
-            # This check comes late: the executor (or its clock) was stalled, and rclpy runs
-            # a due timer before the messages waiting beside it. Silence measured while the
-            # leader was not listening is no evidence: let the queued heartbeats in first.
             return
         self._send(self._team.check_timeouts(now_s))
 

@@ -45,8 +45,8 @@ Signed = TypeVar('Signed', Heartbeat, BlockStatus)
 
 WARN_THROTTLE_S = 5.0
 MODEL = 'member'
-EXECUTOR_THREADS = 2
-"""One thread for the heartbeat's callback group, one for everything else."""
+EXECUTOR_THREADS = 3
+"""One thread each for the heartbeat, the robot's work, and the clock with the rest."""
 
 
 def _float(low: float, high: float, description: str, read_only: bool = True
@@ -168,22 +168,32 @@ class MemberNode(Node):
 
         # The heartbeat has its own group: the executor runs it on its own thread while a
         # frame is classified or the Q-table saved (issue 12: a late beat is a false alarm).
+        # The robot's work has another, so the node's default group keeps little but
+        # rclpy's /clock subscription: on sim time the heartbeat timer fires only once /clock
+        # is taken, and a clock queued behind a frame would delay the beat just the same.
         beat_group = MutuallyExclusiveCallbackGroup()
+        self._work = MutuallyExclusiveCallbackGroup()
         self._heartbeat_pub = self.create_publisher(
             Heartbeat, 'heartbeat', heartbeat_publisher(period), callback_group=beat_group)
         self._status_pub = self.create_publisher(BlockStatus, 'block_status', REPORTS)
         self._move_pub = self.create_publisher(MoveCommand, 'cmd_move', COMMANDS)
-        self.create_subscription(Image, 'camera/image_raw', self._on_image, CAMERA)
+        self.create_subscription(Image, 'camera/image_raw', self._on_image, CAMERA,
+                                 callback_group=self._work)
         # Volatile, so any publisher connects: battery and team state come every second, and
         # the leader re-sends an order a heartbeat shows was missed (a member restarted).
-        self.create_subscription(BatteryState, 'battery', self._on_battery, LATEST)
-        self.create_subscription(Assignment, 'assignment', self._on_assignment, LATEST)
-        self.create_subscription(TeamState, 'team_state', self._on_team_state, LATEST)
+        for msg_type, topic, callback in (
+                (BatteryState, 'battery', self._on_battery),
+                (Assignment, 'assignment', self._on_assignment),
+                (TeamState, 'team_state', self._on_team_state)):
+            self.create_subscription(msg_type, topic, callback, LATEST,
+                                     callback_group=self._work)
         # With history: a member that (re)starts after its robot was destroyed still learns it.
-        subscribe_with_history(self, Bool, 'destroyed', self._on_destroyed, LATEST)
+        subscribe_with_history(self, Bool, 'destroyed', self._on_destroyed, LATEST,
+                               callback_group=self._work)
         self._heartbeat_timer = self.create_timer(period, self._on_heartbeat_timer,
                                                   callback_group=beat_group)
-        self._save_timer = self.create_timer(self._save_period_s, self._save_in_background)
+        self._save_timer = self.create_timer(self._save_period_s, self._save_in_background,
+                                             callback_group=self._work)
         self._diagnostics = Diagnostics(self, self._diagnostic_status)
         self._live = LiveParameters(self, {
             'epsilon': self._set_epsilon,
@@ -207,7 +217,8 @@ class MemberNode(Node):
 
     def _set_save_period(self, period: float) -> None:
         self.destroy_timer(self._save_timer)
-        self._save_timer = self.create_timer(period, self._save_in_background)
+        self._save_timer = self.create_timer(period, self._save_in_background,
+                                             callback_group=self._work)
 
     def _make_learner(self, config: LearnerConfig, cache: Path) -> JournaledQLearner:
         """Start from the member MDP solution, with the robot's saved rows if it has them."""
