@@ -23,6 +23,9 @@ agent never moves itself: its block is the one the robot reports (dead reckoning
 own moves was right only in lockstep with our sim, and wrong for a member restarted
 while its robot is elsewhere).
 
+Over 400 lines: the state, the step and its timing are one robot's decisions, and the
+docstrings of their paper readings are most of it.
+
 Revisit (issue 10): the world changes while a robot searches (fire spreads), so what a
 robot knows of a block ages. A friendly block last seen more than ``knowledge_ttl_s``
 ago (sim seconds) counts as unknown again, and its partition as unexplored (``ps = 0``),

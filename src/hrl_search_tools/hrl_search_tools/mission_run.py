@@ -20,6 +20,8 @@ last order) goes to stderr: redrawn in place on a terminal, a plain line every
 
 Interrupts are counted, never raised (:class:`hrl_search_tools.mission.Interrupts`): every
 wait here is a short poll of the count.
+
+Over 400 lines: starting, watching and stopping one mission share its processes and state.
 """
 
 from __future__ import annotations

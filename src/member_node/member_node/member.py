@@ -1,4 +1,9 @@
-"""Member robot node: ROS glue around hrl_search_core.member_agent and the classifier."""
+"""
+Member robot node: ROS glue around hrl_search_core.member_agent and the classifier.
+
+Over 400 lines: one node's parameters (each with its description and range), topics and
+callbacks read best together.
+"""
 
 from __future__ import annotations
 
