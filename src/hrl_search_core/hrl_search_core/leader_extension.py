@@ -12,13 +12,29 @@ it instead, and the policy decides:
 *Goal cover* (our extension of eq. 3, weight ``lambda_goal_cover``)::
 
     R'(s) = R(s) - lambda_7 (e^{n(s)} - 1),
-    n(s) = sum_k (1 - g_k) [no active working agent is assigned to goal k's likely partition]
+    n(s) = sum_k (1 - g_k) sum_j m_kj [no active working agent is assigned to partition j]
 
-"Keep a searcher where open goals are likely", and, since a failed robot (``a_i = 0``)
-and a standby one (``sb_i = 0``) search nothing, "a lost robot's partition needs a
-searcher" when an open goal is likely there. ``e^n - 1`` is 0 when every open goal is
-covered, in the exponential form of the paper's other terms. The paper tables
-(``scripts/paper_tables.sh``) keep the paper's own :class:`~hrl_search_core.leader.LeaderMDP`.
+with ``m_kj`` the prior mass of goal k in partition j (what the building file's
+``goals:`` say, :meth:`~hrl_search_core.building.Building.partition_prior`): n(s) is the
+expected number of open goals whose survivor lies in a partition nobody searches. "Keep a
+searcher where open goals are likely", and, since a failed robot (``a_i = 0``) and a
+standby one (``sb_i = 0``) search nothing, "a lost robot's partition needs a searcher"
+when an open goal is likely there. ``e^n - 1`` is 0 when every partition holding prior
+mass of an open goal is searched, in the exponential form of the paper's other terms.
+The paper tables (``scripts/paper_tables.sh``) keep the paper's own
+:class:`~hrl_search_core.leader.LeaderMDP`.
+
+*Goals spread over partitions* (our reading, ``docs/paper_readings.md``): the paper gives
+each goal one likely partition (``p_goal_likely`` there, ``p_goal_elsewhere`` elsewhere).
+A prior may spread a goal over several (``tee.yaml``: goal 1 in either lower wing; a
+uniform prior over all), and one likely partition per goal then leaves the others
+unsearched. Here goal k's per-step chance for one active agent in partition j is the
+mixture over where its survivor is, ``m_kj p_goal_likely + (1 - m_kj) p_goal_elsewhere``,
+and the cover term counts the mass. For a goal whose prior lies in one partition (the
+paper's building, ``large.yaml``) both are the paper's model exactly. The state keeps no
+belief: a partition searched without a find keeps its prior mass (the members' aging
+block knowledge and the revisit rule search it again), a limit of the state {A, B, C, G,
+Sb} of eq. (1), stated, not patched.
 
 *Hostile*: the transitions are Fig. 2's with one probability of ours: a working agent in a
 hostile partition fails with 0.05 per step (the unknown partition's), not the paper
@@ -37,6 +53,7 @@ the old rules forced, checked in ``test_leader_extension.py``.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 import math
 
@@ -52,6 +69,9 @@ class TeamLeaderParams(LeaderParams):
 
     lambda_goal_cover: float = 20.0
     """lambda_7: weight of the penalty e^{open goals without a searcher} - 1 (ours)."""
+    goal_partition_priors: tuple[tuple[float, ...], ...] = ()
+    """m_kj: per goal k, P(its survivor is in partition j), j = 1..r, each row summing to
+    1; empty: all of goal k's mass in its likely partition (``goal_partitions``)."""
     p_fail_hostile: float = 0.05
     """P(working agent fails in one step | active, its partition hostile): the unknown
     partition's 0.05, not the paper model's 0.2 (module docstring, "Hostile")."""
@@ -67,6 +87,10 @@ class TeamLeaderParams(LeaderParams):
         if not math.isfinite(self.lambda_goal_cover) or self.lambda_goal_cover < 0.0:
             raise ValueError('lambda_goal_cover must be a finite weight >= 0, got '
                              f'{self.lambda_goal_cover!r}')
+        for row in self.goal_partition_priors:
+            if any(not 0.0 <= m <= 1.0 for m in row) or not math.isclose(sum(row), 1.0):
+                raise ValueError('goal_partition_priors rows must be probabilities summing '
+                                 f'to 1, got {row!r}')
 
 
 class TeamLeaderMDP(LeaderMDP):
@@ -86,29 +110,53 @@ class TeamLeaderMDP(LeaderMDP):
         Build the model; ``params`` defaults to ``TeamLeaderParams()``.
 
         :raises TypeError: if ``params`` is a plain :class:`LeaderParams`.
+        :raises ValueError: as :class:`LeaderMDP`, or if ``goal_partition_priors`` is not
+            one row of r entries per goal.
         """
         params = params if params is not None else TeamLeaderParams()
         if not isinstance(params, TeamLeaderParams):
             raise TypeError('TeamLeaderMDP needs TeamLeaderParams (the paper model is '
                             'LeaderMDP)')
+        priors = params.goal_partition_priors
+        if priors and (len(priors) != n_goals or any(len(m) != n_partitions for m in priors)):
+            raise ValueError(f'goal_partition_priors needs {n_goals} rows of {n_partitions} '
+                             f'entries, got {priors!r}')
         super().__init__(n_agents, n_partitions, n_goals, params)
 
+    @property
+    def goal_mass(self) -> NDArray[np.float64]:
+        """Return m[k, j], goal k's prior mass in partition j (0-based), shape (q, r)."""
+        if self.params.goal_partition_priors:
+            return np.array(self.params.goal_partition_priors, dtype=np.float64).reshape(
+                self.n_goals, self.n_partitions)
+        mass = np.zeros((self.n_goals, self.n_partitions))
+        mass[np.arange(self.n_goals), list(self.goal_partitions)] = 1.0
+        return mass
+
+    def _goal_table(self) -> NDArray[np.float64]:
+        """p_goal[k, j] = m_kj p_goal_likely + (1 - m_kj) p_goal_elsewhere (module docstring)."""
+        m, prm = self.goal_mass, self.params
+        return m * prm.p_goal_likely + (1.0 - m) * prm.p_goal_elsewhere
+
     def uncovered_goals(self, a: NDArray[np.int64], sb: NDArray[np.int64],
-                        c: NDArray[np.int64], g: NDArray[np.int64]) -> NDArray[np.int64]:
+                        c: NDArray[np.int64], g: NDArray[np.int64]) -> NDArray[np.float64]:
         """
-        Return n(s): open goals whose likely partition has no active working agent.
+        Return n(s): the expected number of open goals in a partition with no active searcher.
 
         :param a: A digits, shape (p, ...).
         :param sb: Sb digits, shape (p, ...).
         :param c: C digits, 0-based partitions, shape (p, ...).
         :param g: G digits, shape (q, ...).
-        :return: shape (...), the count.
+        :return: shape (...), ``sum_k (1 - g_k) sum_j m_kj [partition j unsearched]``.
         """
         searching = a * sb
-        total = np.zeros(np.broadcast_shapes(a.shape[1:], g.shape[1:]), dtype=np.int64)
-        for k, j in enumerate(self.goal_partitions):
-            covered = (searching * (c == j)).max(axis=0)
-            total = total + (1 - g[k]) * (1 - covered)
+        total = np.zeros(np.broadcast_shapes(a.shape[1:], g.shape[1:]))
+        mass = self.goal_mass
+        for j in range(self.n_partitions):
+            empty = 1 - (searching * (c == j)).max(axis=0)
+            for k in range(self.n_goals):
+                if mass[k, j] > 0.0:
+                    total = total + mass[k, j] * (1 - g[k]) * empty
         return total
 
     def _reward_table(self) -> NDArray[np.float64]:
@@ -130,9 +178,20 @@ def team_leader_mdp(building: Building, params: TeamLeaderParams | None = None
     """
     Return the live team's leader model of a building (what the leader node and demo load).
 
+    Each goal's mass per partition comes from the building's goal priors
+    (``goal_partition_priors``), unless ``params`` gives them.
+
     :param building: a checked building; only what the team may know is read.
     :param params: defaults to ``TeamLeaderParams()``.
+    :raises LeaderModelTooLarge: for a team above ``MAX_LEADER_STATES``, naming the
+        building, before anything is allocated.
     """
-    mdp = TeamLeaderMDP.for_building(building, params or TeamLeaderParams())
+    base = params or TeamLeaderParams()
+    if not base.goal_partition_priors:
+        base = dataclasses.replace(base, goal_partition_priors=tuple(
+            tuple(round(building.partition_prior(k, j), 12)
+                  for j in range(1, building.n_partitions + 1))
+            for k in range(building.n_goals)))
+    mdp = TeamLeaderMDP.for_building(building, base)
     assert isinstance(mdp, TeamLeaderMDP)
     return mdp

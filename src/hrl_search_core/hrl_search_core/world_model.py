@@ -327,19 +327,30 @@ def draw_truth(building: Building, rng: np.random.Generator
     """
     Draw a mission's initial fire and survivors, as many of each as the building file has.
 
-    Fire starts in blocks drawn uniformly among those no robot starts in (a robot may not
-    start in fire); survivors lie in blocks drawn uniformly among the rest, so no survivor
-    starts in a burning block. Uniform is the building's goal prior when it gives none.
+    Survivor k is drawn from goal k's prior (``building.goal_priors``), so the team's
+    priors are the distribution the survivors come from (a uniform prior, the default,
+    draws uniformly); a block already holding a survivor is left out and the prior
+    renormalised over the rest (uniform over the rest if it has no mass left). Fire then
+    starts in blocks drawn uniformly among those no robot starts in and no survivor lies
+    in (a robot may not start in fire, no survivor starts in a burning block).
 
     :param building: the building (its file's truth gives only the counts).
     :param rng: the mission's truth stream.
     :return: (burning blocks, survivor blocks), each sorted.
     """
+    blocks = building.blocks
+    survivors: list[BlockId] = []
+    for k in range(len(building.survivors)):
+        weights = np.array([0.0 if block in survivors else
+                            (building.goal_prior(k, block) if k < building.n_goals else 1.0)
+                            for block in blocks])
+        if not weights.sum() > 0.0:
+            weights = np.array([0.0 if block in survivors else 1.0 for block in blocks])
+        if not weights.sum() > 0.0:
+            break  # more survivors than blocks
+        survivors.append(blocks[int(rng.choice(len(blocks), p=weights / weights.sum()))])
     starts = {robot.start for robot in building.robots}
-    free = [block for block in building.blocks if block not in starts]
+    free = [block for block in blocks if block not in starts and block not in survivors]
     n_fire = min(len(building.hazards), len(free))
     fire = [free[i] for i in rng.choice(len(free), size=n_fire, replace=False)]
-    rest = [block for block in building.blocks if block not in fire]
-    n_survivors = min(len(building.survivors), len(rest))
-    survivors = [rest[i] for i in rng.choice(len(rest), size=n_survivors, replace=False)]
     return tuple(sorted(fire)), tuple(sorted(survivors))

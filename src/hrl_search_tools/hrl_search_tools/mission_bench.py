@@ -7,7 +7,10 @@ Every policy runs the missions of seeds ``first_seed .. first_seed + N - 1``; a 
 the world's fire (the fire's draws do not depend on what the robots do), the truth (the
 building file's, or drawn per seed with ``--draw``), the sensor's and the robots' streams,
 so the policies meet the same fires and survivors. Prints a table, progress on stderr,
-and as its last line one JSON object (see :func:`summarise` for the fields).
+and as its last line one JSON object (see :func:`summarise` for the fields). A policy that
+cannot be built for the building (its exact leader MDP is above
+``leader.MAX_LEADER_STATES``) runs no mission: its entry is ``{"missions": 0, "refused":
+"<why, and the way out>"}`` and the other policies run.
 """
 
 from __future__ import annotations
@@ -22,6 +25,7 @@ import sys
 import time
 
 from hrl_search_core.building import Building, load_building
+from hrl_search_core.leader import LeaderModelTooLarge
 from hrl_search_core.mission.runner import (
     bin_us, LATENCY_BINS, MissionConfig, MissionResult, run_mission)
 from hrl_search_core.mission.sensor_model import SensorModel
@@ -118,25 +122,32 @@ def run(building: Building, names: list[str], seeds: range, config: MissionConfi
     global _JOB
     tables = Tables(building, cache_dir)
     prepare_s: dict[str, float] = {}
+    refused: dict[str, dict[str, object]] = {}
     for name in names:
         start = time.perf_counter()
-        _PREPARED[name] = prepare(name, tables)
+        try:
+            _PREPARED[name] = prepare(name, tables)
+        except LeaderModelTooLarge as error:
+            refused[name] = {'missions': 0, 'refused': str(error)}
+            print(f'{name}: refused: {error}', file=sys.stderr, flush=True)
+            continue
         prepare_s[name] = time.perf_counter() - start
         print(f'{name}: prepared in {prepare_s[name]:.1f} s', file=sys.stderr, flush=True)
+    runnable = [name for name in names if name not in refused]
     _JOB = (building, SensorModel.load(), config)
-    tasks = [(name, list(seeds[i:i + CHUNK])) for name in names
+    tasks = [(name, list(seeds[i:i + CHUNK])) for name in runnable
              for i in range(0, len(seeds), CHUNK)]
-    done: dict[str, list[MissionResult]] = {name: [] for name in names}
+    done: dict[str, list[MissionResult]] = {name: [] for name in runnable}
     start = time.perf_counter()
     context = multiprocessing.get_context('fork')  # workers share the prepared tables
     with context.Pool(jobs) as pool:
         for name, results in pool.imap_unordered(_run_chunk, tasks):
             done[name].extend(results)
             count = sum(map(len, done.values()))
-            print(f'{count}/{len(seeds) * len(names)} missions '
+            print(f'{count}/{len(seeds) * len(runnable)} missions '
                   f'({time.perf_counter() - start:.0f} s)', file=sys.stderr, flush=True)
-    return {name: summarise(sorted(done[name], key=lambda r: r.seed), prepare_s[name])
-            for name in names}
+    return {name: refused[name] if name in refused else summarise(
+        sorted(done[name], key=lambda r: r.seed), prepare_s[name]) for name in names}
 
 
 def table(figures: dict[str, dict[str, object]]) -> str:
@@ -144,6 +155,9 @@ def table(figures: dict[str, dict[str, object]]) -> str:
     lines = [f'{"policy":<11} {"all found":>9} {"95% CI":>15} {"found":>6} {"t_all s":>8} '
              f'{"lost":>5} {"energy":>7} {"p50 us":>7} {"p99 us":>7} {"prep s":>7}']
     for name, f in figures.items():
+        if 'refused' in f:
+            lines.append(f'{name:<11} refused: {f["refused"]}')
+            continue
         ci = f['all_found_ci95']
         assert isinstance(ci, list)
         low, high = ci

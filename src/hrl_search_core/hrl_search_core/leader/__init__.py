@@ -9,6 +9,9 @@ The leader agent's MDP (section 3.1) as a package.
 """
 
 from hrl_search_core.leader.mdp import LeaderMDP
-from hrl_search_core.leader.model import ActionKind, LeaderAction, LeaderParams, LeaderState
+from hrl_search_core.leader.model import (
+    ActionKind, check_leader_size, LeaderAction, LeaderModelTooLarge, LeaderParams, LeaderState,
+    MAX_LEADER_STATES)
 
-__all__ = ['ActionKind', 'LeaderAction', 'LeaderMDP', 'LeaderParams', 'LeaderState']
+__all__ = ['ActionKind', 'check_leader_size', 'LeaderAction', 'LeaderMDP',
+           'LeaderModelTooLarge', 'LeaderParams', 'LeaderState', 'MAX_LEADER_STATES']

@@ -31,6 +31,44 @@ if TYPE_CHECKING:
 # "hostile" is HAZARDOUS): numpy takes an IntEnum as a strong int64.
 _UNKNOWN, _FRIENDLY, _HOSTILE = (s.value for s in BlockStatus)
 
+MAX_LEADER_STATES = 10_000_000
+"""
+Largest exact leader MDP the team builds (S of eq. 1).
+
+Solving it keeps its Q-table (S x A float64) and a few state-sized buffers; the larger
+building (p = 4, r = 3, q = 3: 4.5 M states, 17 actions) needs 0.6 GB for Q and took
+minutes to solve and train on the project's 2-core machines. 10 M states is about
+1.5 GB of Q at 20 actions: still a start-up of tens of minutes, and several tables
+(``mdp``, eq. 7, eq. 8) fit beside one another. Four robots in four partitions with four
+goals (``four_rooms.yaml``) is 84.9 M states, a 14 GB table and hours of solving.
+"""
+
+
+class LeaderModelTooLarge(ValueError):
+    """The exact leader MDP of a team would exceed :data:`MAX_LEADER_STATES`; one line why."""
+
+
+def check_leader_size(n_agents: int, n_partitions: int, n_goals: int, where: str = '') -> int:
+    """
+    Return S = 2^p 3^r r^p 2^q 2^p, or refuse a model above :data:`MAX_LEADER_STATES`.
+
+    Called before anything of the model is allocated.
+
+    :param where: what the model is for, e.g. ``"building 'four-rooms'"``, for the message.
+    :return: the number of states.
+    :raises LeaderModelTooLarge: naming ``where``, the count, the limit and the way out.
+    """
+    p, r, q = n_agents, n_partitions, n_goals
+    n_states = 2 ** p * 3 ** r * r ** p * 2 ** q * 2 ** p
+    if n_states > MAX_LEADER_STATES:
+        raise LeaderModelTooLarge(
+            f'{where or "team"}: the exact leader MDP of {p} robots, {r} partitions and '
+            f'{q} goals has {n_states:,} states, above the limit of {MAX_LEADER_STATES:,} '
+            f'(its Q-table would need {n_states * (p * r + p + 1) * 8 / 1e9:.1f} GB); run '
+            'the leader with policy:=none (rules only) or use fewer robots, partitions or '
+            'goals')
+    return n_states
+
 
 @dataclass(frozen=True)
 class LeaderParams:
@@ -255,11 +293,13 @@ class LeaderModel:
         :param params: weights and probabilities; defaults to ``LeaderParams()``.
         :raises ValueError: if a size is out of range or ``params.goal_partitions`` does
             not name one partition 1..r per goal.
+        :raises LeaderModelTooLarge: above :data:`MAX_LEADER_STATES`, before allocating.
         """
         if n_agents < 1 or n_partitions < 1 or n_goals < 0:
             raise ValueError(
                 f'need n_agents >= 1, n_partitions >= 1, n_goals >= 0; got {n_agents}, '
                 f'{n_partitions}, {n_goals}')
+        check_leader_size(n_agents, n_partitions, n_goals)
         self.params = params if params is not None else LeaderParams()
         p, r, q = n_agents, n_partitions, n_goals
         if self.params.goal_partitions:
@@ -296,10 +336,7 @@ class LeaderModel:
         prm = self.params
         self._p_fail_by_status = np.array(
             [prm.p_fail_unknown, prm.p_fail_friendly, prm.p_fail_hostile])
-        # p_goal[k, j]: one active agent in partition j achieves goal k in one step.
-        self._p_goal = np.full((q, r), prm.p_goal_elsewhere)
-        for k, j in enumerate(goal_partitions):
-            self._p_goal[k, j] = prm.p_goal_likely
+        self._p_goal = self._goal_table()
         self._rewards = self._reward_table()
         self.assign_actions = np.arange(p * r, dtype=np.int64).reshape(p, r)
         """Index of mu_{i,j} (agent i to partition j), 0-based [i, j] (:meth:`decode_action`)."""
@@ -318,7 +355,10 @@ class LeaderModel:
         :param building: a checked building.
         :param params: weights and probabilities; ``goal_partitions`` is filled in.
         :return: the model.
+        :raises LeaderModelTooLarge: naming the building, before allocating anything.
         """
+        check_leader_size(len(building.robots), building.n_partitions, building.n_goals,
+                          f'building {building.name!r}')
         base = params if params is not None else LeaderParams()
         if not base.goal_partitions:
             base = dataclasses.replace(base, goal_partitions=tuple(
@@ -468,6 +508,19 @@ class LeaderModel:
                   sb_i: NDArray[np.int64]) -> NDArray[np.float64]:
         """P(working agent fails) from its partition's next status and its sb_i."""
         return np.where(sb_i == 1, self._p_fail_by_status[status], self.params.p_fail_standby)
+
+    def _goal_table(self) -> NDArray[np.float64]:
+        """
+        Return p_goal[k, j]: one active agent in partition j achieves open goal k in one step.
+
+        The paper's: ``p_goal_likely`` in goal k's likely partition, ``p_goal_elsewhere``
+        in the others.
+        """
+        prm = self.params
+        table = np.full((self.n_goals, self.n_partitions), prm.p_goal_elsewhere)
+        for k, j in enumerate(self.goal_partitions):
+            table[k, j] = prm.p_goal_likely
+        return table
 
     def _reward_table(self) -> NDArray[np.float64]:
         """R(s) of eq. (3), built from per-group tables broadcast over the mixed radix."""

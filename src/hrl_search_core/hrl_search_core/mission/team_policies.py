@@ -286,11 +286,22 @@ class Tables:
     cache_dir: Path | None
 
     def __post_init__(self) -> None:
-        """Build the models; solve nothing yet."""
-        # The live team's leader model (the paper's plus goal cover), as the leader node.
-        self.leader_mdp: LeaderMDP = team_leader_mdp(self.building)
+        """Build the member model; solve nothing yet (the leader model on first use)."""
         self.member_mdp = MemberMDP(self.building)
         self._member: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None
+        self._leader: LeaderMDP | None = None
+
+    @property
+    def leader_mdp(self) -> LeaderMDP:
+        """
+        Return the live team's leader model (the paper's plus goal cover), as the leader node's.
+
+        :raises LeaderModelTooLarge: if the building's exact leader MDP is too large; the
+            policies that need no leader model (``greedy``) still run.
+        """
+        if self._leader is None:
+            self._leader = team_leader_mdp(self.building)
+        return self._leader
 
     def member(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """Return the member MDP's (Q, V) at the live discount."""
@@ -310,12 +321,13 @@ def prepare(name: str, tables: Tables,
     :param tables: the building's shared tables (and cache folder).
     :param knowledge_ttl_s: members' block knowledge lifetime [s, sim time].
     :raises ValueError: for an unknown name.
+    :raises LeaderModelTooLarge: for a policy with a leader model (every one but
+        ``greedy``) on a building whose exact leader MDP is too large.
     """
     if name not in POLICIES:
         raise ValueError(f'team policy must be one of {POLICIES}, got {name!r}')
     start = time.perf_counter()
     mdp, building, cache = tables.member_mdp, tables.building, tables.cache_dir
-    leader_mdp = tables.leader_mdp
 
     def agent(kind: type[MemberAgent], learner: object, robot: Robot,
               rng: np.random.Generator) -> MemberAgent:
@@ -332,6 +344,7 @@ def prepare(name: str, tables: Tables,
             return agent(kind, none, robot, rng)
 
         if name == 'random':
+            leader_mdp = tables.leader_mdp
             shape = (leader_mdp.n_states, leader_mdp.n_actions)
 
             def make_leader(rng: np.random.Generator) -> Leader:
@@ -341,6 +354,7 @@ def prepare(name: str, tables: Tables,
             def make_leader(rng: np.random.Generator) -> Leader:
                 return GreedyLeader(building)
     else:
+        leader_mdp = tables.leader_mdp
         q, values = tables.member()
         if name == 'mdp':
             leader_table = leader_q(leader_mdp, 'mdp', cache_dir=cache)[0]

@@ -1,0 +1,45 @@
+"""A team too large for the exact leader MDP is refused in one line, before allocating."""
+
+from pathlib import Path
+import time
+import tracemalloc
+
+from hrl_search_core.building import load_building
+from hrl_search_core.leader import (
+    check_leader_size, LeaderMDP, LeaderModelTooLarge, MAX_LEADER_STATES)
+from hrl_search_core.leader_extension import team_leader_mdp
+from hrl_search_core.mission.team_policies import prepare, Tables
+import pytest
+
+FOUR_ROOMS = load_building(Path(__file__).parent / 'buildings' / 'four_rooms.yaml')
+
+
+@pytest.mark.parametrize('make', [LeaderMDP.for_building, team_leader_mdp])
+def test_four_rooms_is_refused_before_allocating(make) -> None:  # type: ignore[no-untyped-def]
+    tracemalloc.start()
+    start = time.perf_counter()
+    with pytest.raises(LeaderModelTooLarge) as refused:
+        make(FOUR_ROOMS)
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    assert time.perf_counter() - start < 1.0 and peak < 10_000_000  # not 14 GB of Q
+    line = str(refused.value)
+    assert '\n' not in line
+    for part in ("building 'four-rooms'", '84,934,656 states', f'{MAX_LEADER_STATES:,}',
+                 'policy:=none', 'fewer robots'):
+        assert part in line
+
+
+def test_the_limit_keeps_every_building_the_project_solves() -> None:
+    assert check_leader_size(3, 2, 2) == 18_432  # paper.yaml
+    assert check_leader_size(4, 3, 3) == 4_478_976 <= MAX_LEADER_STATES  # large.yaml
+    with pytest.raises(LeaderModelTooLarge, match='^team: '):
+        LeaderMDP(4, 4, 4)
+
+
+def test_policies_without_a_leader_model_still_run_there() -> None:
+    tables = Tables(FOUR_ROOMS, None)
+    assert prepare('greedy', tables).name == 'greedy'
+    for name in ('random', 'mdp', 'proposed'):
+        with pytest.raises(LeaderModelTooLarge, match='four-rooms'):
+            prepare(name, tables)
