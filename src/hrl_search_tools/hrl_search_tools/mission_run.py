@@ -35,6 +35,7 @@ import time
 from ament_index_python.packages import get_package_prefix
 from hrl_search_core.building import Building, BuildingError, default_building_path
 from hrl_search_core.building import load_building
+from hrl_search_core.leader import LeaderModelTooLarge
 from hrl_search_core.leader_extension import team_leader_mdp
 from hrl_search_core.member import MemberMDP
 from hrl_search_core.policy_cache import default_cache_dir, leader_q, member_values
@@ -405,7 +406,7 @@ def main(args: list[str] | None, interrupts: Interrupts) -> int:
     options = parse_args(sys.argv[1:] if args is None else args)
     try:
         summary, report = run(options, interrupts)
-    except (BuildingError, FileNotFoundError, KeyError) as error:
+    except (BuildingError, FileNotFoundError, KeyError, LeaderModelTooLarge) as error:
         print(f'demo: {error}', file=sys.stderr)
         return 2
     print(report)

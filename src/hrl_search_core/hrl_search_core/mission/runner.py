@@ -132,11 +132,26 @@ def bin_us(index: int) -> float:
     return float(10 ** ((index + 1) / LATENCY_BINS_PER_DECADE))
 
 
-class _Mission:
-    """The state of one running mission (see :func:`run_mission`)."""
+class Mission:
+    """
+    The state of one running mission, advanced from one leader decision to the next.
+
+    :func:`run_mission` lets the policy's leader take every decision;
+    :class:`~hrl_search_core.mission.env.MissionEnv` lets a learner take them. In both,
+    :meth:`advance` runs the ticks of the module docstring up to the next decision (step 6
+    of a tick), the decision is taken (:meth:`decide` or :meth:`give`), and the next
+    :meth:`advance` finishes that tick.
+
+    :param building: the building (its file's truth, unless ``config.draw_truth``).
+    :param seed: the mission's seed (see :func:`run_mission`).
+    :param policy: the prepared team policy: its members, and its leader for :meth:`decide`.
+    :param sensor: the sensor model frames are drawn from.
+    :param config: timing and truth.
+    """
 
     def __init__(self, building: Building, seed: int, policy: TeamPolicy,
                  sensor: SensorModel, config: MissionConfig) -> None:
+        """Draw the mission's truth and streams; no tick has run yet."""
         self.building, self.config, self.sensor = building, config, sensor
         layout, dynamics, _ = world_seeds(seed)
         truth_seq, sensor_seq, leader_seq, members_seq = np.random.SeedSequence(
@@ -148,6 +163,7 @@ class _Mission:
         self.rngs = dynamics_rngs(dynamics)
         self.sensor_rng = np.random.default_rng(sensor_seq)
         self.team = Team(building, TeamConfig(heartbeat_timeout_s=config.heartbeat_timeout_s))
+        """The leader's picture of the team: all a leader may know."""
         self.leader: Leader = policy.make_leader(np.random.default_rng(leader_seq))
         self.agents: dict[str, MemberAgent] = {
             robot.name: policy.make_member(robot, np.random.default_rng(rng))
@@ -158,47 +174,100 @@ class _Mission:
         """Robot -> (tick it arrives, the move)."""
         self.found: set[BlockId] = set()
         self.result = MissionResult(policy.name, seed, len(self.world.survivors))
+        c = config
+        self._periods = tuple(c.ticks(period) for period in (
+            c.world_step_period_s, c.frame_period_s, c.battery_period_s, c.heartbeat_period_s,
+            c.decision_period_s, c.team_state_period_s))
+        self._last = math.ceil(c.time_limit_s / TICK_S)
+        self._tick = 0
+        self._deciding = False
+        self.over = False
+        """True once the mission has ended (:attr:`result` is then complete)."""
+
+    @property
+    def now_s(self) -> float:
+        """Return the sim time of the current tick [s]."""
+        return self._tick * TICK_S
 
     def run(self) -> MissionResult:
-        c = self.config
-        step, frame, battery = (c.ticks(c.world_step_period_s), c.ticks(c.frame_period_s),
-                                c.ticks(c.battery_period_s))
-        beat, decide, state = (c.ticks(c.heartbeat_period_s), c.ticks(c.decision_period_s),
-                               c.ticks(c.team_state_period_s))
-        last = math.ceil(c.time_limit_s / TICK_S)
-        result = self.result
-        for tick in range(last + 1):
-            now = tick * TICK_S
-            self._arrive(tick)
-            if tick % step == 0:
-                self._world_step(now)
-            if tick % frame == 0:
-                self._frames(tick, now)
-            if tick % battery == 0:
-                for name, agent in self.agents.items():
-                    if name not in self.silent:
-                        agent.battery(self.world.robot_state(name).energy)
-            if tick and tick % beat == 0:
-                self._heartbeats(now)
-            if tick and tick % decide == 0 and any(
+        """Run to the end, the policy's leader taking every decision; return the result."""
+        while self.advance():
+            self.decide()
+        return self.result
+
+    def advance(self) -> bool:
+        """
+        Run ticks up to the next leader decision.
+
+        :return: True at a decision (take it with :meth:`decide` or :meth:`give`); False
+            once the mission is over.
+        """
+        if self._deciding:
+            self._deciding = False
+            self._finish_tick()
+        while not self.over:
+            self._start_tick()
+            decide = self._periods[4]
+            if self._tick and self._tick % decide == 0 and any(
                     r.last_heard_s is not None for r in self.team.robots.values()):
-                start = time.thread_time()
-                _, orders = self.leader.decide(self.team, now)
-                result.leader_us[latency_bin(time.thread_time() - start)] += 1
-                self._send(orders, now)
-            if tick % state == 0:
-                self._team_state()
-            result.sim_time_s = now
-            if result.all_found:
-                result.exit_reason, result.time_to_all_s = 'all survivors found', now
-                break
-            if len(self.silent) == len(self.agents):
-                result.exit_reason = 'all robots lost'
-                break
-        result.robots_lost = len(self.silent)
-        result.energy_used = round(sum(1.0 - self.world.robot_state(n).energy
-                                       for n in self.agents), 6)
-        return result
+                self._deciding = True
+                return True
+            self._finish_tick()
+        return False
+
+    def decide(self) -> None:
+        """Take the pending decision with the policy's leader (timed, as the bench reports)."""
+        start = time.thread_time()
+        _, orders = self.leader.decide(self.team, self.now_s)
+        self.result.leader_us[latency_bin(time.thread_time() - start)] += 1
+        self._send(orders, self.now_s)
+
+    def give(self, orders: list[Order]) -> None:
+        """
+        Send orders already carried out on :attr:`team` (a learner's decision).
+
+        :param orders: the orders, e.g. from ``Team.assign`` and ``Team.stand_by``.
+        """
+        self._send(orders, self.now_s)
+
+    def _start_tick(self) -> None:
+        """Steps 1-5 of a tick (module docstring)."""
+        tick, now = self._tick, self.now_s
+        step, frame, battery, beat, _, _ = self._periods
+        self._arrive(tick)
+        if tick % step == 0:
+            self._world_step(now)
+        if tick % frame == 0:
+            self._frames(tick, now)
+        if tick % battery == 0:
+            for name, agent in self.agents.items():
+                if name not in self.silent:
+                    agent.battery(self.world.robot_state(name).energy)
+        if tick and tick % beat == 0:
+            self._heartbeats(now)
+
+    def _finish_tick(self) -> None:
+        """Step 7 of a tick and the end of the mission; then the next tick."""
+        result, now = self.result, self.now_s
+        if self._tick % self._periods[5] == 0:
+            self._team_state()
+        result.sim_time_s = now
+        if result.all_found:
+            result.exit_reason, result.time_to_all_s = 'all survivors found', now
+            self._end()
+        elif len(self.silent) == len(self.agents):
+            result.exit_reason = 'all robots lost'
+            self._end()
+        elif self._tick >= self._last:
+            self._end()
+        else:
+            self._tick += 1
+
+    def _end(self) -> None:
+        self.over = True
+        self.result.robots_lost = len(self.silent)
+        self.result.energy_used = round(sum(1.0 - self.world.robot_state(n).energy
+                                            for n in self.agents), 6)
 
     def _arrive(self, tick: int) -> None:
         for name, (arrival, move) in list(self.in_transit.items()):
@@ -284,4 +353,4 @@ def run_mission(building: Building, seed: int, policy: TeamPolicy, sensor: Senso
     :param config: timing and truth; defaults to the live graph's.
     :return: what happened.
     """
-    return _Mission(building, seed, policy, sensor, config or MissionConfig()).run()
+    return Mission(building, seed, policy, sensor, config or MissionConfig()).run()

@@ -1,0 +1,24 @@
+"""The mission benchmark reports a policy it cannot build for a building, and runs the rest."""
+
+import json
+from pathlib import Path
+
+from hrl_search_core.building import load_building
+from hrl_search_core.mission.runner import MissionConfig
+from hrl_search_tools import mission_bench
+
+FOUR_ROOMS = (Path(__file__).parents[2] / 'hrl_search_core' / 'test' / 'buildings'
+              / 'four_rooms.yaml')
+
+
+def test_a_policy_too_large_for_the_building_is_reported_not_run() -> None:
+    building = load_building(FOUR_ROOMS)
+    figures = mission_bench.run(building, ['greedy', 'mdp'], range(2),
+                                MissionConfig(time_limit_s=60.0), 1, None)
+    assert list(figures) == ['greedy', 'mdp']
+    assert figures['greedy']['missions'] == 2
+    assert figures['mdp']['missions'] == 0
+    refused = figures['mdp']['refused']
+    assert isinstance(refused, str) and 'four-rooms' in refused and 'policy:=none' in refused
+    assert 'mdp' in mission_bench.table(figures) and 'refused' in mission_bench.table(figures)
+    json.dumps(figures)  # the JSON line can hold it
