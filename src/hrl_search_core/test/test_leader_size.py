@@ -1,10 +1,11 @@
 """A team too large for the exact leader MDP is refused in one line, before allocating."""
 
+from collections.abc import Callable
 from pathlib import Path
 import time
 import tracemalloc
 
-from hrl_search_core.building import load_building
+from hrl_search_core.building import Building, load_building
 from hrl_search_core.leader import (
     check_leader_size, LeaderMDP, LeaderModelTooLarge, MAX_LEADER_STATES)
 from hrl_search_core.leader_extension import team_leader_mdp
@@ -15,7 +16,7 @@ FOUR_ROOMS = load_building(Path(__file__).parent / 'buildings' / 'four_rooms.yam
 
 
 @pytest.mark.parametrize('make', [LeaderMDP.for_building, team_leader_mdp])
-def test_four_rooms_is_refused_before_allocating(make) -> None:  # type: ignore[no-untyped-def]
+def test_four_rooms_is_refused_before_allocating(make: Callable[[Building], object]) -> None:
     tracemalloc.start()
     start = time.perf_counter()
     with pytest.raises(LeaderModelTooLarge) as refused:

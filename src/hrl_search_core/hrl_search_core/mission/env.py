@@ -127,7 +127,7 @@ class MissionEnv:
     @property
     def mission(self) -> Mission:
         """
-        Return the running mission (its world is the truth: for evaluation, not for the leader).
+        Return the running one (its world is the truth: for evaluation, not for the leader).
 
         :raises RuntimeError: before :meth:`reset`.
         """

@@ -231,7 +231,7 @@ class Mission:
         self._send(orders, self.now_s)
 
     def _start_tick(self) -> None:
-        """Steps 1-5 of a tick (module docstring)."""
+        """Run steps 1-5 of a tick (module docstring)."""
         tick, now = self._tick, self.now_s
         step, frame, battery, beat, _, _ = self._periods
         self._arrive(tick)
@@ -247,7 +247,7 @@ class Mission:
             self._heartbeats(now)
 
     def _finish_tick(self) -> None:
-        """Step 7 of a tick and the end of the mission; then the next tick."""
+        """Run step 7 of a tick and check the end of the mission; then go to the next tick."""
         result, now = self.result, self.now_s
         if self._tick % self._periods[5] == 0:
             self._team_state()
