@@ -51,6 +51,13 @@ def wilson(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:
     return (max(0.0, centre - half), min(1.0, centre + half))
 
 
+def _mean_ci(values: list[int], z: float = 1.96) -> tuple[float, float]:
+    """Return the mean and the half width of its normal (95% by default) interval."""
+    mean = statistics.fmean(values)
+    sd = statistics.stdev(values) if len(values) > 1 else 0.0
+    return mean, z * sd / math.sqrt(len(values))
+
+
 def _percentile(histogram: np.ndarray, q: float) -> float | None:
     total = int(histogram.sum())
     if total == 0:
@@ -63,17 +70,17 @@ def summarise(results: list[MissionResult], prepare_s: float) -> dict[str, objec
     """
     Return one policy's figures.
 
-    ``all_found_ci95`` is the Wilson interval; ``survivors_found_ci95`` the normal
-    interval of the mean; ``time_to_all_s_median`` over the missions that found all (sim
-    seconds, None if none did); ``orders_by_source`` the share of orders per source
-    (reason); decision times (leader decisions and member steps together, and each
+    ``all_found_ci95`` is the Wilson interval; ``survivors_found_ci95`` and
+    ``robots_lost_ci95`` the normal intervals of the means; ``time_to_all_s_median``
+    over the missions that found all (sim seconds, None if none did);
+    ``orders_by_source`` the share of orders per source (reason); decision times (leader decisions and member steps together, and each
     alone) are from histograms with bins about 5% wide.
     """
     n = len(results)
     found = [r.survivors_found for r in results]
     all_found = sum(r.all_found for r in results)
-    mean = statistics.fmean(found)
-    sd = statistics.stdev(found) if n > 1 else 0.0
+    mean, half = _mean_ci(found)
+    lost_mean, lost_half = _mean_ci([r.robots_lost for r in results])
     times = [r.time_to_all_s for r in results if r.time_to_all_s is not None]
     orders: dict[str, int] = {}
     for r in results:
@@ -90,10 +97,10 @@ def summarise(results: list[MissionResult], prepare_s: float) -> dict[str, objec
         'all_found_rate': round(all_found / n, 4),
         'all_found_ci95': [round(low, 4), round(high, 4)],
         'survivors_found_mean': round(mean, 4),
-        'survivors_found_ci95': [round(mean - 1.96 * sd / math.sqrt(n), 4),
-                                 round(mean + 1.96 * sd / math.sqrt(n), 4)],
+        'survivors_found_ci95': [round(mean - half, 4), round(mean + half, 4)],
         'time_to_all_s_median': statistics.median(times) if times else None,
-        'robots_lost_mean': round(statistics.fmean(r.robots_lost for r in results), 4),
+        'robots_lost_mean': round(lost_mean, 4),
+        'robots_lost_ci95': [round(lost_mean - lost_half, 4), round(lost_mean + lost_half, 4)],
         'energy_used_mean': round(statistics.fmean(r.energy_used for r in results), 4),
         'orders_by_source': {k: round(v / total_orders, 4) for k, v in sorted(orders.items())},
         'decision_us_p50': _percentile(leader + member, 0.5),
