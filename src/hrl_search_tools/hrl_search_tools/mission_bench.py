@@ -73,8 +73,9 @@ def summarise(results: list[MissionResult], prepare_s: float) -> dict[str, objec
     ``all_found_ci95`` is the Wilson interval; ``survivors_found_ci95`` and
     ``robots_lost_ci95`` the normal intervals of the means; ``time_to_all_s_median``
     over the missions that found all (sim seconds, None if none did);
-    ``orders_by_source`` the share of orders per source (reason); decision times (leader decisions and member steps together, and each
-    alone) are from histograms with bins about 5% wide.
+    ``orders_by_source`` the share of orders per source (reason); decision times (leader
+    decisions and member steps together, and each alone) are from histograms with bins
+    about 5% wide.
     """
     n = len(results)
     found = [r.survivors_found for r in results]
