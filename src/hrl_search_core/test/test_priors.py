@@ -138,3 +138,9 @@ def test_drawn_survivors_follow_the_priors() -> None:
         _, anywhere = draw_truth(uniform, np.random.default_rng(seed))
         same += anywhere[0][0] == anywhere[1][0]
     assert 15 <= same <= 45
+
+
+def test_uniform_goals_spread_over_every_partition() -> None:
+    uniform = load_building(TEST_BUILDINGS / 'paper_any.yaml')
+    assert building_key(uniform) != building_key(load_building())
+    assert np.allclose(team_leader_mdp(uniform).goal_mass, 0.5)
