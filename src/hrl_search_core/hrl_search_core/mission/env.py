@@ -39,7 +39,10 @@ Reward (ours; the learner may compute its own from the observations): the missio
 outcomes the benchmark reports, ``reward_found`` per survivor found since the last step
 minus ``reward_lost`` per robot destroyed since then. The robots lost are the world's
 (a learner is scored on what happened, not on what the leader has heard yet). ``done``
-is the mission's end: every survivor found, every robot lost, or the time limit.
+is the mission's end: every survivor found, every robot lost, or the time limit. The end
+is judged at the end of a tick (as in :func:`run_mission`), after that tick's decision, so
+a find in a decision's tick is rewarded on the step that leads to it and the next step
+then returns ``done`` with no reward.
 """
 
 from __future__ import annotations
