@@ -189,14 +189,15 @@ def prepare_policies(building: Building, cache_dir: Path, interrupts: Interrupts
     Solve the member and leader models once (cached) before the nodes load them.
 
     :return: False if interrupted.
+    :raises LeaderModelTooLarge: before any solving, for a team too large for the leader.
     """
+    leader = team_leader_mdp(building)  # refuses a too-large team before the member solve
     member = MemberMDP(building)
     work = threading.Thread(target=member_values, args=(member,),
                             kwargs={'cache_dir': cache_dir})
     if not announce_solve(f'one-time solve of the member MDP ({member.n_states:,} states)',
                           5.0, work, interrupts):
         return False
-    leader = team_leader_mdp(building)
     work = threading.Thread(target=leader_q, args=(leader, 'q_learning'),
                             kwargs={'cache_dir': cache_dir})
     return announce_solve(f'one-time eq. (8) training of the leader policy '

@@ -1,11 +1,13 @@
-"""The mission benchmark reports a policy it cannot build for a building, and runs the rest."""
+"""A team too large for the leader MDP: the bench reports the refused policies, the demo exits."""
 
 import json
 from pathlib import Path
 
 from hrl_search_core.building import load_building
 from hrl_search_core.mission.runner import MissionConfig
-from hrl_search_tools import mission_bench
+from hrl_search_tools import mission_bench, mission_run
+from hrl_search_tools.mission import Interrupts
+import pytest
 
 FOUR_ROOMS = (Path(__file__).parents[2] / 'hrl_search_core' / 'test' / 'buildings'
               / 'four_rooms.yaml')
@@ -22,3 +24,13 @@ def test_a_policy_too_large_for_the_building_is_reported_not_run() -> None:
     assert isinstance(refused, str) and 'four-rooms' in refused and 'policy:=none' in refused
     assert 'mdp' in mission_bench.table(figures) and 'refused' in mission_bench.table(figures)
     json.dumps(figures)  # the JSON line can hold it
+
+
+def test_the_demo_refuses_the_building_in_one_line_before_solving(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    code = mission_run.main(['--building', str(FOUR_ROOMS), '--cache-dir', str(tmp_path),
+                             '--run-dir', str(tmp_path / 'run')], Interrupts())
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2
+    assert err[-1].startswith("demo: building 'four-rooms'") and 'policy:=none' in err[-1]
+    assert not list(tmp_path.glob('*.npy')), 'nothing solved'
