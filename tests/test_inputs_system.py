@@ -18,7 +18,7 @@ import time
 from typing import Any
 
 from builtin_interfaces.msg import Time
-from harness import executable, Processes
+from harness import executable, Processes, ROOT
 from hrl_search_msgs.msg import (
     Assignment, BlockStatus, Heartbeat, MoveCommand, RobotState, TeamState)
 from leader_node.leader import LeaderNode
@@ -226,6 +226,9 @@ def test_destruction_is_its_own_signal_not_battery_present(
     assert processes.stop(member, timeout_s=60.0) == 0, processes.log(member)
 
 
+FOUR_ROOMS = ROOT / 'src' / 'hrl_search_core' / 'test' / 'buildings' / 'four_rooms.yaml'
+
+
 @pytest.mark.parametrize('command, named', [
     (['leader_node', 'leader', '-p', 'building_file:=/no/such/building.yaml'],
      'building_file'),
@@ -236,6 +239,8 @@ def test_destruction_is_its_own_signal_not_battery_present(
     (['member_node', 'member', '-r', '__ns:=/member_1', '-p', 'learning_rule:=eq9'],
      'learning_rule'),
     (['hrl_search_sim', 'sim', '-p', 'building_file:=/no/such.yaml'], 'building_file'),
+    # a team whose exact leader MDP is too large: refused before anything is allocated
+    (['leader_node', 'leader', '-p', f'building_file:={FOUR_ROOMS}'], 'policy:=none'),
     (['leader_node', 'leader', '--params-file', '/no/such/params.yaml'], 'params.yaml'),
     (['leader_node', 'leader', '-p', 'heartbeat_timeout:=two'], 'heartbeat_timeout'),
     # a world-readable key file (any such file: the mode is checked before the content)

@@ -9,6 +9,7 @@ from pathlib import Path
 
 from diagnostic_msgs.msg import DiagnosticStatus
 from hrl_search_core.building import Building
+from hrl_search_core.leader import LeaderModelTooLarge
 from hrl_search_core.leader_extension import team_leader_mdp
 from hrl_search_core.leader_policy import LeaderPolicy
 from hrl_search_core.map_frame import BLOCK_SIZE_M
@@ -22,7 +23,8 @@ from hrl_search_ros.diagnostics import (
 from hrl_search_ros.live_parameters import below, LiveParameters
 from hrl_search_ros.qos import EVENTS, HEARTBEATS, LATCHED
 from hrl_search_ros.runner import (
-    building_from_parameter, run_node, team_auth_from_parameter, TEAM_KEY_DESCRIPTION)
+    building_from_parameter, run_node, StartupError, team_auth_from_parameter,
+    TEAM_KEY_DESCRIPTION)
 from hrl_search_ros.stamps import time_to_seconds
 from hrl_search_ros.subscriptions import subscribe_with_history
 from hrl_search_ros.validation import DropCounter, MalformedMessage
@@ -115,7 +117,10 @@ class LeaderNode(Node):
         self._policy: LeaderPolicy | None = None
         described = 'no policy'
         if policy_kind != NO_POLICY:
-            mdp = team_leader_mdp(self._building)
+            try:
+                mdp = team_leader_mdp(self._building)
+            except LeaderModelTooLarge as error:  # checked before anything is allocated
+                raise StartupError(str(error)) from None
             q, computed = leader_q(
                 mdp, policy_kind, cache_dir=Path(cache_dir) if cache_dir else default_cache_dir())
             self._policy = LeaderPolicy(mdp, q, dwell)
