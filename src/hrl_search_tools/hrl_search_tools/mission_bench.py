@@ -7,7 +7,10 @@ Every policy runs the missions of seeds ``first_seed .. first_seed + N - 1``; a 
 the world's fire (the fire's draws do not depend on what the robots do), the truth (the
 building file's, or drawn per seed with ``--draw``), the sensor's and the robots' streams,
 so the policies meet the same fires and survivors. Prints a table, progress on stderr,
-and as its last line one JSON object (see :func:`summarise` for the fields).
+and as its last line one JSON object (see :func:`summarise` for the fields). A policy that
+cannot be built for the building (its exact leader MDP is above
+``leader.MAX_LEADER_STATES``) runs no mission: its entry is ``{"missions": 0, "refused":
+"<why, and the way out>"}`` and the other policies run.
 """
 
 from __future__ import annotations
@@ -22,6 +25,7 @@ import sys
 import time
 
 from hrl_search_core.building import Building, load_building
+from hrl_search_core.leader import LeaderModelTooLarge
 from hrl_search_core.mission.runner import (
     bin_us, LATENCY_BINS, MissionConfig, MissionResult, run_mission)
 from hrl_search_core.mission.sensor_model import SensorModel
@@ -47,6 +51,13 @@ def wilson(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:
     return (max(0.0, centre - half), min(1.0, centre + half))
 
 
+def _mean_ci(values: list[int], z: float = 1.96) -> tuple[float, float]:
+    """Return the mean and the half width of its normal (95% by default) interval."""
+    mean = statistics.fmean(values)
+    sd = statistics.stdev(values) if len(values) > 1 else 0.0
+    return mean, z * sd / math.sqrt(len(values))
+
+
 def _percentile(histogram: np.ndarray, q: float) -> float | None:
     total = int(histogram.sum())
     if total == 0:
@@ -59,17 +70,18 @@ def summarise(results: list[MissionResult], prepare_s: float) -> dict[str, objec
     """
     Return one policy's figures.
 
-    ``all_found_ci95`` is the Wilson interval; ``survivors_found_ci95`` the normal
-    interval of the mean; ``time_to_all_s_median`` over the missions that found all (sim
-    seconds, None if none did); ``orders_by_source`` the share of orders per source
-    (reason); decision times (leader decisions and member steps together, and each
-    alone) are from histograms with bins about 5% wide.
+    ``all_found_ci95`` is the Wilson interval; ``survivors_found_ci95`` and
+    ``robots_lost_ci95`` the normal intervals of the means; ``time_to_all_s_median``
+    over the missions that found all (sim seconds, None if none did);
+    ``orders_by_source`` the share of orders per source (reason); decision times (leader
+    decisions and member steps together, and each alone) are from histograms with bins
+    about 5% wide.
     """
     n = len(results)
     found = [r.survivors_found for r in results]
     all_found = sum(r.all_found for r in results)
-    mean = statistics.fmean(found)
-    sd = statistics.stdev(found) if n > 1 else 0.0
+    mean, half = _mean_ci(found)
+    lost_mean, lost_half = _mean_ci([r.robots_lost for r in results])
     times = [r.time_to_all_s for r in results if r.time_to_all_s is not None]
     orders: dict[str, int] = {}
     for r in results:
@@ -86,10 +98,10 @@ def summarise(results: list[MissionResult], prepare_s: float) -> dict[str, objec
         'all_found_rate': round(all_found / n, 4),
         'all_found_ci95': [round(low, 4), round(high, 4)],
         'survivors_found_mean': round(mean, 4),
-        'survivors_found_ci95': [round(mean - 1.96 * sd / math.sqrt(n), 4),
-                                 round(mean + 1.96 * sd / math.sqrt(n), 4)],
+        'survivors_found_ci95': [round(mean - half, 4), round(mean + half, 4)],
         'time_to_all_s_median': statistics.median(times) if times else None,
-        'robots_lost_mean': round(statistics.fmean(r.robots_lost for r in results), 4),
+        'robots_lost_mean': round(lost_mean, 4),
+        'robots_lost_ci95': [round(lost_mean - lost_half, 4), round(lost_mean + lost_half, 4)],
         'energy_used_mean': round(statistics.fmean(r.energy_used for r in results), 4),
         'orders_by_source': {k: round(v / total_orders, 4) for k, v in sorted(orders.items())},
         'decision_us_p50': _percentile(leader + member, 0.5),
@@ -118,25 +130,32 @@ def run(building: Building, names: list[str], seeds: range, config: MissionConfi
     global _JOB
     tables = Tables(building, cache_dir)
     prepare_s: dict[str, float] = {}
+    refused: dict[str, dict[str, object]] = {}
     for name in names:
         start = time.perf_counter()
-        _PREPARED[name] = prepare(name, tables)
+        try:
+            _PREPARED[name] = prepare(name, tables)
+        except LeaderModelTooLarge as error:
+            refused[name] = {'missions': 0, 'refused': str(error)}
+            print(f'{name}: refused: {error}', file=sys.stderr, flush=True)
+            continue
         prepare_s[name] = time.perf_counter() - start
         print(f'{name}: prepared in {prepare_s[name]:.1f} s', file=sys.stderr, flush=True)
+    runnable = [name for name in names if name not in refused]
     _JOB = (building, SensorModel.load(), config)
-    tasks = [(name, list(seeds[i:i + CHUNK])) for name in names
+    tasks = [(name, list(seeds[i:i + CHUNK])) for name in runnable
              for i in range(0, len(seeds), CHUNK)]
-    done: dict[str, list[MissionResult]] = {name: [] for name in names}
+    done: dict[str, list[MissionResult]] = {name: [] for name in runnable}
     start = time.perf_counter()
     context = multiprocessing.get_context('fork')  # workers share the prepared tables
     with context.Pool(jobs) as pool:
         for name, results in pool.imap_unordered(_run_chunk, tasks):
             done[name].extend(results)
             count = sum(map(len, done.values()))
-            print(f'{count}/{len(seeds) * len(names)} missions '
+            print(f'{count}/{len(seeds) * len(runnable)} missions '
                   f'({time.perf_counter() - start:.0f} s)', file=sys.stderr, flush=True)
-    return {name: summarise(sorted(done[name], key=lambda r: r.seed), prepare_s[name])
-            for name in names}
+    return {name: refused[name] if name in refused else summarise(
+        sorted(done[name], key=lambda r: r.seed), prepare_s[name]) for name in names}
 
 
 def table(figures: dict[str, dict[str, object]]) -> str:
@@ -144,6 +163,9 @@ def table(figures: dict[str, dict[str, object]]) -> str:
     lines = [f'{"policy":<11} {"all found":>9} {"95% CI":>15} {"found":>6} {"t_all s":>8} '
              f'{"lost":>5} {"energy":>7} {"p50 us":>7} {"p99 us":>7} {"prep s":>7}']
     for name, f in figures.items():
+        if 'refused' in f:
+            lines.append(f'{name:<11} refused: {f["refused"]}')
+            continue
         ci = f['all_found_ci95']
         assert isinstance(ci, list)
         low, high = ci

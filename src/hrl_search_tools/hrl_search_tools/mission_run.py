@@ -42,6 +42,7 @@ import time
 from ament_index_python.packages import get_package_prefix, get_package_share_directory
 from hrl_search_core.building import Building, BuildingError, default_building_path
 from hrl_search_core.building import load_building
+from hrl_search_core.leader import LeaderModelTooLarge
 from hrl_search_core.leader_extension import team_leader_mdp
 from hrl_search_core.member import MemberMDP
 from hrl_search_core.policy_cache import default_cache_dir, leader_q, member_values
@@ -208,14 +209,15 @@ def prepare_policies(building: Building, cache_dir: Path, interrupts: Interrupts
     Solve the member and leader models once (cached) before the nodes load them.
 
     :return: False if interrupted.
+    :raises LeaderModelTooLarge: before any solving, for a team too large for the leader.
     """
+    leader = team_leader_mdp(building)  # refuses a too-large team before the member solve
     member = MemberMDP(building)
     work = threading.Thread(target=member_values, args=(member,),
                             kwargs={'cache_dir': cache_dir})
     if not announce_solve(f'one-time solve of the member MDP ({member.n_states:,} states)',
                           5.0, work, interrupts):
         return False
-    leader = team_leader_mdp(building)
     work = threading.Thread(target=leader_q, args=(leader, 'q_learning'),
                             kwargs={'cache_dir': cache_dir})
     return announce_solve(f'one-time eq. (8) training of the leader policy '
@@ -448,7 +450,8 @@ def main(args: list[str] | None, interrupts: Interrupts) -> int:
     options = parse_args(sys.argv[1:] if args is None else args)
     try:
         summary, report = run(options, interrupts)
-    except (BuildingError, FileNotFoundError, KeyError, LaunchFileError) as error:
+    except (BuildingError, FileNotFoundError, KeyError, LaunchFileError,
+            LeaderModelTooLarge) as error:
         print(f'demo: {error}', file=sys.stderr)
         return 2
     print(report)
