@@ -13,13 +13,12 @@ from __future__ import annotations
 
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Point, Pose, Quaternion, Vector3
-from hrl_search_core.map_frame import block_centre, BLOCK_SIZE_M
+from hrl_search_core.map_frame import block_centre, BLOCK_SIZE_M, MAP_FRAME
 from hrl_search_core.team import Team
 from hrl_search_core.vocabulary import BlockStatus, RobotMode
 from std_msgs.msg import ColorRGBA, Header
 from visualization_msgs.msg import Marker, MarkerArray
 
-FRAME = 'map'
 BLOCK_COLOUR = {BlockStatus.UNKNOWN: (0.6, 0.6, 0.6, 0.5),
                 BlockStatus.FRIENDLY: (0.2, 0.75, 0.3, 0.6),
                 BlockStatus.HAZARDOUS: (0.9, 0.15, 0.1, 0.8)}
@@ -49,7 +48,7 @@ def team_markers(team: Team, stamp: Time, block_size: float = BLOCK_SIZE_M) -> M
     :param stamp: the markers' stamp.
     :param block_size: side of one block in ``map`` [m], as the sim's ``block_size``.
     """
-    header = Header(stamp=stamp, frame_id=FRAME)
+    header = Header(stamp=stamp, frame_id=MAP_FRAME)
     building = team.building
     markers = []
     for index, block in enumerate(building.blocks):
