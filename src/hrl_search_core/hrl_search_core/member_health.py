@@ -26,8 +26,12 @@ class HealthConfig:
 
     low_fuel_threshold: float = 0.1
     """Charge at or below which the robot reports low fuel [0, 1]."""
-    bad_frames_for_fault: int = 5
-    """Unusable frames in a row that make a sensor fault."""
+    bad_frames_for_fault: int = 2
+    """Unusable frames in a row that make a sensor fault. Two, for a prompt diagnosis: frames
+    come every 0.5 s of sim time while the robot stands, and a fault is reported at the next
+    heartbeat; the second frame confirms the first (one torn or dark frame is no fault). A
+    normal frame never falls near the threshold: every one of 384 renders of both buildings
+    (12 seeds, fire and survivors) has quality 1.0; a noise or black frame has 0.02."""
     camera_timeout_s: float = 15.0
     """No frame for this long is a fault [s, sim time]."""
     min_frame_quality: float = 0.5

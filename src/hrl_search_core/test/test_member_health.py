@@ -31,6 +31,16 @@ def test_unusable_frames_in_a_row_make_a_lasting_sensor_fault() -> None:
     assert monitor.report(4.0).fault is Fault.SENSOR
 
 
+def test_the_default_diagnosis_faults_at_the_second_noise_frame_and_never_on_good_ones() -> None:
+    monitor = HealthMonitor(HealthConfig())
+    for t in range(100):
+        assert monitor.frame(0.5 * t, quality=1.0)
+    assert not monitor.frame(50.0, quality=0.02)
+    assert monitor.report(50.2).health is Health.OK  # one bad frame is not yet a fault
+    assert not monitor.frame(50.5, quality=0.02)
+    assert monitor.report(50.7).fault is Fault.SENSOR
+
+
 def test_camera_silence_counts_from_the_first_valid_time() -> None:
     monitor = HealthMonitor(CONFIG)
     assert monitor.report(100.0).health is Health.OK  # clock just became valid

@@ -43,7 +43,7 @@ from __future__ import annotations
 
 import argparse
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 from functools import partial
 import importlib.util
 import json
@@ -52,6 +52,7 @@ import os
 from pathlib import Path
 import random
 import re
+import secrets
 import shutil
 import signal
 import statistics
@@ -64,30 +65,38 @@ from typing import Any
 from hrl_search_core.building import Building, default_building_path, load_building
 from hrl_search_core.policy_cache import default_cache_dir
 from hrl_search_core.qtable_io import load_qtable, load_qtable_delta, QTableError, read_header
-from hrl_search_msgs.msg import Assignment, Heartbeat, RobotState, TeamState
+from hrl_search_msgs.msg import Assignment, BlockStatus, Heartbeat, RobotState, TeamState
 from hrl_search_msgs.srv import InjectFault
+from hrl_search_ros.auth import read_key_file, TeamAuth
 from hrl_search_tools.fuzz import fuzz_publishers, RATE_HZ
+from hrl_search_tools.intruder import Intruder
 from hrl_search_tools.mission import Interrupts
 from hrl_search_tools.mission_run import (
-    LATCHED, MissionObserver, prepare_policies, stop_all, team_processes, TeamProcess)
+    LATCHED, MissionObserver, prepare_policies, stop_all, team_key, team_processes,
+    TeamProcess)
+from hrl_search_tools.netns import (
+    bridged_namespaces, in_namespace, set_link, space_name, unavailable)
 import rclpy
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.signals import SignalHandlerOptions
 
-KINDS = ['kill', 'freeze', 'thaw', 'drain', 'sensor', 'destroy', 'leader-kill']
-UNAVAILABLE = {
-    'cut-link': 'not run here yet: needs each node in a network namespace of its own '
-                '(tests/test_netns_system.py builds them; inject_fault.sh cut-link takes the '
-                "link down); the bench's team runs on one network stack",
-    'restore-link': 'not available: needs cut-link (see cut-link)'}
+NETNS_KINDS = ['cut-link', 'restore-link']
+"""Faults run with the leader (and the sim and the probe) and each member in a network
+namespace of its own (:mod:`hrl_search_tools.netns`), in a child bench process."""
+KINDS = ['kill', 'freeze', 'thaw', 'drain', 'sensor', 'destroy', 'leader-kill', *NETNS_KINDS]
 SERVICE_FAULTS = {'drain': InjectFault.Request.FAULT_DRAIN_BATTERY,
                   'sensor': InjectFault.Request.FAULT_SENSOR,
                   'destroy': InjectFault.Request.FAULT_DESTROY}
-SILENCING = {'kill', 'freeze', 'thaw', 'destroy'}
+SILENCING = {'kill', 'freeze', 'thaw', 'destroy', *NETNS_KINDS}
 """Faults after which the robot's heartbeat-lost standby is right (destroy: it may beat on)."""
+RESUMING = {'thaw', 'restore-link'}
+"""Faults undone after ``THAW_AFTER_S``: SIGCONT, link up."""
 THAW_AFTER_S = 8.0
-"""Sim time between SIGSTOP and SIGCONT in a thaw run [s]."""
+"""Sim time between SIGSTOP and SIGCONT in a thaw run, link down and up in a restore-link
+run [s]."""
+RECOVER_WATCH_S = 15.0
+"""Sim time watched after the resume for the recovery, also past the mission's end [s]."""
 LEADER_RESTART_AFTER_S = 4.0
 """Sim time the team runs without a leader in a leader-kill run [s]."""
 SETTLE_S = 3.0
@@ -95,6 +104,7 @@ SETTLE_S = 3.0
 WATCH_S = 30.0
 """Sim time watched after the fault at least, for detection, cover and recovery [s]."""
 NAMESPACE = '/faults'
+BLOCK_HAZARDOUS = BlockStatus.STATUS_HAZARDOUS
 
 
 @dataclass
@@ -133,6 +143,7 @@ class FaultProbe(MissionObserver):
         super().__init__(building, context, ns)
         self.orders: list[Assignment] = []
         self.team: TeamState | None = None
+        self.team_states: list[TeamState] = []
         self.beats: dict[str, list[float]] = {name: [] for name in building.robot_names}
         self.create_subscription(TeamState, f'{ns}/leader/team_state', self._on_team, LATCHED)
         for name in building.robot_names:
@@ -148,6 +159,7 @@ class FaultProbe(MissionObserver):
 
     def _on_team(self, message: TeamState) -> None:
         self.team = message
+        self.team_states.append(message)
 
     def robot_state(self, name: str) -> RobotState | None:
         """Return the robot's line of the last team state."""
@@ -200,9 +212,15 @@ class Team:
 
     def __init__(self, building: Building, building_file: str, options: argparse.Namespace,
                  domain: int, ns: str, run_dir: Path, cache_dir: Path,
-                 interrupts: Interrupts) -> None:
-        """Start the team's processes and the probe."""
+                 interrupts: Interrupts, spaces: dict[str, str] | None = None) -> None:
+        """
+        Start the team's processes and the probe.
+
+        :param spaces: robot -> network namespace its member runs in (cut-link runs; the
+            sim, the leader and the probe run in this process's namespace).
+        """
         self.building = building
+        self.spaces = spaces or {}
         self.interrupts = interrupts
         os.environ['ROS_DOMAIN_ID'] = str(domain)  # the processes inherit it
         os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
@@ -211,6 +229,9 @@ class Team:
                                      record='')
         self.processes = team_processes(building, mission, building_file, cache_dir, run_dir,
                                         ns, self.qtables)
+        for process in self.processes:
+            if process.name in self.spaces:
+                process.command = in_namespace(self.spaces[process.name], process.command)
         self.by_name = {p.name: p for p in self.processes}
         self.context = Context()
         args = ['--ros-args', '-r', f'/clock:={ns}/clock'] if ns else None
@@ -299,6 +320,10 @@ def inject(team: Team, kind: str, robot: str, run: Run, silenced: dict[str, floa
         team.by_name['leader'].signal(signal.SIGKILL)
         team.expected_exits.add('leader')
         return True
+    if kind in NETNS_KINDS:
+        set_link(team.spaces[robot], up=False)
+        silenced[robot] = run.fault_s
+        return True
     team.by_name[robot].signal(signal.SIGKILL if kind == 'kill' else signal.SIGSTOP)
     if kind == 'kill':
         team.expected_exits.add(robot)
@@ -306,8 +331,22 @@ def inject(team: Team, kind: str, robot: str, run: Run, silenced: dict[str, floa
     return True
 
 
+def resume(team: Team, kind: str, robot: str) -> None:
+    """Undo a thaw's or a restore-link's fault: SIGCONT, link up."""
+    if kind == 'thaw':
+        team.by_name[robot].signal(signal.SIGCONT)
+    else:
+        set_link(team.spaces[robot], up=True)
+
+
 def watch_member_fault(team: Team, run: Run, partition: int) -> None:
-    """Wait for the standby, the cover of the robot's partition and (thaw) the recovery."""
+    """
+    Wait for the standby, the cover of the robot's partition and (thaw, restore) the recovery.
+
+    Recovered: after the resume the robot is heard again and the leader gives it work (an
+    active order, or it is working in a team state stamped after the resume). The watch goes
+    on past the mission's end for that, up to ``RECOVER_WATCH_S``: the nodes still run.
+    """
     probe, robot = team.probe, run.robot
 
     def standby() -> Assignment | None:
@@ -324,9 +363,10 @@ def watch_member_fault(team: Team, run: Run, partition: int) -> None:
         order = standby()
         if order is not None and run.standby_s is None:
             run.standby_s = stamp_s(order)
-        if run.kind == 'thaw' and thawed_s is None and now >= run.fault_s + THAW_AFTER_S:
-            team.by_name[robot].signal(signal.SIGCONT)
+        if run.kind in RESUMING and thawed_s is None and now >= run.fault_s + THAW_AFTER_S:
+            resume(team, run.kind, robot)
             thawed_s = now
+            end_s = max(end_s, thawed_s + RECOVER_WATCH_S)
         team_state = probe.team
         if run.standby_s is not None and run.reassigned is None and team_state is not None \
                 and stamp_s(team_state) > run.standby_s and partition > 0 \
@@ -335,16 +375,25 @@ def watch_member_fault(team: Team, run: Run, partition: int) -> None:
                     and r.robot_name != robot for r in team_state.robots):
             run.reassigned = True
         if thawed_s is not None and not run.recovered:
-            state = probe.robot_state(robot)
-            given = any(o.robot_name == robot and o.mode == Assignment.MODE_ACTIVE
-                        and stamp_s(o) >= thawed_s for o in probe.orders)
-            run.recovered = bool(state is not None and given
-                                 and state.state == RobotState.STATE_WORKING)
-        if now >= end_s or probe.log.exit_reason() is not None:
+            run.recovered = recovered(probe, robot, thawed_s)
+        if now >= end_s or (probe.log.exit_reason() is not None
+                            and (run.kind not in RESUMING or run.recovered)):
             break
     if run.reassigned is None and run.standby_s is not None and probe.team is not None \
             and not all(probe.team.goal_achieved):
         run.reassigned = False
+
+
+def recovered(probe: FaultProbe, robot: str, resumed_s: float) -> bool:
+    """Return True when the robot was heard after ``resumed_s`` and given work since."""
+    heard = any(s > resumed_s for s in probe.beats[robot])
+    given = any(o.robot_name == robot and o.mode == Assignment.MODE_ACTIVE
+                and stamp_s(o) >= resumed_s for o in probe.orders)
+    state = probe.robot_state(robot)
+    working = bool(state is not None and probe.team is not None
+                   and stamp_s(probe.team) > resumed_s
+                   and state.state == RobotState.STATE_WORKING)
+    return heard and (given or working)
 
 
 def watch_leader_fault(team: Team, run: Run, leader: TeamProcess, run_dir: Path) -> None:
@@ -373,15 +422,21 @@ def watch_leader_fault(team: Team, run: Run, leader: TeamProcess, run_dir: Path)
 
 def run_one(kind: str, index: int, options: argparse.Namespace, building: Building,
             building_file: str, cache_dir: Path, out: Path, domain: int,
-            interrupts: Interrupts) -> tuple[Run, list[float]]:
-    """Run one mission with one fault of ``kind`` (or none: kind 'none')."""
+            interrupts: Interrupts, spaces: dict[str, str] | None = None
+            ) -> tuple[Run, list[float]]:
+    """
+    Run one mission with one fault of ``kind`` (or none: kind 'none').
+
+    :param spaces: robot -> network namespace of its member (cut-link, restore-link).
+    """
     robot = building.robot_names[index % len(building.robot_names)]
     ns = NAMESPACE if index % 2 == 0 and kind != 'none' else ''
     run_dir = out / f'{kind}-{index}'
     run_dir.mkdir(parents=True)
     run = Run(kind, robot, ns)
     silenced: dict[str, float] = {}
-    team = Team(building, building_file, options, domain, ns, run_dir, cache_dir, interrupts)
+    team = Team(building, building_file, options, domain, ns, run_dir, cache_dir, interrupts,
+                spaces)
     start = time.monotonic()
     try:
         everyone = set(building.robot_names)
@@ -445,6 +500,112 @@ def fuzz_phase(options: argparse.Namespace, building: Building, building_file: s
     return sent, dropped, died
 
 
+INTRUDER_PERIOD_S = 0.1
+"""Wall time between two intruder rounds: 10 a second, as tests/test_intruder_system.py (a
+flood is not this phase's subject: see the flood test and docs/reliability.md)."""
+
+
+def intruder_phase(options: argparse.Namespace, building: Building, building_file: str,
+                   cache_dir: Path, out: Path, domain: int,
+                   interrupts: Interrupts) -> tuple[int, int, list[str]]:
+    """
+    Run an intruder without the key beside a team (:mod:`hrl_search_tools.intruder`).
+
+    :return: messages sent, messages the team acted on, processes that died.
+    """
+    run_dir = out / 'intruder'
+    run_dir.mkdir(parents=True)
+    team = Team(building, building_file, options, domain, '', run_dir, cache_dir, interrupts)
+    probe = team.probe
+    try:
+        team.wait_for(lambda: probe.working() == set(building.robot_names), 150.0)
+        intruder = Intruder(probe, building, '', TeamAuth(read_key_file(team_key())))
+        team.wait_for(intruder.ready, 20.0)
+        logs = {name: len(team.by_name[name].log_path.read_bytes())
+                for name in building.robot_names}
+        seen_orders, states = len(probe.orders), len(probe.team_states)
+        end = time.monotonic() + options.intruder_s
+        while time.monotonic() < end and not interrupts.count:
+            intruder.round(team.sim_s(), lie(probe))
+            team.wait_for(lambda: False, INTRUDER_PERIOD_S)
+        team.wait_for(lambda: False, 2.0)
+        died = team.died()
+    finally:
+        team.close()
+    member_logs = {name: team.by_name[name].log_path.read_bytes()[start:].decode(
+        errors='replace') for name, start in logs.items()}
+    accepted = intruder.accepted(probe.orders[seen_orders:], probe.team_states[states:],
+                                 partial(burning, probe), member_logs)
+    return intruder.sent, accepted, died
+
+
+def lie(probe: FaultProbe) -> tuple[int, int, int] | None:
+    """
+    Return a block report contrary to the truth: (partition, block, status), or None.
+
+    Hazardous in a partition without fire, else friendly for a partition's only burning
+    block (either would change the partition's status).
+    """
+    truth = probe.log.truth
+    if truth is None:
+        return None
+    for (partition, block) in sorted(truth.block_status):
+        if not burning(probe, partition):
+            return partition, block, BLOCK_HAZARDOUS
+    for (partition, block), status in sorted(truth.block_status.items()):
+        fires = [b for (p, b), s in truth.block_status.items()
+                 if p == partition and s == BLOCK_HAZARDOUS]
+        if fires == [block]:
+            return partition, block, BlockStatus.STATUS_FRIENDLY
+    return None
+
+
+def burning(probe: FaultProbe, partition: int) -> bool:
+    """Return True when the last ground truth has fire in ``partition``."""
+    truth = probe.log.truth
+    return truth is not None and any(
+        status == BLOCK_HAZARDOUS for (p, _), status in truth.block_status.items()
+        if p == partition)
+
+
+def netns_runs(options: argparse.Namespace, argv: list[str], kinds: list[str],
+               building: Building, out: Path, interrupts: Interrupts
+               ) -> tuple[list[Run], list[float], str]:
+    """
+    Run the cut-link kinds with the leader and each member in its own network namespace.
+
+    The namespaces are made here and removed at the end, whatever happens. A child bench
+    runs in the leader's namespace (with the sim and its probe, the sim's host) and starts
+    each member in its robot's namespace; it prints its runs and gaps as one JSON line.
+
+    :return: the runs, the heartbeat gaps, and '' or why none could run.
+    """
+    why = unavailable()
+    if why:
+        return [], [], why
+    tag = secrets.token_hex(3)
+    with bridged_namespaces(['leader', *building.robot_names], tag) as spaces:
+        command = in_namespace(spaces['leader'], [
+            sys.executable, '-m', 'hrl_search_tools.fault_bench', *argv, '--kinds', *kinds,
+            '--fault-free', '0', '--fuzz-s', '0', '--intruder-s', '0', '--leader-load-s', '0',
+            '--out', str(out / 'netns'), '--netns-child', tag])
+        # Discovery by multicast across the bridge (LOCALHOST would stay in each namespace).
+        env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE='SUBNET')
+        child = subprocess.Popen(command, stdout=subprocess.PIPE, text=True, env=env)
+        seen = interrupts.count
+        while child.poll() is None:
+            if interrupts.count > seen:
+                seen = interrupts.count
+                child.send_signal(signal.SIGINT)
+            time.sleep(0.1)
+        stdout = child.stdout.read() if child.stdout is not None else ''
+    try:
+        figures = json.loads(stdout.strip().splitlines()[-1])
+        return [Run(**r) for r in figures['runs']], figures['gaps'], ''
+    except (IndexError, KeyError, TypeError, ValueError):
+        return [], [], f'the namespaced bench failed (exit {child.returncode})'
+
+
 def summarise(runs: list[Run]) -> dict[str, object]:
     """Return one kind's figures."""
     latencies = [x for x in (r.latency() for r in runs) if x is not None]
@@ -488,14 +649,6 @@ def leader_load(options: argparse.Namespace, domain: int) -> tuple[float | None,
         return None, f'leader-load failed (exit {result.returncode}): {result.stderr[-300:]}'
 
 
-def intruders() -> tuple[int | None, int | None, str]:
-    """Return the intruder figures, if the team authenticates its traffic here."""
-    return None, None, ('not measured here yet: the team authenticates its traffic (HMAC, '
-                        'hrl_search_ros.auth); tests/test_intruder_system.py checks an '
-                        'intruder without the key steers nothing; no intruder phase in this '
-                        'bench')
-
-
 def busy_processes() -> list[subprocess.Popen[bytes]]:
     """Start one busy loop per core."""
     return [subprocess.Popen([sys.executable, '-c', 'while True: pass'])
@@ -510,15 +663,18 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
         'Progress on stderr, one JSON line last on stdout.')
     parser.add_argument('--runs', type=int, default=3, metavar='N',
                         help='runs per fault kind (default 3); even ones in a namespace')
-    parser.add_argument('--kinds', nargs='+', default=KINDS, metavar='K',
-                        choices=KINDS + list(UNAVAILABLE),
-                        help=f'fault kinds (default all: {" ".join(KINDS)})')
+    parser.add_argument('--kinds', nargs='+', default=KINDS, metavar='K', choices=KINDS,
+                        help=f'fault kinds (default all: {" ".join(KINDS)}; '
+                             f'{" and ".join(NETNS_KINDS)} need root and ip)')
     parser.add_argument('--fault-free', type=int, default=10, metavar='N',
                         help='fault-free missions beside one busy process per core '
                              '(default 10)')
     parser.add_argument('--fuzz-s', type=float, default=10.0, metavar='S',
                         help='seconds of malformed messages on every topic (default 10; 0: '
                              'no fuzz phase)')
+    parser.add_argument('--intruder-s', type=float, default=10.0, metavar='S',
+                        help='seconds of forged and replayed team messages from a process '
+                             'without the key (default 10; 0: no intruder phase)')
     parser.add_argument('--leader-load-s', type=float, default=30.0, metavar='S',
                         help='wall seconds of bench.sh leader-load (50 fake members) for '
                              'leader_cpu_50_members (default 30; 0: skip)')
@@ -537,12 +693,14 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
                         help='node logs and Q-tables (default: a temporary folder, removed)')
     parser.add_argument('--cache-dir', default='', metavar='DIR',
                         help='policy cache (default: $XDG_CACHE_HOME/hrl_search)')
+    parser.add_argument('--netns-child', default='', help=argparse.SUPPRESS)
     return parser.parse_args(argv)
 
 
 def main(args: list[str] | None = None) -> int:
     """Run the benchmark; print the JSON line."""
-    options = parse_args(sys.argv[1:] if args is None else args)
+    argv = sys.argv[1:] if args is None else args
+    options = parse_args(argv)
     interrupts = Interrupts()
     interrupts.install()
     building_file = str(Path(options.building).resolve() if options.building
@@ -558,13 +716,16 @@ def main(args: list[str] | None = None) -> int:
     by_kind: dict[str, list[Run]] = {}
     gaps: list[float] = []
     runs: list[Run] = []
-    kinds = [k for k in options.kinds if k not in UNAVAILABLE]
+    # A child in the leader's network namespace runs only the namespaced kinds.
+    kinds = [k for k in options.kinds if (k in NETNS_KINDS) == bool(options.netns_child)]
+    spaces = {name: space_name(options.netns_child, name) for name in building.robot_names}
     for kind in kinds:
         for index in range(options.runs):
             if interrupts.count:
                 break
             run, run_gaps = run_one(kind, index, options, building, building_file, cache_dir,
-                                    out, next(domains), interrupts)
+                                    out, next(domains), interrupts,
+                                    spaces if kind in NETNS_KINDS else None)
             by_kind.setdefault(kind, []).append(run)
             runs.append(run)
             gaps += run_gaps
@@ -573,6 +734,18 @@ def main(args: list[str] | None = None) -> int:
                      f'{run.recovered}, {run.exit_reason}, Q-tables intact '
                      f'{run.qtables_intact}, false standbys {run.false_standbys}, died '
                      f'{run.nodes_died} ({time.monotonic() - start:.0f} s)')
+    if options.netns_child:
+        print(json.dumps({'runs': [asdict(r) for r in runs], 'gaps': gaps}))
+        return 1 if interrupts.count else 0
+    unavailable_kinds: dict[str, str] = {}
+    netns_kinds = [k for k in options.kinds if k in NETNS_KINDS]
+    if netns_kinds and options.runs and not interrupts.count:
+        more, more_gaps, why = netns_runs(options, argv, netns_kinds, building, out, interrupts)
+        unavailable_kinds = dict.fromkeys(netns_kinds, why) if why else {}
+        for run in more:
+            by_kind.setdefault(run.kind, []).append(run)
+        runs += more
+        gaps += more_gaps
     busy = busy_processes() if options.fault_free else []
     try:
         for index in range(options.fault_free):
@@ -597,13 +770,19 @@ def main(args: list[str] | None = None) -> int:
         progress(f'fuzz: {sent} sent, {dropped} dropped, died {died_in_fuzz}')
     cpu, cpu_reason = leader_load(options, next(domains))
     progress(f'leader under 50 members: {cpu} {cpu_reason}')
-    intruder_sent, intruder_accepted, intruder_reason = intruders()
+    intruder_sent = intruder_accepted = None
+    if options.intruder_s > 0 and not interrupts.count:
+        intruder_sent, intruder_accepted, died_in_intruder = intruder_phase(
+            options, building, building_file, cache_dir, out, next(domains), interrupts)
+        died_in_fuzz += died_in_intruder
+        progress(f'intruder: {intruder_sent} sent, {intruder_accepted} acted on, died '
+                 f'{died_in_intruder}')
     gaps.sort()
     result: dict[str, object] = {
         'bench': 'faults', 'building': building.name, 'seed': options.seed,
         'real_time_factor': options.real_time_factor,
         'kinds': {kind: summarise(kind_runs) for kind, kind_runs in by_kind.items()},
-        'unavailable_kinds': dict(UNAVAILABLE),
+        'unavailable_kinds': unavailable_kinds,
         'fault_free_missions': sum(r.kind == 'none' for r in runs),
         'busy_processes': len(busy),
         'false_standbys': sum(r.false_standbys for r in runs),
@@ -611,7 +790,6 @@ def main(args: list[str] | None = None) -> int:
         'heartbeat_gap_max_s': round(gaps[-1], 3) if gaps else None,
         'bad_inputs_sent': sent, 'bad_inputs_dropped': dropped,
         'intruder_sent': intruder_sent, 'intruder_accepted': intruder_accepted,
-        'intruder_reason': intruder_reason,
         'nodes_died': sum(len(r.nodes_died) for r in runs) + len(died_in_fuzz),
         'leader_cpu_50_members': cpu, 'leader_cpu_reason': cpu_reason,
         'interrupted': bool(interrupts.count),
