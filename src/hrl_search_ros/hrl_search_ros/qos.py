@@ -64,8 +64,12 @@ LATEST = _profile(1)
 """The latest value of a state topic (assignment, team state, battery), reliable: an order
 must not be lost on the way."""
 
-HEARTBEATS = _profile(10)
-"""Heartbeats: reliable, no deadline requested (a default publisher offers none)."""
+HEARTBEATS = _profile(100)
+"""Heartbeats: reliable, no deadline requested (a default publisher offers none). Deep enough
+for a flood (issue 12): the leader reads the queue dry at every wake
+(``subscriptions.subscribe_draining``), so the depth must hold what a flood of 1,000 messages
+a second on the topic brings while the leader does something else for 0.1 s (a decision, a
+team-state publish on a loaded core); a real beat further back is evicted before it is read."""
 
 EVENTS = _profile(100)
 """Block reports as they happen; reliable and deep enough for a burst."""

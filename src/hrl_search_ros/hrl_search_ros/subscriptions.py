@@ -58,3 +58,34 @@ def subscribe_with_history(node: Node, msg_type: Any, topic: str,
                                      callback_group=callback_group),
             node.create_subscription(msg_type, topic, once, HISTORY,
                                      callback_group=callback_group))
+
+
+def subscribe_draining(node: Node, msg_type: Any, topic: str,
+                       callback: Callable[[Any], None], qos: QoSProfile,
+                       callback_group: CallbackGroup | None = None) -> Subscription:
+    """
+    Subscribe so that one executor wake hands on every message already queued.
+
+    rclpy's executor takes one message per wake and rebuilds its wait set in between, about
+    a millisecond of Python in a node with many entities: under a flood of the topic its
+    queue (KEEP_LAST) turns over faster than it is read, and a real message is evicted
+    before it is taken (issue 12: forged heartbeats put a live robot on standby). Taking
+    the rest of the queue in the same callback costs one take (C, with deserialization) per
+    message. At most ``qos.depth`` more are taken per wake, so other callbacks still run.
+
+    :param qos: the subscription's profile; its depth bounds one drain.
+    """
+    subscription: list[Subscription] = []
+
+    def drain(message: Any) -> None:
+        callback(message)
+        for _ in range(qos.depth):
+            with subscription[0].handle:
+                taken = subscription[0].handle.take_message(msg_type, False)
+            if taken is None:
+                return
+            callback(taken[0])
+
+    subscription.append(node.create_subscription(msg_type, topic, drain, qos,
+                                                 callback_group=callback_group))
+    return subscription[0]

@@ -9,6 +9,7 @@ it by topic and field and logs a throttled warning, and the node carries on.
 from __future__ import annotations
 
 from collections import Counter
+import time
 
 from builtin_interfaces.msg import Time
 from hrl_search_ros.stamps import time_to_seconds
@@ -51,13 +52,21 @@ def check_stamp(stamp: Time, now_s: float, max_age_s: float) -> float:
 
 
 class DropCounter:
-    """Count dropped messages by topic and field; warn at most every few seconds."""
+    """
+    Count dropped messages by topic and field; warn at most every few seconds.
+
+    The throttle is its own (wall time, as rclpy's): a throttled call of an rclpy logger
+    still finds its caller's source line (``inspect.getframeinfo``), about 0.5 ms, 20 times
+    the HMAC check; under a flood of bad messages that cost alone made the leader read its
+    heartbeat queue slower than the flood filled it (issue 12).
+    """
 
     def __init__(self, logger: RcutilsLogger) -> None:
         """Log through ``logger``."""
         self._logger = logger
         self.counts: Counter[str] = Counter()
         """Drops by ``'<topic>.<field>'``, e.g. ``'heartbeat.energy'``."""
+        self._warned_s = -WARN_THROTTLE_S
 
     @property
     def total(self) -> int:
@@ -67,9 +76,13 @@ class DropCounter:
     def drop(self, topic: str, error: MalformedMessage, source: str = '') -> None:
         """Count a dropped message and warn (throttled), naming the topic and field."""
         self.counts[f'{topic}.{error.field}'] += 1
+        now_s = time.monotonic()
+        if now_s - self._warned_s < WARN_THROTTLE_S:
+            return
+        self._warned_s = now_s
         self._logger.warning(
             f'dropped a malformed {topic}{f" from {source}" if source else ""}: {error} '
-            f'({self.total} dropped so far)', throttle_duration_sec=WARN_THROTTLE_S)
+            f'({self.total} dropped so far)')
 
     def summary(self) -> str:
         """Return one line: the total and the count per topic and field."""

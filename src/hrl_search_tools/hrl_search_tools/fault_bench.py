@@ -526,7 +526,7 @@ def intruder_phase(options: argparse.Namespace, building: Building, building_fil
         seen_orders, states = len(probe.orders), len(probe.team_states)
         end = time.monotonic() + options.intruder_s
         while time.monotonic() < end and not interrupts.count:
-            intruder.round(team.sim_s(), lie(probe))
+            intruder.send_round(team.sim_s(), lie(probe))
             team.wait_for(lambda: False, INTRUDER_PERIOD_S)
         team.wait_for(lambda: False, 2.0)
         died = team.died()

@@ -76,7 +76,7 @@ class Intruder:
         return all((r, t) in self.captured for r in self.building.robot_names
                    for t in ('heartbeat', 'assignment'))
 
-    def round(self, now_s: float, lie: tuple[int, int, int] | None) -> None:
+    def send_round(self, now_s: float, lie: tuple[int, int, int] | None) -> None:
         """
         Send one round: forged messages (odd rounds) or replays (even rounds).
 

@@ -23,7 +23,7 @@ from hrl_search_ros.qos import EVENTS, HEARTBEATS, LATCHED
 from hrl_search_ros.runner import (
     building_from_parameter, run_node, team_auth_from_parameter, TEAM_KEY_DESCRIPTION)
 from hrl_search_ros.stamps import time_to_seconds
-from hrl_search_ros.subscriptions import subscribe_with_history
+from hrl_search_ros.subscriptions import subscribe_draining, subscribe_with_history
 from hrl_search_ros.validation import DropCounter, MalformedMessage
 from leader_node.conversions import (
     HeartbeatReport, order_to_msg, parse_block_status, parse_heartbeat, team_to_msg)
@@ -144,8 +144,8 @@ class LeaderNode(Node):
         self._markers_pub = self.create_publisher(MarkerArray, '~/markers', LATCHED)
         self._diagnostics = Diagnostics(self, self._diagnostic_status)
         for name in names:
-            self.create_subscription(Heartbeat, f'{name}/heartbeat',
-                                     partial(self._on_heartbeat, name), HEARTBEATS)
+            subscribe_draining(self, Heartbeat, f'{name}/heartbeat',
+                               partial(self._on_heartbeat, name), HEARTBEATS)
             subscribe_with_history(self, BlockStatus, f'{name}/block_status',
                                    partial(self._on_block_status, name), EVENTS)
         self._check_timer = self.create_timer(check_period, self._on_check)
