@@ -13,7 +13,8 @@
 #   cut-link / restore-link
 #                take the robot's network link down / up: the robot runs in a network
 #                namespace whose name ends in -ROBOT (e.g. hrl-1a2b3c-member_2, as
-#                tests/test_netns_system.py makes them) with its link named eth0 (needs root)
+#                hrl_search_tools.netns makes them for scripts/bench.sh faults and
+#                tests/test_netns_system.py) with its link named eth0 (needs root)
 # A member process is found by its namespace argument (__ns:=[NAMESPACE]/ROBOT) among the
 # processes on this shell's ROS_DOMAIN_ID (0 if unset); the sim's
 # service is [NAMESPACE]/sim/inject_fault. Restart a killed node with scripts/run_node.sh.
@@ -71,6 +72,8 @@ set_link() {
   local space
   space=$(netns_of)
   ip netns exec "$space" ip link set eth0 "$1"
+  # the kernel drops a downed link's routes; DDS discovery multicasts need this one back
+  if [[ $1 == up ]]; then ip netns exec "$space" ip route replace 224.0.0.0/4 dev eth0; fi
   echo "link eth0 of $robot (network namespace $space) is $1"
 }
 

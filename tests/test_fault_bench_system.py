@@ -64,3 +64,4 @@ def test_bench_faults_short_form_detects_freeze_and_cut_link(
     assert figures['bad_inputs_sent'] > 50
     assert figures['bad_inputs_dropped'] >= figures['bad_inputs_sent'] / 4, figures
     assert figures['intruder_sent'] > 100 and figures['intruder_accepted'] == 0, figures
+    assert figures['intruder_control_taken'] is True, figures  # the count is not blind

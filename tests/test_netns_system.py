@@ -1,8 +1,9 @@
 """
 System test over a real network stack: the leader and each member in its own network namespace.
 
-The test makes one namespace per node, ``hrl-<run>-<node>``, each with a veth pair whose
-inside end is ``eth0`` (10.77.0.x/24) and whose outside end is on a bridge in the namespace
+The test makes one namespace per node with :mod:`hrl_search_tools.netns` (the fault
+bench's cut-link runs use it too), ``hrl-<run>-<node>``, each with a veth pair whose inside
+end is ``eth0`` (10.77.0.x/24) and whose outside end is on a bridge in the namespace
 ``hrl-<run>-hub``; it removes them all at the end, whatever happens. DDS discovers across the
 bridge (``ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET``, multicast). The leader's namespace also
 runs a /clock publisher (the sim's host, without the frames: heartbeats are enough to find a
@@ -18,7 +19,6 @@ from collections.abc import Iterator
 import os
 from pathlib import Path
 import re
-import secrets
 import shutil
 import subprocess
 import sys
@@ -30,6 +30,7 @@ from hrl_search_core.member import MemberMDP
 from hrl_search_core.policy_cache import default_cache_dir, member_values
 from hrl_search_core.team import order_source
 from hrl_search_core.vocabulary import Reason
+from hrl_search_tools.netns import bridged_namespaces, in_namespace
 import pytest
 
 pytestmark = [pytest.mark.system, pytest.mark.skipif(
@@ -42,41 +43,11 @@ CLOCK_TICK_S = 0.04  # the clock publisher's sim-time step at rate 2
 NODES = ('leader', 'member_1', 'member_2')
 
 
-def _ip(*args: str) -> None:
-    subprocess.run(['ip', *args], check=True, capture_output=True)
-
-
 @pytest.fixture
 def netns() -> Iterator[dict[str, str]]:
     """Yield node -> namespace, all bridged; every namespace is removed at the end."""
-    run = secrets.token_hex(3)
-    hub = f'hrl-{run}-hub'
-    spaces = {node: f'hrl-{run}-{node}' for node in NODES}
-    made: list[str] = []
-    try:
-        for name in (hub, *spaces.values()):
-            _ip('netns', 'add', name)
-            made.append(name)
-            _ip('-n', name, 'link', 'set', 'lo', 'up')
-        _ip('-n', hub, 'link', 'add', 'br0', 'type', 'bridge')
-        _ip('-n', hub, 'link', 'set', 'br0', 'up')
-        for index, (node, space) in enumerate(spaces.items()):
-            outside = f'v{run}{index}'
-            _ip('-n', hub, 'link', 'add', outside, 'type', 'veth', 'peer', 'name', 'eth0',
-                'netns', space)
-            _ip('-n', hub, 'link', 'set', outside, 'master', 'br0', 'up')
-            _ip('-n', space, 'addr', 'add', f'10.77.0.{index + 1}/24', 'dev', 'eth0')
-            _ip('-n', space, 'link', 'set', 'eth0', 'up', 'multicast', 'on')
-            # DDS discovery multicasts: route it out of eth0 (there is no default route)
-            _ip('-n', space, 'route', 'add', '224.0.0.0/4', 'dev', 'eth0')
+    with bridged_namespaces(NODES) as spaces:
         yield spaces
-    finally:
-        for name in made:  # deleting a namespace deletes the veth ends inside it
-            subprocess.run(['ip', 'netns', 'del', name], capture_output=True)
-
-
-def _in(space: str, command: list[str]) -> list[str]:
-    return ['ip', 'netns', 'exec', space, *command]
 
 
 def _lines(log: str, pattern: str) -> list[re.Match[str]]:
@@ -100,12 +71,12 @@ def test_a_cut_link_is_detected_in_time_and_a_restored_one_recovers(
     cache = default_cache_dir()
     member_values(MemberMDP(building), cache_dir=cache)  # solved once, before the members
     timed = ['-p', 'use_sim_time:=true']
-    processes.start('clock', _in(netns['leader'], [sys.executable,
+    processes.start('clock', in_namespace(netns['leader'], [sys.executable,
                                                    str(SUPPORT / 'clock.py'), '2.0']))
-    leader = processes.start('leader', _in(netns['leader'], [
+    leader = processes.start('leader', in_namespace(netns['leader'], [
         executable('leader_node', 'leader'), '--ros-args', *timed]))
     for name in ('member_1', 'member_2'):
-        processes.start(name, _in(netns[name], [
+        processes.start(name, in_namespace(netns[name], [
             executable('member_node', 'member'), '--ros-args', '-r', f'__ns:=/{name}', *timed,
             '-p', 'camera_timeout:=600.0', '-p', f'cache_dir:={cache}',
             '-p', f'qtable_dir:={tmp_path}']))

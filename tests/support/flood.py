@@ -1,5 +1,5 @@
 """
-Flood a robot's heartbeat topic with forged heartbeats, as fast as one process can.
+Flood a robot's heartbeat topic with forged or malformed heartbeats.
 
 Run as its own process by the flood test: ``flood.py TOPIC ROBOT KIND RATE``; KIND
 ``forged`` (well-formed, with a random mac) or ``malformed`` (bad fields); RATE messages a
@@ -11,13 +11,14 @@ import os
 import sys
 import time
 
-BURST_S = 0.01
-
 from builtin_interfaces.msg import Time
 from hrl_search_msgs.msg import Heartbeat
 import rclpy
 from rclpy.executors import ExternalShutdownException
 from std_msgs.msg import Header
+
+BURST_S = 0.01
+"""Wall time slept when the flood is ahead of its rate [s]."""
 
 
 def main() -> None:

@@ -15,16 +15,21 @@ Faults (what ``scripts/inject_fault.sh`` does, done here directly so the fault's
 is known): ``kill`` (SIGKILL the member), ``freeze`` (SIGSTOP, never resumed),
 ``thaw`` (SIGSTOP, then SIGCONT ``THAW_AFTER_S`` later), ``drain``, ``sensor``,
 ``destroy`` (the sim's ``inject_fault`` service), ``leader-kill`` (SIGKILL the leader and
-start a new one ``LEADER_RESTART_AFTER_S`` later). ``cut-link``/``restore-link`` need the
-team's nodes in network namespaces (``inject_fault.sh``); see :data:`UNAVAILABLE`.
+start a new one ``LEADER_RESTART_AFTER_S`` later), ``cut-link`` (the robot's link down,
+never up again) and ``restore-link`` (down, then up ``THAW_AFTER_S`` later). The cut-link
+kinds run in a child bench in the leader's network namespace, with each member in one of
+its own (:mod:`hrl_search_tools.netns`, made and removed here; they need root and ``ip``,
+else ``unavailable_kinds`` says why).
 
 Per kind: ``detected`` (a standby order for the robot, or for ``leader-kill`` the new
 leader's team state lists every live robot working), ``latency_*_s`` (sim seconds from the
 fault to that standby; for ``leader-kill`` from the restart to the rebuilt team state),
+``from_first_frame_*_s`` (sensor: from the robot's first camera frame after the fault),
 ``reassigned`` (another robot working in the robot's partition after the standby, out of
-``reassign_checked`` runs where goals were still open), ``recovered`` (thaw: the robot is
-working again and was given an active order after the thaw; leader-kill: rebuilt with no
-heartbeat-lost or initial order from the new leader), ``missions_completed`` (all
+``reassign_checked`` runs where goals were still open), ``recovered`` (thaw, restore-link:
+the robot is heard again after the resume and given work, an active order or working in a
+later team state; leader-kill: rebuilt with no heartbeat-lost or initial order from the new
+leader), ``missions_completed`` (all
 survivors found within the run), ``qtables_intact`` (runs where every member's Q-table
 file loads and verifies with :mod:`hrl_search_core.qtable_io`).
 
@@ -34,7 +39,13 @@ killed nor frozen), ``heartbeat_gap_p99_s`` (sim time between two beats of a rob
 silenced), ``nodes_died`` (processes that ended before they were stopped, other than the
 ones killed on purpose). A fuzz phase (``--fuzz-s``) publishes the malformed messages of
 :mod:`hrl_search_tools.fuzz` on every topic while a team runs: ``bad_inputs_sent`` and
-``bad_inputs_dropped`` (the nodes' own counts, from their logs at shutdown).
+``bad_inputs_dropped`` (the nodes' own counts, from their logs at shutdown). An intruder
+phase (``--intruder-s``, :mod:`hrl_search_tools.intruder`) sends forged and replayed
+heartbeats, block reports and orders without the key beside another team:
+``intruder_sent`` and ``intruder_accepted`` (what the team acted on).
+
+This module is over 400 lines: it is one benchmark, whose phases share the team, the probe
+and the figures; the intruder's messages and the namespaces are modules of their own.
 
 Progress goes to stderr; the last line of stdout is one JSON object.
 """
@@ -69,7 +80,7 @@ from hrl_search_msgs.msg import Assignment, BlockStatus, Heartbeat, RobotState, 
 from hrl_search_msgs.srv import InjectFault
 from hrl_search_ros.auth import read_key_file, TeamAuth
 from hrl_search_tools.fuzz import fuzz_publishers, RATE_HZ
-from hrl_search_tools.intruder import Intruder
+from hrl_search_tools.intruder import DETAIL, Intruder
 from hrl_search_tools.mission import Interrupts
 from hrl_search_tools.mission_run import (
     LATCHED, MissionObserver, prepare_policies, stop_all, team_key, team_processes,
@@ -79,7 +90,9 @@ from hrl_search_tools.netns import (
 import rclpy
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
+from rclpy.qos import qos_profile_sensor_data
 from rclpy.signals import SignalHandlerOptions
+from sensor_msgs.msg import Image
 
 NETNS_KINDS = ['cut-link', 'restore-link']
 """Faults run with the leader (and the sim and the probe) and each member in a network
@@ -116,6 +129,9 @@ class Run:
     ns: str
     fault_s: float | None = None
     standby_s: float | None = None
+    first_frame_s: float | None = None
+    """Sensor runs: the stamp of the robot's first camera frame after the fault (none
+    comes while it drives, up to a move of 8 s) [s sim]."""
     rebuilt_s: float | None = None
     reassigned: bool | None = None
     recovered: bool | None = None
@@ -125,6 +141,12 @@ class Run:
     nodes_died: list[str] = field(default_factory=list)
     contradictory_orders: int = 0
     exit_reason: str = ''
+
+    def from_first_frame(self) -> float | None:
+        """Return the sim seconds from the first frame after the fault to the standby."""
+        if self.first_frame_s is None or self.standby_s is None:
+            return None
+        return self.standby_s - self.first_frame_s
 
     def latency(self) -> float | None:
         """Return the detection latency [s sim], if detected."""
@@ -145,6 +167,8 @@ class FaultProbe(MissionObserver):
         self.team: TeamState | None = None
         self.team_states: list[TeamState] = []
         self.beats: dict[str, list[float]] = {name: [] for name in building.robot_names}
+        self.frames: list[float] = []
+        """Stamps of the camera frames of the robot :meth:`watch_frames` names."""
         self.create_subscription(TeamState, f'{ns}/leader/team_state', self._on_team, LATCHED)
         for name in building.robot_names:
             self.create_subscription(Heartbeat, f'{ns}/{name}/heartbeat',
@@ -153,6 +177,12 @@ class FaultProbe(MissionObserver):
     def _on_order(self, message: Assignment) -> None:
         super()._on_order(message)
         self.orders.append(message)
+
+    def watch_frames(self, robot: str, ns: str) -> None:
+        """Record the stamps of ``robot``'s camera frames from now on."""
+        self.create_subscription(Image, f'{ns}/{robot}/camera/image_raw',
+                                 lambda m: self.frames.append(stamp_s(m)),
+                                 qos_profile_sensor_data)
 
     def _on_beat(self, name: str, message: Heartbeat) -> None:
         self.beats[name].append(stamp_s(message))
@@ -306,6 +336,8 @@ def inject(team: Team, kind: str, robot: str, run: Run, silenced: dict[str, floa
     probe = team.probe
     run.fault_s = team.sim_s()
     if kind in SERVICE_FAULTS:
+        if kind == 'sensor':
+            probe.watch_frames(robot, team.ns)
         client = probe.create_client(InjectFault, f'{team.ns}/sim/inject_fault')
         if not client.wait_for_service(timeout_sec=20.0):
             return False
@@ -363,6 +395,8 @@ def watch_member_fault(team: Team, run: Run, partition: int) -> None:
         order = standby()
         if order is not None and run.standby_s is None:
             run.standby_s = stamp_s(order)
+        if run.kind == 'sensor' and run.first_frame_s is None:
+            run.first_frame_s = next((f for f in probe.frames if f >= run.fault_s), None)
         if run.kind in RESUMING and thawed_s is None and now >= run.fault_s + THAW_AFTER_S:
             resume(team, run.kind, robot)
             thawed_s = now
@@ -435,6 +469,8 @@ def run_one(kind: str, index: int, options: argparse.Namespace, building: Buildi
     run_dir.mkdir(parents=True)
     run = Run(kind, robot, ns)
     silenced: dict[str, float] = {}
+    for space in (spaces or {}).values():
+        set_link(space, up=True)  # a cut-link run before this one left its robot's link down
     team = Team(building, building_file, options, domain, ns, run_dir, cache_dir, interrupts,
                 spaces)
     start = time.monotonic()
@@ -507,11 +543,12 @@ flood is not this phase's subject: see the flood test and docs/reliability.md)."
 
 def intruder_phase(options: argparse.Namespace, building: Building, building_file: str,
                    cache_dir: Path, out: Path, domain: int,
-                   interrupts: Interrupts) -> tuple[int, int, list[str]]:
+                   interrupts: Interrupts) -> tuple[int, int, bool, list[str]]:
     """
     Run an intruder without the key beside a team (:mod:`hrl_search_tools.intruder`).
 
-    :return: messages sent, messages the team acted on, processes that died.
+    :return: messages sent, messages the team acted on, whether the control order signed
+        with the key was taken, processes that died.
     """
     run_dir = out / 'intruder'
     run_dir.mkdir(parents=True)
@@ -521,22 +558,42 @@ def intruder_phase(options: argparse.Namespace, building: Building, building_fil
         team.wait_for(lambda: probe.working() == set(building.robot_names), 150.0)
         intruder = Intruder(probe, building, '', TeamAuth(read_key_file(team_key())))
         team.wait_for(intruder.ready, 20.0)
-        logs = {name: len(team.by_name[name].log_path.read_bytes())
-                for name in building.robot_names}
+        began = time.time()  # the nodes' log lines carry wall time
         seen_orders, states = len(probe.orders), len(probe.team_states)
         end = time.monotonic() + options.intruder_s
         while time.monotonic() < end and not interrupts.count:
             intruder.send_round(team.sim_s(), lie(probe))
             team.wait_for(lambda: False, INTRUDER_PERIOD_S)
         team.wait_for(lambda: False, 2.0)
+        # the control: an order signed with the key, with the intruder's detail, is taken
+        robot = building.robot_names[0]
+        control_s = time.time()
+        state = probe.robot_state(robot)
+        intruder.control(team.sim_s(), robot, state.partition if state else 1)
+        team.wait_for(lambda: False, 3.0)
         died = team.died()
     finally:
         team.close()
-    member_logs = {name: team.by_name[name].log_path.read_bytes()[start:].decode(
-        errors='replace') for name, start in logs.items()}
+    # Read after the nodes stopped: a log is complete only then.
+    member_logs = {name: log_between(team, name, began, control_s)
+                   for name in building.robot_names}
+    control_taken = DETAIL in Intruder.taken(log_between(team, robot, control_s, math.inf))
     accepted = intruder.accepted(probe.orders[seen_orders:], probe.team_states[states:],
                                  partial(burning, probe), member_logs)
-    return intruder.sent, accepted, died
+    return intruder.sent, accepted, control_taken, died
+
+
+def log_between(team: Team, name: str, start: float, end: float) -> str:
+    """Return a process's log lines stamped in [start, end) [s, wall time since the epoch]."""
+    text = team.by_name[name].log_path.read_text(errors='replace')
+    return '\n'.join(line for line in text.splitlines()
+                     if start <= log_time(line) < end)
+
+
+def log_time(line: str) -> float:
+    """Return the wall time of an rclpy log line ('[INFO] [1797305722.03]: ...'), or -1."""
+    found = re.match(r'\[\w+\] \[(\d+\.\d+)\]', line)
+    return float(found.group(1)) if found else -1.0
 
 
 def lie(probe: FaultProbe) -> tuple[int, int, int] | None:
@@ -609,6 +666,7 @@ def netns_runs(options: argparse.Namespace, argv: list[str], kinds: list[str],
 def summarise(runs: list[Run]) -> dict[str, object]:
     """Return one kind's figures."""
     latencies = [x for x in (r.latency() for r in runs) if x is not None]
+    seen = [x for x in (r.from_first_frame() for r in runs) if x is not None]
     checked = [r for r in runs if r.reassigned is not None]
     recover = [r for r in runs if r.recovered is not None]
     return {
@@ -617,6 +675,8 @@ def summarise(runs: list[Run]) -> dict[str, object]:
         'detected': len(latencies),
         'latency_median_s': round(statistics.median(latencies), 3) if latencies else None,
         'latency_max_s': round(max(latencies), 3) if latencies else None,
+        **({'from_first_frame_median_s': round(statistics.median(seen), 3),
+            'from_first_frame_max_s': round(max(seen), 3)} if seen else {}),
         'reassigned': sum(bool(r.reassigned) for r in checked),
         'reassign_checked': len(checked),
         'recovered': sum(bool(r.recovered) for r in recover) if recover else None,
@@ -770,13 +830,13 @@ def main(args: list[str] | None = None) -> int:
         progress(f'fuzz: {sent} sent, {dropped} dropped, died {died_in_fuzz}')
     cpu, cpu_reason = leader_load(options, next(domains))
     progress(f'leader under 50 members: {cpu} {cpu_reason}')
-    intruder_sent = intruder_accepted = None
+    intruder_sent = intruder_accepted = control_taken = None
     if options.intruder_s > 0 and not interrupts.count:
-        intruder_sent, intruder_accepted, died_in_intruder = intruder_phase(
+        intruder_sent, intruder_accepted, control_taken, died_in_intruder = intruder_phase(
             options, building, building_file, cache_dir, out, next(domains), interrupts)
         died_in_fuzz += died_in_intruder
-        progress(f'intruder: {intruder_sent} sent, {intruder_accepted} acted on, died '
-                 f'{died_in_intruder}')
+        progress(f'intruder: {intruder_sent} sent, {intruder_accepted} acted on, control '
+                 f'taken {control_taken}, died {died_in_intruder}')
     gaps.sort()
     result: dict[str, object] = {
         'bench': 'faults', 'building': building.name, 'seed': options.seed,
@@ -790,6 +850,7 @@ def main(args: list[str] | None = None) -> int:
         'heartbeat_gap_max_s': round(gaps[-1], 3) if gaps else None,
         'bad_inputs_sent': sent, 'bad_inputs_dropped': dropped,
         'intruder_sent': intruder_sent, 'intruder_accepted': intruder_accepted,
+        'intruder_control_taken': control_taken,
         'nodes_died': sum(len(r.nodes_died) for r in runs) + len(died_in_fuzz),
         'leader_cpu_50_members': cpu, 'leader_cpu_reason': cpu_reason,
         'interrupted': bool(interrupts.count),

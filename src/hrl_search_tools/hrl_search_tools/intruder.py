@@ -17,7 +17,9 @@ What the team accepted is read from what it did (:meth:`Intruder.accepted`): the
 real (key-verified) orders for a reported fault, a team state that calls a partition
 hazardous where the truth has no fire (or stops calling a burning one hazardous), a member's
 log of an order from the intruder, or of
-a replayed order more often than the leader sent it.
+a replayed order more often than the leader sent it. A control order signed with the team
+key and the same detail, sent last (:meth:`Intruder.control`), must be taken: the count is
+not blind.
 """
 
 from __future__ import annotations
@@ -107,6 +109,19 @@ class Intruder:
                     header=stamp, robot_name=robot, partition=0, mode=Assignment.MODE_STANDBY,
                     reason=Assignment.REASON_FAULT, sequence=sequence, detail=DETAIL)))
 
+    def control(self, now_s: float, robot: str, partition: int) -> None:
+        """Send ``robot`` one order signed with the team key, with the intruder's detail."""
+        self._send(robot, 'assignment', self.auth.sign(Assignment(
+            header=Header(stamp=seconds_to_time(now_s)), robot_name=robot, partition=partition,
+            mode=Assignment.MODE_ACTIVE, reason=Assignment.REASON_POLICY,
+            sequence=2 * FORGED_SEQUENCE + self.rounds, detail=DETAIL)))
+        self.sent -= 1  # not the intruder's
+
+    @staticmethod
+    def taken(log: str) -> list[str]:
+        """Return the details of the orders a member's log says it took."""
+        return re.findall(r'\]: order: \w+ partition \d+ \((.*)\)$', log, re.MULTILINE)
+
     def _send(self, robot: str, topic: str, message: Any) -> None:
         self.publishers[robot, topic].publish(message)
         self.sent += 1
@@ -139,7 +154,7 @@ class Intruder:
             else:  # a burning partition called hazardous, then not any more
                 count += bool(called) and called[0] and not all(called) and burning(partition)
         for robot, log in member_logs.items():
-            taken = re.findall(r'\] order: \w+ partition \d+ \((.*)\)$', log, re.MULTILINE)
+            taken = self.taken(log)
             count += taken.count(DETAIL)
             replayed = self.captured.get((robot, 'assignment'))
             if replayed is not None:

@@ -21,6 +21,7 @@ import subprocess
 
 PREFIX = 'hrl-'
 SUBNET = '10.77.0'
+MULTICAST = '224.0.0.0/4'
 
 
 def unavailable() -> str:
@@ -73,7 +74,7 @@ def bridged_namespaces(nodes: Iterable[str], run: str = '') -> Iterator[dict[str
             ip('-n', space, 'addr', 'add', f'{SUBNET}.{index + 1}/24', 'dev', 'eth0')
             ip('-n', space, 'link', 'set', 'eth0', 'up', 'multicast', 'on')
             # DDS discovery multicasts: route it out of eth0 (there is no default route)
-            ip('-n', space, 'route', 'add', '224.0.0.0/4', 'dev', 'eth0')
+            ip('-n', space, 'route', 'add', MULTICAST, 'dev', 'eth0')
         yield spaces
     finally:
         for name in made:  # deleting a namespace deletes the veth ends inside it
@@ -86,8 +87,10 @@ def in_namespace(space: str, command: list[str]) -> list[str]:
 
 
 def set_link(space: str, up: bool) -> None:
-    """Take ``eth0`` of namespace ``space`` up or down."""
+    """Take ``eth0`` of namespace ``space`` up or down (up: with its multicast route)."""
     ip('-n', space, 'link', 'set', 'eth0', 'up' if up else 'down')
+    if up:  # the kernel drops a downed link's routes; DDS discovery needs this one
+        ip('-n', space, 'route', 'replace', MULTICAST, 'dev', 'eth0')
 
 
 def leftover(run: str) -> list[str]:
