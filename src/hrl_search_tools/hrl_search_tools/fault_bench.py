@@ -336,8 +336,6 @@ def inject(team: Team, kind: str, robot: str, run: Run, silenced: dict[str, floa
     probe = team.probe
     run.fault_s = team.sim_s()
     if kind in SERVICE_FAULTS:
-        if kind == 'sensor':
-            probe.watch_frames(robot, team.ns)
         client = probe.create_client(InjectFault, f'{team.ns}/sim/inject_fault')
         if not client.wait_for_service(timeout_sec=20.0):
             return False
@@ -473,6 +471,8 @@ def run_one(kind: str, index: int, options: argparse.Namespace, building: Buildi
         set_link(space, up=True)  # a cut-link run before this one left its robot's link down
     team = Team(building, building_file, options, domain, ns, run_dir, cache_dir, interrupts,
                 spaces)
+    if kind == 'sensor':  # from the start: a best-effort subscription needs discovery
+        team.probe.watch_frames(robot, ns)
     start = time.monotonic()
     try:
         everyone = set(building.robot_names)
