@@ -15,16 +15,21 @@ Faults (what ``scripts/inject_fault.sh`` does, done here directly so the fault's
 is known): ``kill`` (SIGKILL the member), ``freeze`` (SIGSTOP, never resumed),
 ``thaw`` (SIGSTOP, then SIGCONT ``THAW_AFTER_S`` later), ``drain``, ``sensor``,
 ``destroy`` (the sim's ``inject_fault`` service), ``leader-kill`` (SIGKILL the leader and
-start a new one ``LEADER_RESTART_AFTER_S`` later). ``cut-link``/``restore-link`` need the
-team's nodes in network namespaces (``inject_fault.sh``); see :data:`UNAVAILABLE`.
+start a new one ``LEADER_RESTART_AFTER_S`` later), ``cut-link`` (the robot's link down,
+never up again) and ``restore-link`` (down, then up ``THAW_AFTER_S`` later). The cut-link
+kinds run in a child bench in the leader's network namespace, with each member in one of
+its own (:mod:`hrl_search_tools.netns`, made and removed here; they need root and ``ip``,
+else ``unavailable_kinds`` says why).
 
 Per kind: ``detected`` (a standby order for the robot, or for ``leader-kill`` the new
 leader's team state lists every live robot working), ``latency_*_s`` (sim seconds from the
 fault to that standby; for ``leader-kill`` from the restart to the rebuilt team state),
+``from_first_frame_*_s`` (sensor: from the robot's first camera frame after the fault),
 ``reassigned`` (another robot working in the robot's partition after the standby, out of
-``reassign_checked`` runs where goals were still open), ``recovered`` (thaw: the robot is
-working again and was given an active order after the thaw; leader-kill: rebuilt with no
-heartbeat-lost or initial order from the new leader), ``missions_completed`` (all
+``reassign_checked`` runs where goals were still open), ``recovered`` (thaw, restore-link:
+the robot is heard again after the resume and given work, an active order or working in a
+later team state; leader-kill: rebuilt with no heartbeat-lost or initial order from the new
+leader), ``missions_completed`` (all
 survivors found within the run), ``qtables_intact`` (runs where every member's Q-table
 file loads and verifies with :mod:`hrl_search_core.qtable_io`).
 
@@ -34,7 +39,13 @@ killed nor frozen), ``heartbeat_gap_p99_s`` (sim time between two beats of a rob
 silenced), ``nodes_died`` (processes that ended before they were stopped, other than the
 ones killed on purpose). A fuzz phase (``--fuzz-s``) publishes the malformed messages of
 :mod:`hrl_search_tools.fuzz` on every topic while a team runs: ``bad_inputs_sent`` and
-``bad_inputs_dropped`` (the nodes' own counts, from their logs at shutdown).
+``bad_inputs_dropped`` (the nodes' own counts, from their logs at shutdown). An intruder
+phase (``--intruder-s``, :mod:`hrl_search_tools.intruder`) sends forged and replayed
+heartbeats, block reports and orders without the key beside another team:
+``intruder_sent`` and ``intruder_accepted`` (what the team acted on).
+
+This module is over 400 lines: it is one benchmark, whose phases share the team, the probe
+and the figures; the intruder's messages and the namespaces are modules of their own.
 
 Progress goes to stderr; the last line of stdout is one JSON object.
 """
@@ -43,7 +54,7 @@ from __future__ import annotations
 
 import argparse
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 from functools import partial
 import importlib.util
 import json
@@ -52,6 +63,7 @@ import os
 from pathlib import Path
 import random
 import re
+import secrets
 import shutil
 import signal
 import statistics
@@ -64,30 +76,40 @@ from typing import Any
 from hrl_search_core.building import Building, default_building_path, load_building
 from hrl_search_core.policy_cache import default_cache_dir
 from hrl_search_core.qtable_io import load_qtable, load_qtable_delta, QTableError, read_header
-from hrl_search_msgs.msg import Assignment, Heartbeat, RobotState, TeamState
+from hrl_search_msgs.msg import Assignment, BlockStatus, Heartbeat, RobotState, TeamState
 from hrl_search_msgs.srv import InjectFault
+from hrl_search_ros.auth import read_key_file, TeamAuth
 from hrl_search_tools.fuzz import fuzz_publishers, RATE_HZ
+from hrl_search_tools.intruder import DETAIL, Intruder
 from hrl_search_tools.mission import Interrupts
 from hrl_search_tools.mission_run import (
-    LATCHED, MissionObserver, prepare_policies, stop_all, team_processes, TeamProcess)
+    LATCHED, MissionObserver, prepare_policies, stop_all, team_key, team_processes,
+    TeamProcess)
+from hrl_search_tools.netns import (
+    bridged_namespaces, in_namespace, set_link, space_name, unavailable)
 import rclpy
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
+from rclpy.qos import qos_profile_sensor_data
 from rclpy.signals import SignalHandlerOptions
+from sensor_msgs.msg import Image
 
-KINDS = ['kill', 'freeze', 'thaw', 'drain', 'sensor', 'destroy', 'leader-kill']
-UNAVAILABLE = {
-    'cut-link': 'not run here yet: needs each node in a network namespace of its own '
-                '(tests/test_netns_system.py builds them; inject_fault.sh cut-link takes the '
-                "link down); the bench's team runs on one network stack",
-    'restore-link': 'not available: needs cut-link (see cut-link)'}
+NETNS_KINDS = ['cut-link', 'restore-link']
+"""Faults run with the leader (and the sim and the probe) and each member in a network
+namespace of its own (:mod:`hrl_search_tools.netns`), in a child bench process."""
+KINDS = ['kill', 'freeze', 'thaw', 'drain', 'sensor', 'destroy', 'leader-kill', *NETNS_KINDS]
 SERVICE_FAULTS = {'drain': InjectFault.Request.FAULT_DRAIN_BATTERY,
                   'sensor': InjectFault.Request.FAULT_SENSOR,
                   'destroy': InjectFault.Request.FAULT_DESTROY}
-SILENCING = {'kill', 'freeze', 'thaw', 'destroy'}
+SILENCING = {'kill', 'freeze', 'thaw', 'destroy', *NETNS_KINDS}
 """Faults after which the robot's heartbeat-lost standby is right (destroy: it may beat on)."""
+RESUMING = {'thaw', 'restore-link'}
+"""Faults undone after ``THAW_AFTER_S``: SIGCONT, link up."""
 THAW_AFTER_S = 8.0
-"""Sim time between SIGSTOP and SIGCONT in a thaw run [s]."""
+"""Sim time between SIGSTOP and SIGCONT in a thaw run, link down and up in a restore-link
+run [s]."""
+RECOVER_WATCH_S = 15.0
+"""Sim time watched after the resume for the recovery, also past the mission's end [s]."""
 LEADER_RESTART_AFTER_S = 4.0
 """Sim time the team runs without a leader in a leader-kill run [s]."""
 SETTLE_S = 3.0
@@ -95,6 +117,7 @@ SETTLE_S = 3.0
 WATCH_S = 30.0
 """Sim time watched after the fault at least, for detection, cover and recovery [s]."""
 NAMESPACE = '/faults'
+BLOCK_HAZARDOUS = BlockStatus.STATUS_HAZARDOUS
 
 
 @dataclass
@@ -106,6 +129,9 @@ class Run:
     ns: str
     fault_s: float | None = None
     standby_s: float | None = None
+    first_frame_s: float | None = None
+    """Sensor runs: the stamp of the robot's first camera frame after the fault (none
+    comes while it drives, up to a move of 8 s) [s sim]."""
     rebuilt_s: float | None = None
     reassigned: bool | None = None
     recovered: bool | None = None
@@ -115,6 +141,12 @@ class Run:
     nodes_died: list[str] = field(default_factory=list)
     contradictory_orders: int = 0
     exit_reason: str = ''
+
+    def from_first_frame(self) -> float | None:
+        """Return the sim seconds from the first frame after the fault to the standby."""
+        if self.first_frame_s is None or self.standby_s is None:
+            return None
+        return self.standby_s - self.first_frame_s
 
     def latency(self) -> float | None:
         """Return the detection latency [s sim], if detected."""
@@ -133,7 +165,10 @@ class FaultProbe(MissionObserver):
         super().__init__(building, context, ns)
         self.orders: list[Assignment] = []
         self.team: TeamState | None = None
+        self.team_states: list[TeamState] = []
         self.beats: dict[str, list[float]] = {name: [] for name in building.robot_names}
+        self.frames: list[float] = []
+        """Stamps of the camera frames of the robot :meth:`watch_frames` names."""
         self.create_subscription(TeamState, f'{ns}/leader/team_state', self._on_team, LATCHED)
         for name in building.robot_names:
             self.create_subscription(Heartbeat, f'{ns}/{name}/heartbeat',
@@ -143,11 +178,18 @@ class FaultProbe(MissionObserver):
         super()._on_order(message)
         self.orders.append(message)
 
+    def watch_frames(self, robot: str, ns: str) -> None:
+        """Record the stamps of ``robot``'s camera frames from now on."""
+        self.create_subscription(Image, f'{ns}/{robot}/camera/image_raw',
+                                 lambda m: self.frames.append(stamp_s(m)),
+                                 qos_profile_sensor_data)
+
     def _on_beat(self, name: str, message: Heartbeat) -> None:
         self.beats[name].append(stamp_s(message))
 
     def _on_team(self, message: TeamState) -> None:
         self.team = message
+        self.team_states.append(message)
 
     def robot_state(self, name: str) -> RobotState | None:
         """Return the robot's line of the last team state."""
@@ -200,9 +242,15 @@ class Team:
 
     def __init__(self, building: Building, building_file: str, options: argparse.Namespace,
                  domain: int, ns: str, run_dir: Path, cache_dir: Path,
-                 interrupts: Interrupts) -> None:
-        """Start the team's processes and the probe."""
+                 interrupts: Interrupts, spaces: dict[str, str] | None = None) -> None:
+        """
+        Start the team's processes and the probe.
+
+        :param spaces: robot -> network namespace its member runs in (cut-link runs; the
+            sim, the leader and the probe run in this process's namespace).
+        """
         self.building = building
+        self.spaces = spaces or {}
         self.interrupts = interrupts
         os.environ['ROS_DOMAIN_ID'] = str(domain)  # the processes inherit it
         os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
@@ -211,6 +259,9 @@ class Team:
                                      record='')
         self.processes = team_processes(building, mission, building_file, cache_dir, run_dir,
                                         ns, self.qtables)
+        for process in self.processes:
+            if process.name in self.spaces:
+                process.command = in_namespace(self.spaces[process.name], process.command)
         self.by_name = {p.name: p for p in self.processes}
         self.context = Context()
         args = ['--ros-args', '-r', f'/clock:={ns}/clock'] if ns else None
@@ -299,6 +350,10 @@ def inject(team: Team, kind: str, robot: str, run: Run, silenced: dict[str, floa
         team.by_name['leader'].signal(signal.SIGKILL)
         team.expected_exits.add('leader')
         return True
+    if kind in NETNS_KINDS:
+        set_link(team.spaces[robot], up=False)
+        silenced[robot] = run.fault_s
+        return True
     team.by_name[robot].signal(signal.SIGKILL if kind == 'kill' else signal.SIGSTOP)
     if kind == 'kill':
         team.expected_exits.add(robot)
@@ -306,8 +361,22 @@ def inject(team: Team, kind: str, robot: str, run: Run, silenced: dict[str, floa
     return True
 
 
+def resume(team: Team, kind: str, robot: str) -> None:
+    """Undo a thaw's or a restore-link's fault: SIGCONT, link up."""
+    if kind == 'thaw':
+        team.by_name[robot].signal(signal.SIGCONT)
+    else:
+        set_link(team.spaces[robot], up=True)
+
+
 def watch_member_fault(team: Team, run: Run, partition: int) -> None:
-    """Wait for the standby, the cover of the robot's partition and (thaw) the recovery."""
+    """
+    Wait for the standby, the cover of the robot's partition and (thaw, restore) the recovery.
+
+    Recovered: after the resume the robot is heard again and the leader gives it work (an
+    active order, or it is working in a team state stamped after the resume). The watch goes
+    on past the mission's end for that, up to ``RECOVER_WATCH_S``: the nodes still run.
+    """
     probe, robot = team.probe, run.robot
 
     def standby() -> Assignment | None:
@@ -324,9 +393,12 @@ def watch_member_fault(team: Team, run: Run, partition: int) -> None:
         order = standby()
         if order is not None and run.standby_s is None:
             run.standby_s = stamp_s(order)
-        if run.kind == 'thaw' and thawed_s is None and now >= run.fault_s + THAW_AFTER_S:
-            team.by_name[robot].signal(signal.SIGCONT)
+        if run.kind == 'sensor' and run.first_frame_s is None:
+            run.first_frame_s = next((f for f in probe.frames if f >= run.fault_s), None)
+        if run.kind in RESUMING and thawed_s is None and now >= run.fault_s + THAW_AFTER_S:
+            resume(team, run.kind, robot)
             thawed_s = now
+            end_s = max(end_s, thawed_s + RECOVER_WATCH_S)
         team_state = probe.team
         if run.standby_s is not None and run.reassigned is None and team_state is not None \
                 and stamp_s(team_state) > run.standby_s and partition > 0 \
@@ -335,16 +407,25 @@ def watch_member_fault(team: Team, run: Run, partition: int) -> None:
                     and r.robot_name != robot for r in team_state.robots):
             run.reassigned = True
         if thawed_s is not None and not run.recovered:
-            state = probe.robot_state(robot)
-            given = any(o.robot_name == robot and o.mode == Assignment.MODE_ACTIVE
-                        and stamp_s(o) >= thawed_s for o in probe.orders)
-            run.recovered = bool(state is not None and given
-                                 and state.state == RobotState.STATE_WORKING)
-        if now >= end_s or probe.log.exit_reason() is not None:
+            run.recovered = recovered(probe, robot, thawed_s)
+        if now >= end_s or (probe.log.exit_reason() is not None
+                            and (run.kind not in RESUMING or run.recovered)):
             break
     if run.reassigned is None and run.standby_s is not None and probe.team is not None \
             and not all(probe.team.goal_achieved):
         run.reassigned = False
+
+
+def recovered(probe: FaultProbe, robot: str, resumed_s: float) -> bool:
+    """Return True when the robot was heard after ``resumed_s`` and given work since."""
+    heard = any(s > resumed_s for s in probe.beats[robot])
+    given = any(o.robot_name == robot and o.mode == Assignment.MODE_ACTIVE
+                and stamp_s(o) >= resumed_s for o in probe.orders)
+    state = probe.robot_state(robot)
+    working = bool(state is not None and probe.team is not None
+                   and stamp_s(probe.team) > resumed_s
+                   and state.state == RobotState.STATE_WORKING)
+    return heard and (given or working)
 
 
 def watch_leader_fault(team: Team, run: Run, leader: TeamProcess, run_dir: Path) -> None:
@@ -373,15 +454,25 @@ def watch_leader_fault(team: Team, run: Run, leader: TeamProcess, run_dir: Path)
 
 def run_one(kind: str, index: int, options: argparse.Namespace, building: Building,
             building_file: str, cache_dir: Path, out: Path, domain: int,
-            interrupts: Interrupts) -> tuple[Run, list[float]]:
-    """Run one mission with one fault of ``kind`` (or none: kind 'none')."""
+            interrupts: Interrupts, spaces: dict[str, str] | None = None
+            ) -> tuple[Run, list[float]]:
+    """
+    Run one mission with one fault of ``kind`` (or none: kind 'none').
+
+    :param spaces: robot -> network namespace of its member (cut-link, restore-link).
+    """
     robot = building.robot_names[index % len(building.robot_names)]
     ns = NAMESPACE if index % 2 == 0 and kind != 'none' else ''
     run_dir = out / f'{kind}-{index}'
     run_dir.mkdir(parents=True)
     run = Run(kind, robot, ns)
     silenced: dict[str, float] = {}
-    team = Team(building, building_file, options, domain, ns, run_dir, cache_dir, interrupts)
+    for space in (spaces or {}).values():
+        set_link(space, up=True)  # a cut-link run before this one left its robot's link down
+    team = Team(building, building_file, options, domain, ns, run_dir, cache_dir, interrupts,
+                spaces)
+    if kind == 'sensor':  # from the start: a best-effort subscription needs discovery
+        team.probe.watch_frames(robot, ns)
     start = time.monotonic()
     try:
         everyone = set(building.robot_names)
@@ -445,9 +536,137 @@ def fuzz_phase(options: argparse.Namespace, building: Building, building_file: s
     return sent, dropped, died
 
 
+INTRUDER_PERIOD_S = 0.1
+"""Wall time between two intruder rounds: 10 a second, as tests/test_intruder_system.py (a
+flood is not this phase's subject: see the flood test and docs/reliability.md)."""
+
+
+def intruder_phase(options: argparse.Namespace, building: Building, building_file: str,
+                   cache_dir: Path, out: Path, domain: int,
+                   interrupts: Interrupts) -> tuple[int, int, bool, list[str]]:
+    """
+    Run an intruder without the key beside a team (:mod:`hrl_search_tools.intruder`).
+
+    :return: messages sent, messages the team acted on, whether the control order signed
+        with the key was taken, processes that died.
+    """
+    run_dir = out / 'intruder'
+    run_dir.mkdir(parents=True)
+    team = Team(building, building_file, options, domain, '', run_dir, cache_dir, interrupts)
+    probe = team.probe
+    try:
+        team.wait_for(lambda: probe.working() == set(building.robot_names), 150.0)
+        intruder = Intruder(probe, building, '', TeamAuth(read_key_file(team_key())))
+        team.wait_for(intruder.ready, 20.0)
+        began = time.time()  # the nodes' log lines carry wall time
+        seen_orders, states = len(probe.orders), len(probe.team_states)
+        end = time.monotonic() + options.intruder_s
+        while time.monotonic() < end and not interrupts.count:
+            intruder.send_round(team.sim_s(), lie(probe))
+            team.wait_for(lambda: False, INTRUDER_PERIOD_S)
+        team.wait_for(lambda: False, 2.0)
+        # the control: an order signed with the key, with the intruder's detail, is taken
+        robot = building.robot_names[0]
+        control_s = time.time()
+        state = probe.robot_state(robot)
+        intruder.control(team.sim_s(), robot, state.partition if state else 1)
+        team.wait_for(lambda: False, 3.0)
+        died = team.died()
+    finally:
+        team.close()
+    # Read after the nodes stopped: a log is complete only then.
+    member_logs = {name: log_between(team, name, began, control_s)
+                   for name in building.robot_names}
+    control_taken = DETAIL in Intruder.taken(log_between(team, robot, control_s, math.inf))
+    accepted = intruder.accepted(probe.orders[seen_orders:], probe.team_states[states:],
+                                 partial(burning, probe), member_logs)
+    return intruder.sent, accepted, control_taken, died
+
+
+def log_between(team: Team, name: str, start: float, end: float) -> str:
+    """Return a process's log lines stamped in [start, end) [s, wall time since the epoch]."""
+    text = team.by_name[name].log_path.read_text(errors='replace')
+    return '\n'.join(line for line in text.splitlines()
+                     if start <= log_time(line) < end)
+
+
+def log_time(line: str) -> float:
+    """Return the wall time of an rclpy log line ('[INFO] [1797305722.03]: ...'), or -1."""
+    found = re.match(r'\[\w+\] \[(\d+\.\d+)\]', line)
+    return float(found.group(1)) if found else -1.0
+
+
+def lie(probe: FaultProbe) -> tuple[int, int, int] | None:
+    """
+    Return a block report contrary to the truth: (partition, block, status), or None.
+
+    Hazardous in a partition without fire, else friendly for a partition's only burning
+    block (either would change the partition's status).
+    """
+    truth = probe.log.truth
+    if truth is None:
+        return None
+    for (partition, block) in sorted(truth.block_status):
+        if not burning(probe, partition):
+            return partition, block, BLOCK_HAZARDOUS
+    for (partition, block), status in sorted(truth.block_status.items()):
+        fires = [b for (p, b), s in truth.block_status.items()
+                 if p == partition and s == BLOCK_HAZARDOUS]
+        if fires == [block]:
+            return partition, block, BlockStatus.STATUS_FRIENDLY
+    return None
+
+
+def burning(probe: FaultProbe, partition: int) -> bool:
+    """Return True when the last ground truth has fire in ``partition``."""
+    truth = probe.log.truth
+    return truth is not None and any(
+        status == BLOCK_HAZARDOUS for (p, _), status in truth.block_status.items()
+        if p == partition)
+
+
+def netns_runs(options: argparse.Namespace, argv: list[str], kinds: list[str],
+               building: Building, out: Path, interrupts: Interrupts
+               ) -> tuple[list[Run], list[float], str]:
+    """
+    Run the cut-link kinds with the leader and each member in its own network namespace.
+
+    The namespaces are made here and removed at the end, whatever happens. A child bench
+    runs in the leader's namespace (with the sim and its probe, the sim's host) and starts
+    each member in its robot's namespace; it prints its runs and gaps as one JSON line.
+
+    :return: the runs, the heartbeat gaps, and '' or why none could run.
+    """
+    why = unavailable()
+    if why:
+        return [], [], why
+    tag = secrets.token_hex(3)
+    with bridged_namespaces(['leader', *building.robot_names], tag) as spaces:
+        command = in_namespace(spaces['leader'], [
+            sys.executable, '-m', 'hrl_search_tools.fault_bench', *argv, '--kinds', *kinds,
+            '--fault-free', '0', '--fuzz-s', '0', '--intruder-s', '0', '--leader-load-s', '0',
+            '--out', str(out / 'netns'), '--netns-child', tag])
+        # Discovery by multicast across the bridge (LOCALHOST would stay in each namespace).
+        env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE='SUBNET')
+        child = subprocess.Popen(command, stdout=subprocess.PIPE, text=True, env=env)
+        seen = interrupts.count
+        while child.poll() is None:
+            if interrupts.count > seen:
+                seen = interrupts.count
+                child.send_signal(signal.SIGINT)
+            time.sleep(0.1)
+        stdout = child.stdout.read() if child.stdout is not None else ''
+    try:
+        figures = json.loads(stdout.strip().splitlines()[-1])
+        return [Run(**r) for r in figures['runs']], figures['gaps'], ''
+    except (IndexError, KeyError, TypeError, ValueError):
+        return [], [], f'the namespaced bench failed (exit {child.returncode})'
+
+
 def summarise(runs: list[Run]) -> dict[str, object]:
     """Return one kind's figures."""
     latencies = [x for x in (r.latency() for r in runs) if x is not None]
+    seen = [x for x in (r.from_first_frame() for r in runs) if x is not None]
     checked = [r for r in runs if r.reassigned is not None]
     recover = [r for r in runs if r.recovered is not None]
     return {
@@ -456,6 +675,8 @@ def summarise(runs: list[Run]) -> dict[str, object]:
         'detected': len(latencies),
         'latency_median_s': round(statistics.median(latencies), 3) if latencies else None,
         'latency_max_s': round(max(latencies), 3) if latencies else None,
+        **({'from_first_frame_median_s': round(statistics.median(seen), 3),
+            'from_first_frame_max_s': round(max(seen), 3)} if seen else {}),
         'reassigned': sum(bool(r.reassigned) for r in checked),
         'reassign_checked': len(checked),
         'recovered': sum(bool(r.recovered) for r in recover) if recover else None,
@@ -488,14 +709,6 @@ def leader_load(options: argparse.Namespace, domain: int) -> tuple[float | None,
         return None, f'leader-load failed (exit {result.returncode}): {result.stderr[-300:]}'
 
 
-def intruders() -> tuple[int | None, int | None, str]:
-    """Return the intruder figures, if the team authenticates its traffic here."""
-    return None, None, ('not measured here yet: the team authenticates its traffic (HMAC, '
-                        'hrl_search_ros.auth); tests/test_intruder_system.py checks an '
-                        'intruder without the key steers nothing; no intruder phase in this '
-                        'bench')
-
-
 def busy_processes() -> list[subprocess.Popen[bytes]]:
     """Start one busy loop per core."""
     return [subprocess.Popen([sys.executable, '-c', 'while True: pass'])
@@ -510,15 +723,18 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
         'Progress on stderr, one JSON line last on stdout.')
     parser.add_argument('--runs', type=int, default=3, metavar='N',
                         help='runs per fault kind (default 3); even ones in a namespace')
-    parser.add_argument('--kinds', nargs='+', default=KINDS, metavar='K',
-                        choices=KINDS + list(UNAVAILABLE),
-                        help=f'fault kinds (default all: {" ".join(KINDS)})')
+    parser.add_argument('--kinds', nargs='+', default=KINDS, metavar='K', choices=KINDS,
+                        help=f'fault kinds (default all: {" ".join(KINDS)}; '
+                             f'{" and ".join(NETNS_KINDS)} need root and ip)')
     parser.add_argument('--fault-free', type=int, default=10, metavar='N',
                         help='fault-free missions beside one busy process per core '
                              '(default 10)')
     parser.add_argument('--fuzz-s', type=float, default=10.0, metavar='S',
                         help='seconds of malformed messages on every topic (default 10; 0: '
                              'no fuzz phase)')
+    parser.add_argument('--intruder-s', type=float, default=10.0, metavar='S',
+                        help='seconds of forged and replayed team messages from a process '
+                             'without the key (default 10; 0: no intruder phase)')
     parser.add_argument('--leader-load-s', type=float, default=30.0, metavar='S',
                         help='wall seconds of bench.sh leader-load (50 fake members) for '
                              'leader_cpu_50_members (default 30; 0: skip)')
@@ -537,12 +753,14 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
                         help='node logs and Q-tables (default: a temporary folder, removed)')
     parser.add_argument('--cache-dir', default='', metavar='DIR',
                         help='policy cache (default: $XDG_CACHE_HOME/hrl_search)')
+    parser.add_argument('--netns-child', default='', help=argparse.SUPPRESS)
     return parser.parse_args(argv)
 
 
 def main(args: list[str] | None = None) -> int:
     """Run the benchmark; print the JSON line."""
-    options = parse_args(sys.argv[1:] if args is None else args)
+    argv = sys.argv[1:] if args is None else args
+    options = parse_args(argv)
     interrupts = Interrupts()
     interrupts.install()
     building_file = str(Path(options.building).resolve() if options.building
@@ -558,13 +776,16 @@ def main(args: list[str] | None = None) -> int:
     by_kind: dict[str, list[Run]] = {}
     gaps: list[float] = []
     runs: list[Run] = []
-    kinds = [k for k in options.kinds if k not in UNAVAILABLE]
+    # A child in the leader's network namespace runs only the namespaced kinds.
+    kinds = [k for k in options.kinds if (k in NETNS_KINDS) == bool(options.netns_child)]
+    spaces = {name: space_name(options.netns_child, name) for name in building.robot_names}
     for kind in kinds:
         for index in range(options.runs):
             if interrupts.count:
                 break
             run, run_gaps = run_one(kind, index, options, building, building_file, cache_dir,
-                                    out, next(domains), interrupts)
+                                    out, next(domains), interrupts,
+                                    spaces if kind in NETNS_KINDS else None)
             by_kind.setdefault(kind, []).append(run)
             runs.append(run)
             gaps += run_gaps
@@ -573,6 +794,18 @@ def main(args: list[str] | None = None) -> int:
                      f'{run.recovered}, {run.exit_reason}, Q-tables intact '
                      f'{run.qtables_intact}, false standbys {run.false_standbys}, died '
                      f'{run.nodes_died} ({time.monotonic() - start:.0f} s)')
+    if options.netns_child:
+        print(json.dumps({'runs': [asdict(r) for r in runs], 'gaps': gaps}))
+        return 1 if interrupts.count else 0
+    unavailable_kinds: dict[str, str] = {}
+    netns_kinds = [k for k in options.kinds if k in NETNS_KINDS]
+    if netns_kinds and options.runs and not interrupts.count:
+        more, more_gaps, why = netns_runs(options, argv, netns_kinds, building, out, interrupts)
+        unavailable_kinds = dict.fromkeys(netns_kinds, why) if why else {}
+        for run in more:
+            by_kind.setdefault(run.kind, []).append(run)
+        runs += more
+        gaps += more_gaps
     busy = busy_processes() if options.fault_free else []
     try:
         for index in range(options.fault_free):
@@ -597,13 +830,19 @@ def main(args: list[str] | None = None) -> int:
         progress(f'fuzz: {sent} sent, {dropped} dropped, died {died_in_fuzz}')
     cpu, cpu_reason = leader_load(options, next(domains))
     progress(f'leader under 50 members: {cpu} {cpu_reason}')
-    intruder_sent, intruder_accepted, intruder_reason = intruders()
+    intruder_sent = intruder_accepted = control_taken = None
+    if options.intruder_s > 0 and not interrupts.count:
+        intruder_sent, intruder_accepted, control_taken, died_in_intruder = intruder_phase(
+            options, building, building_file, cache_dir, out, next(domains), interrupts)
+        died_in_fuzz += died_in_intruder
+        progress(f'intruder: {intruder_sent} sent, {intruder_accepted} acted on, control '
+                 f'taken {control_taken}, died {died_in_intruder}')
     gaps.sort()
     result: dict[str, object] = {
         'bench': 'faults', 'building': building.name, 'seed': options.seed,
         'real_time_factor': options.real_time_factor,
         'kinds': {kind: summarise(kind_runs) for kind, kind_runs in by_kind.items()},
-        'unavailable_kinds': dict(UNAVAILABLE),
+        'unavailable_kinds': unavailable_kinds,
         'fault_free_missions': sum(r.kind == 'none' for r in runs),
         'busy_processes': len(busy),
         'false_standbys': sum(r.false_standbys for r in runs),
@@ -611,7 +850,7 @@ def main(args: list[str] | None = None) -> int:
         'heartbeat_gap_max_s': round(gaps[-1], 3) if gaps else None,
         'bad_inputs_sent': sent, 'bad_inputs_dropped': dropped,
         'intruder_sent': intruder_sent, 'intruder_accepted': intruder_accepted,
-        'intruder_reason': intruder_reason,
+        'intruder_control_taken': control_taken,
         'nodes_died': sum(len(r.nodes_died) for r in runs) + len(died_in_fuzz),
         'leader_cpu_50_members': cpu, 'leader_cpu_reason': cpu_reason,
         'interrupted': bool(interrupts.count),
