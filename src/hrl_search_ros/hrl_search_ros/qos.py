@@ -71,9 +71,14 @@ POSES = _profile(1, reliable=False)
 reliable, odometry's best effort), and the next pose replaces a lost one (the sim sends one
 per pose period and one at each arrival)."""
 
-HEARTBEATS = _profile(100)
-"""Heartbeats: reliable, no deadline requested (a default publisher offers none). Deep enough
-for a flood (issue 12): the leader reads the queue dry at every wake
+HEARTBEATS = _profile(100, reliable=False)
+"""Heartbeats: best effort, no deadline requested (a default publisher offers none; a
+best-effort subscription matches a reliable publisher too). A beat is news only while it is
+fresh: a reliable reader delivers in order, so one lost beat would hold every later one back
+until the writer repairs it (Fast DDS: up to its 3 s heartbeat period), a silence longer than
+the 2 s timeout made by the transport (the likely cause of a false standby seen as a link came
+back in the netns team). Best effort hands on the next beat, 0.5 s later. Deep enough for a
+flood (issue 12): the leader reads the queue dry at every wake
 (``subscriptions.subscribe_draining``), so the depth must hold what a flood of 1,000 messages
 a second on the topic brings while the leader does something else for 0.1 s (a decision, a
 team-state publish on a loaded core); a real beat further back is evicted before it is read."""
