@@ -33,6 +33,17 @@ so the MDP's exploration reward (r1) sends the robot to look again. Hazardous kn
 does not age: in this world fire never goes out. The default, 60 s, is about one sweep
 of a seven-block partition at 8 s a move: fresh enough that a block next to a fire
 (1 - 0.99**60, about 45% to have caught) is looked at again before it is trusted.
+
+Shared reports (issue 10, the team's extension beyond the paper; ``docs/team.md``): a
+member is told its companions' block classifications (:meth:`MemberAgent.heard`, the
+other members' ``block_status`` reports). A burning block is remembered for good,
+wherever it is (fire never goes out), and fills ``Bc`` whenever the robot is in its
+partition; a friendly one fills an unknown ``Bc`` entry of the current partition and ages
+like the robot's own. Known fire is also kept out of the way: the route to an assigned
+partition avoids blocks known to burn where another route exists, and an exploring
+(epsilon) move never enters one. Why: in the headless missions of the paper building most
+robots were lost in a block a companion had already seen burning, or driving to an
+assignment through known fire (``docs/results.md``).
 """
 
 from __future__ import annotations
@@ -164,6 +175,9 @@ class MemberAgent:
     :param stay_period_s: how long a Stay step lasts [s, sim time].
     :param move_timeout_s: a move not reported done after this long is given up
         [s, sim time].
+    :param shares_reports: True (the live team): known fire is remembered and shared (module
+        docstring: shared reports); False: the paper's member, whose ``Bc`` holds only its
+        own frames of the current partition (the benchmark's baselines).
     """
 
     def __init__(self, mdp: MemberMDP, start: BlockId, learner: Learner | None = None,
@@ -171,7 +185,8 @@ class MemberAgent:
                  min_confidence: float = 0.5,
                  knowledge_ttl_s: float = DEFAULT_KNOWLEDGE_TTL_S,
                  stay_period_s: float = DEFAULT_STAY_PERIOD_S,
-                 move_timeout_s: float = DEFAULT_MOVE_TIMEOUT_S) -> None:
+                 move_timeout_s: float = DEFAULT_MOVE_TIMEOUT_S,
+                 shares_reports: bool = True) -> None:
         """Start with nothing known, full energy, no companion (``MemberMDP.initial_state``)."""
         for name, value in (('knowledge_ttl_s', knowledge_ttl_s),
                             ('stay_period_s', stay_period_s),
@@ -191,6 +206,7 @@ class MemberAgent:
         self.knowledge_ttl_s = knowledge_ttl_s
         self.stay_period_s = stay_period_s
         self.move_timeout_s = move_timeout_s
+        self.shares_reports = shares_reports
         self.target: BlockId | None = None
         """The block of the move underway, until the robot reports another block; else None."""
         self._stepped_s = -math.inf
@@ -203,6 +219,10 @@ class MemberAgent:
         """Block (of the current partition) -> sim time its status was last observed [s]."""
         self._previous: tuple[int, int] | None = None
         """(state, action) of the last move, until the next frame gives its reward."""
+        self._look = False
+        """True from an arrival in another block until the frame that looks at it."""
+        self.hazards: set[BlockId] = set()
+        """Blocks known to burn, seen by this robot or reported by a companion (kept for good)."""
 
     # -- news as it arrives ----------------------------------------------------------------
 
@@ -225,6 +245,37 @@ class MemberAgent:
         self.observe(MemberObservation(companion_partitions=self._companions))
         self._news |= self.state.companion != before
 
+    def heard(self, block: BlockId, status: BlockStatus, now_s: float) -> None:
+        """
+        Record a companion's classification of a block (module docstring: shared reports).
+
+        Ignored without ``shares_reports``.
+
+        :param block: (partition, block) the companion classified.
+        :param status: its class; unknown is ignored.
+        :param now_s: sim time of the companion's frame [s].
+        :raises KeyError: if the building has no such block.
+        """
+        if block not in self.mdp.building.cells:
+            raise KeyError(f'no block {block} in building {self.mdp.building.name!r}')
+        if not self.shares_reports:
+            return
+        if status == BlockStatus.HAZARDOUS:
+            self.hazards.add(block)
+        if block[0] != self.state.partition or status == BlockStatus.UNKNOWN:
+            return
+        known = self.state.block_status[block[1] - 1]
+        if status == BlockStatus.FRIENDLY:
+            if known != BlockStatus.UNKNOWN:
+                return
+            self._seen_at[block[1]] = now_s
+        before = self.state
+        status_now = list(before.block_status)
+        status_now[block[1] - 1] = int(status)
+        self.state = replace(before, block_status=tuple(status_now))
+        self.observe(MemberObservation())
+        self._news |= self.state != before
+
     def located(self, block: BlockId) -> bool:
         """
         Record the block the robot reports it is in (its pose at that block's centre).
@@ -244,11 +295,14 @@ class MemberAgent:
             return False
         s = self.state
         if block[0] != s.partition:
-            s = replace(s, partition_explored=0, block_status=(BlockStatus.UNKNOWN,) * self.mdp.x)
+            known = tuple(BlockStatus.HAZARDOUS if (block[0], b) in self.hazards
+                          else BlockStatus.UNKNOWN for b in range(1, self.mdp.x + 1))
+            s = replace(s, partition_explored=0, block_status=known)
             self._seen_at.clear()
         self.state = replace(s, partition=block[0], block=block[1])
         self.observe(MemberObservation(companion_partitions=self._companions))
         ended, self.target = self.target is not None, None
+        self._look = self.shares_reports
         return ended
 
     # -- the step --------------------------------------------------------------------------
@@ -294,9 +348,14 @@ class MemberAgent:
             energy_fraction=None if math.isnan(energy) else energy,
             fault=self.health.faulty))
         self._seen_at[self.state.block] = now_s
+        if frame.status == BlockStatus.HAZARDOUS and self.shares_reports:
+            self.hazards.add(block)
         if self._previous is not None:
             self.learner.update(*self._previous, self.mdp.state_reward(self.state), state)
         self._previous = None
+        if self._look:  # reported; the companions hear it before anyone moves on
+            self._look = False
+            return StepOutcome(Move.STAY, True, block)
         if self.standby or self.health.faulty:
             return StepOutcome(Move.STAY, True, block)
         move = self.choose_move()
@@ -385,28 +444,32 @@ class MemberAgent:
                              companion=companion, block_status=tuple(status), fault=fault)
         return self.index
 
-    def route_to(self, partition: int) -> Move | None:
+    def route_to(self, partition: int, avoid: set[BlockId] | frozenset[BlockId] = frozenset()
+                 ) -> Move | None:
         """
         Return the first move of a shortest path into ``partition``, or None if already there.
 
         :param partition: target partition, 1-based.
+        :param avoid: blocks to keep out of (known fire): the shortest path through none of
+            them, else (no such path) the shortest path.
         :return: the move, or None when in the partition or when no path exists.
         """
         start = self.position
         if start[0] == partition:
             return None
-        first: dict[BlockId, Move] = {start: Move.STAY}
-        queue = deque([start])
-        while queue:
-            here = queue.popleft()
-            for move in (Move.LEFT, Move.RIGHT, Move.STRAIGHT, Move.BACK):
-                nxt = self.mdp.building.move(here, move)
-                if nxt in first:
-                    continue
-                first[nxt] = move if here == start else first[here]
-                if nxt[0] == partition:
-                    return first[nxt]
-                queue.append(nxt)
+        for keep_out in ((avoid, frozenset()) if avoid else (frozenset(),)):
+            first: dict[BlockId, Move] = {start: Move.STAY}
+            queue = deque([start])
+            while queue:
+                here = queue.popleft()
+                for move in (Move.LEFT, Move.RIGHT, Move.STRAIGHT, Move.BACK):
+                    nxt = self.mdp.building.move(here, move)
+                    if nxt in first or nxt in keep_out:
+                        continue
+                    first[nxt] = move if here == start else first[here]
+                    if nxt[0] == partition:
+                        return first[nxt]
+                    queue.append(nxt)
         return None
 
     def select_move(self, q_table: Table, epsilon: float = 0.0,
@@ -415,18 +478,23 @@ class MemberAgent:
         Pick the next move: head for the assigned partition, else follow the Q-table.
 
         :param q_table: Q, shape (S, 5) (or any array indexable by the state index).
-        :param epsilon: chance of a uniformly random action (exploration); needs ``rng``.
+        :param epsilon: chance of a random action (exploration), uniform over the moves
+            that do not enter a block known to burn; needs ``rng``.
         :param rng: source of randomness for exploration.
         :return: the move (paper's action = ``int(move)``).
         :raises ValueError: if ``epsilon > 0`` and no ``rng`` is given.
         """
         if self.assignment:
-            toward = self.route_to(self.assignment)
+            toward = self.route_to(self.assignment, self.hazards)
             if toward is not None:
                 return toward
         if epsilon > 0.0:
             if rng is None:
                 raise ValueError('epsilon-greedy selection needs an rng')
             if rng.random() < epsilon:
-                return Move(int(rng.integers(len(Move))) + 1)
+                here = self.position
+                safe = [move for move in Move
+                        if self.mdp.building.move(here, move) not in self.hazards
+                        or self.mdp.building.move(here, move) == here]
+                return safe[int(rng.integers(len(safe)))]
         return Move(preferred_action(q_table[self.index]) + 1)

@@ -16,7 +16,9 @@ graph's order within a tick is the executor's; this one is fixed):
 3. every ``frame_period_s``: each robot that sees (alive, not hung) and is not on its way
    gets a frame; its agent steps; a frame acted on is reported to the leader's
    :class:`Team`; Stay is executed at once, any other move takes ``move_duration_s``
-   (the member learns its new block when the world has moved it, as from a pose);
+   (the member learns its new block when the world has moved it, as from a pose); the
+   other members hear each report at the next frame tick (the live members' frames of one
+   stamp are stepped concurrently, so a report of the same stamp may come too late);
 4. every ``battery_period_s``: battery readings to the members;
 5. every ``heartbeat_period_s`` (from the first period on): heartbeats of the live
    members to the team, then the leader's timeout check;
@@ -174,6 +176,9 @@ class Mission:
         self.in_transit: dict[str, tuple[int, Move]] = {}
         """Robot -> (tick it arrives, the move)."""
         self.found: set[BlockId] = set()
+        self.reports: list[tuple[str, BlockId, BlockStatus, float]] = []
+        """Block reports of the last frame tick (robot, block, class, time), not yet heard
+        by the other members: they hear them at the next frame tick."""
         self.result = MissionResult(policy.name, seed, len(self.world.survivors))
         c = config
         self._periods = tuple(c.ticks(period) for period in (
@@ -286,6 +291,11 @@ class Mission:
 
     def _frames(self, tick: int, now: float) -> None:
         world, result = self.world, self.result
+        reports, self.reports = self.reports, []
+        for sender, block, status, sent in reports:
+            for name, agent in self.agents.items():
+                if name != sender and name not in self.silent:
+                    agent.heard(block, status, sent)
         for name, agent in self.agents.items():
             if name in self.silent or name in self.in_transit or not world.sees(name):
                 continue
@@ -299,6 +309,7 @@ class Mission:
             if outcome.report:
                 self.team.block_report(outcome.block, BlockStatus(frame.status),
                                        frame.confidence, frame.survivor_seen)
+                self.reports.append((name, outcome.block, BlockStatus(frame.status), now))
                 if (frame.survivor_seen and outcome.block in world.survivors
                         and outcome.block not in self.found):
                     self.found.add(outcome.block)

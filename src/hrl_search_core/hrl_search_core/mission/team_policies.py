@@ -27,6 +27,11 @@ A :class:`TeamPolicy` makes, per mission, one leader (anything with the
 - ``proposed``: eq. (8): the live default (``q_learning`` leader, trained with eq. (8);
   members learning online with eq. (8)).
 
+The members of ``mdp``, ``q_learning`` and ``proposed`` are the live team's: they remember
+fire and hear their companions' block reports (``MemberAgent(shares_reports=True)``, the
+team's extension, ``docs/team.md``); the baselines' members keep the paper's knowledge,
+their own frames of the partition they are in, as issue 10 defined them.
+
 Members learn within a mission only: every mission starts from the same tables (a
 mission is a pure function of building, seed and policy); the online updates go to a
 copy-on-write view of the shared table (:class:`OverlayLearner`), as the tables of the
@@ -331,8 +336,11 @@ def prepare(name: str, tables: Tables,
 
     def agent(kind: type[MemberAgent], learner: object, robot: Robot,
               rng: np.random.Generator) -> MemberAgent:
+        # The baselines keep the paper's member knowledge (their own frames of the current
+        # partition); the planned and learned teams remember and share fire (member_agent).
         return kind(mdp, robot.start, learner, HealthMonitor(HealthConfig()), rng,  # type: ignore
-                    knowledge_ttl_s=knowledge_ttl_s)
+                    knowledge_ttl_s=knowledge_ttl_s,
+                    shares_reports=kind not in (RandomMember, GreedyMember))
 
     make_leader: MakeLeader
     make_member: MakeMember
