@@ -24,6 +24,15 @@ searches nothing meanwhile. With robots alike, swapping two of them is worth exa
 nothing in the model; taking the lowest tied index instead (an assignment, as NOOP is
 the last action) sent robots back and forth across the larger building in the first
 seconds (``docs/results.md``).
+
+A learned table's noise (issue 10): the eq. (8) leader is trained on the model's own
+samples from the value-iteration Q, bootstrapping on the solution's V, so its limit is
+that Q and every difference from it is noise of the training (a constant rate keeps it);
+where the model ties an order with NOOP the noise alone decided, and on the paper
+building it swapped two robots across the door in the first seconds of every mission.
+Given the table's standard errors (``q_stderr``, measured by the training itself,
+``policy_cache.leader_q_stderr``), an order is given only when its learned advantage over
+NOOP exceeds ``SIGNIFICANCE_Z`` standard errors of that difference.
 """
 
 from __future__ import annotations
@@ -37,6 +46,10 @@ from hrl_search_core.vocabulary import Reason, RobotMode
 import numpy as np
 from numpy.typing import NDArray
 
+SIGNIFICANCE_Z = 1.96
+"""Standard errors an order's learned advantage over NOOP must exceed (two-sided 95%, the
+benchmark's intervals)."""
+
 
 class LeaderPolicy:
     """
@@ -47,16 +60,24 @@ class LeaderPolicy:
     :param dwell_s: sim time a robot keeps a policy order before the policy may change it [s].
     :param switch_rtol: an order must beat NOOP by more than ``switch_rtol * max(1, |Q|)``
         (module docstring); the default counts only rounding as a tie.
-    :raises ValueError: if ``q`` does not fit the model, or ``dwell_s`` or ``switch_rtol``
-        is negative.
+    :param q_stderr: standard errors of ``q``'s entries, shape (S, A), for a learned table
+        (module docstring); None (an exact table) takes ``q`` as it is.
+    :param reference: with ``q_stderr``, the exact table the learned one started from
+        (the MDP's Q): its choice stands unless the learned table beats it significantly;
+        None: NOOP stands so.
+    :raises ValueError: if ``q`` or ``q_stderr`` does not fit the model, or ``dwell_s`` or
+        ``switch_rtol`` is negative.
     """
 
     def __init__(self, mdp: LeaderMDP, q: NDArray[np.float64], dwell_s: float = 10.0,
-                 switch_rtol: float = TIE_RTOL) -> None:
+                 switch_rtol: float = TIE_RTOL,
+                 q_stderr: NDArray[np.float64] | None = None,
+                 reference: NDArray[np.float64] | None = None) -> None:
         """Keep the model and its table."""
-        if q.shape != (mdp.n_states, mdp.n_actions):
-            raise ValueError(f'Q has shape {q.shape}, the model needs '
-                             f'{(mdp.n_states, mdp.n_actions)}')
+        for name, table in (('Q', q), ('q_stderr', q_stderr), ('reference', reference)):
+            if table is not None and table.shape != (mdp.n_states, mdp.n_actions):
+                raise ValueError(f'{name} has shape {table.shape}, the model needs '
+                                 f'{(mdp.n_states, mdp.n_actions)}')
         if dwell_s < 0.0:
             raise ValueError(f'dwell_s must be >= 0, got {dwell_s}')
         if not switch_rtol >= 0.0:
@@ -65,6 +86,8 @@ class LeaderPolicy:
         self.q = q
         self.dwell_s = dwell_s
         self.switch_rtol = switch_rtol
+        self.q_stderr = q_stderr
+        self.reference = reference
         self._ordered_at: dict[str, tuple[float, tuple[int, ...], tuple[int, ...]]] = {}
         """Robot -> (sim time, A, G) of its last policy order."""
 
@@ -123,18 +146,20 @@ class LeaderPolicy:
         """
         Pick the best possible action for the team's state and carry it out on ``team``.
 
-        NOOP when no possible order beats it by more than ``switch_rtol``; else the best
-        possible action, the lowest index among tied ones (``mdp.TIE_RTOL``).
+        NOOP when no possible order beats it by more than ``switch_rtol`` (and, for a
+        learned table, by more than ``SIGNIFICANCE_Z`` standard errors); else the best such
+        action, the lowest index among tied ones (``mdp.TIE_RTOL``).
 
         :param now_s: sim time of the decision [s].
         :return: (the action, 0-based; the orders it gives, none for NOOP).
         """
         state = self.state(team)
-        values = np.where(self.possible(team, now_s), self.q[self.mdp.encode(state)], -np.inf)
-        action = int(greedy_actions(values[np.newaxis, :])[0])
-        stay = values[self.mdp.noop]
-        if values[action] - stay <= self.switch_rtol * max(1.0, abs(stay)):
-            action = self.mdp.noop
+        s = self.mdp.encode(state)
+        possible = self.possible(team, now_s)
+        if self.q_stderr is None:
+            action = self._choice(self.q[s], possible)
+        else:
+            action = self._tested_choice(s, possible)
         kind, agent, partition = self.mdp.decode_action(action)
         names = list(team.robots)
         detail = f'policy action {self.mdp.action_name(action)}'
@@ -148,3 +173,26 @@ class LeaderPolicy:
             self._ordered_at[name] = (now_s, state.working, state.goals)
             return action, [team.stand_by(name, detail)]
         return action, []
+
+    def _choice(self, q_row: NDArray[np.float64], possible: NDArray[np.bool_]) -> int:
+        """Return the best possible action of a row; NOOP unless an order beats it (rtol)."""
+        noop = self.mdp.noop
+        values = np.where(possible, q_row, -np.inf)
+        action = int(greedy_actions(values[np.newaxis, :])[0])
+        stay = values[noop]
+        if values[action] - stay <= self.switch_rtol * max(1.0, abs(stay)):
+            return noop
+        return action
+
+    def _tested_choice(self, s: int, possible: NDArray[np.bool_]) -> int:
+        """Return the reference's choice unless the learned table beats it significantly."""
+        assert self.q_stderr is not None
+        q, se = self.q[s], self.q_stderr[s]
+        base = self.mdp.noop if self.reference is None else self._choice(
+            self.reference[s], possible)
+        margin = np.maximum(self.switch_rtol * max(1.0, abs(q[base])),
+                            SIGNIFICANCE_Z * np.sqrt(se * se + se[base] ** 2))
+        values = np.where(possible & (q - q[base] > margin), q, -np.inf)
+        if not np.isfinite(values).any():
+            return base
+        return int(greedy_actions(values[np.newaxis, :])[0])

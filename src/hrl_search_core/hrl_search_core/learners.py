@@ -285,13 +285,16 @@ class BatchResult:
     """TD updates computed (n_envs * n_steps)."""
     episodes: int
     """Episodes started."""
+    stderr: NDArray[np.float64] | None = None
+    """With ``measure_noise``: each entry's standard error, shape (S, A) (:func:`eq8_noise`)."""
 
 
 def train_batch(mdp: FactoredMDP, config: LearnerConfig, *, n_envs: int, n_steps: int,
                 rng: np.random.Generator, episode_length: int = 100,
                 q_init: NDArray[np.float64] | None = None,
                 values: NDArray[np.float64] | None = None,
-                start_states: NDArray[np.int64] | None = None) -> BatchResult:
+                start_states: NDArray[np.int64] | None = None,
+                measure_noise: bool = False) -> BatchResult:
     """
     Train one shared Q-table on ``n_envs`` episodes stepped together.
 
@@ -312,9 +315,14 @@ def train_batch(mdp: FactoredMDP, config: LearnerConfig, *, n_envs: int, n_steps
     :param q_init: initial Q, shape (S, A); zeros if None.
     :param values: V for ``rule='eq8'``, shape (S,).
     :param start_states: states episodes start from, shape (K,); uniform random if None.
+    :param measure_noise: also count each pair's targets and their spread and return the
+        table's standard errors (:func:`eq8_noise`; ``rule='eq8'`` only). Draws nothing:
+        the table is the same with and without.
     :return: the learned table and counts.
     :raises ValueError: if an argument is out of range.
     """
+    if measure_noise and config.rule != 'eq8':
+        raise ValueError("measure_noise needs rule 'eq8' (targets that do not depend on Q)")
     if n_envs < 1 or n_steps < 0 or episode_length < 1:
         raise ValueError(f'need n_envs >= 1, n_steps >= 0, episode_length >= 1; got '
                          f'{n_envs}, {n_steps}, {episode_length}')
@@ -337,6 +345,7 @@ def train_batch(mdp: FactoredMDP, config: LearnerConfig, *, n_envs: int, n_steps
 
     states = restart()
     episodes = n_envs
+    moments = np.zeros((3, n_s, n_a)) if measure_noise else None
     for step in range(n_steps):
         if step and step % episode_length == 0:
             states = restart()
@@ -352,6 +361,10 @@ def train_batch(mdp: FactoredMDP, config: LearnerConfig, *, n_envs: int, n_steps
         nxt, rewards = mdp.sample_step(states, actions, rng)
         # Episodes are truncated, never terminated, so every target bootstraps.
         if v is not None:
+            if moments is not None:
+                targets = rewards + config.gamma * v[nxt]
+                for k, term in enumerate((1.0, targets, targets * targets)):
+                    np.add.at(moments[k], (states, actions), term)
             value_update(q_view, states, actions, rewards, nxt, False, config.alpha,
                          config.gamma, v)
         else:
@@ -359,4 +372,39 @@ def train_batch(mdp: FactoredMDP, config: LearnerConfig, *, n_envs: int, n_steps
                               config.gamma, max_table if whole_table else None)
         states = nxt
     return BatchResult(q=np.ascontiguousarray(qt.T), updates=n_envs * n_steps,
-                       episodes=episodes)
+                       episodes=episodes,
+                       stderr=None if moments is None else eq8_noise(*moments, config.alpha))
+
+
+def eq8_noise(counts: NDArray[np.float64], total: NDArray[np.float64],
+              total_sq: NDArray[np.float64], alpha: float) -> NDArray[np.float64]:
+    """
+    Return the standard error of each entry of a table trained with eq. (8) at a constant rate.
+
+    Eq. (8) bootstraps on a fixed V, so a pair's targets ``t_k = r + gamma V(s')`` are
+    independent draws with a mean ``mu`` that does not depend on Q. After n updates at rate
+    alpha from ``Q_0``, ``Q_n - E[Q_n] = sum_k alpha (1 - alpha)^(n-k) (t_k - mu)``, whose
+    variance is ``sigma^2 alpha^2 (1 - (1 - alpha)^(2n)) / (1 - (1 - alpha)^2)``: the
+    table's noise, which a constant rate never averages away. ``sigma`` is the pair's
+    sample standard deviation of its targets where it has two or more, else the pooled one
+    (the root mean of the pairs' variances, weighted by their degrees of freedom). A pair
+    never updated has no noise (it is ``Q_0``). In :func:`train_batch` a pair drawn twice in
+    one batch step is updated once; counting both overstates n, which only matters while
+    ``(1 - alpha)^(2n)`` is not yet small.
+
+    :param counts: targets per pair, shape (S, A).
+    :param total: their sum per pair.
+    :param total_sq: the sum of their squares per pair.
+    :param alpha: the constant learning rate in (0, 1].
+    :return: the standard errors, shape (S, A).
+    """
+    many = counts > 1
+    n = counts[many]
+    mean = total[many] / n
+    variance = np.zeros(counts.shape)
+    variance[many] = np.maximum(total_sq[many] - n * mean * mean, 0.0) / (n - 1)
+    pooled = float((variance[many] * (n - 1)).sum() / (n - 1).sum()) if many.any() else 0.0
+    variance[(counts > 0) & ~many] = pooled
+    decay = (1.0 - alpha) ** 2
+    gain = alpha * alpha * (1.0 - decay ** counts) / (1.0 - decay)
+    return np.sqrt(variance * gain)

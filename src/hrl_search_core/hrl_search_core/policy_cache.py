@@ -80,13 +80,18 @@ def cached_array(path: Path | None, compute: Callable[[], NDArray[np.float64]],
             return array, False
     array = compute()
     if path is not None:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        with tempfile.NamedTemporaryFile(dir=path.parent, suffix='.npy', delete=False) as tmp:
-            np.save(tmp, array)
-            tmp.flush()
-            os.fsync(tmp.fileno())
-        os.replace(tmp.name, path)
+        _store(path, array)
     return array, True
+
+
+def _store(path: Path, array: NDArray[np.float64]) -> None:
+    """Write an array to ``path`` atomically."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with tempfile.NamedTemporaryFile(dir=path.parent, suffix='.npy', delete=False) as tmp:
+        np.save(tmp, array)
+        tmp.flush()
+        os.fsync(tmp.fileno())
+    os.replace(tmp.name, path)
 
 
 def member_values(mdp: MemberMDP, gamma: float = DEFAULT_GAMMA, tol: float = 1e-6,
@@ -119,7 +124,8 @@ def leader_q(mdp: LeaderMDP, kind: str, gamma: float = DEFAULT_GAMMA, seed: int 
 
     ``'mdp'`` is Q of the value-iteration solution; ``'q_learning'`` starts from it ("we
     have only taken references from the MDP policy") and trains with eq. (8), bootstrapping
-    on the solution's V, on the model's own sampled transitions.
+    on the solution's V, on the model's own sampled transitions. Training also stores the
+    table's standard errors (:func:`leader_q_stderr`).
 
     :param mdp: the leader model.
     :param kind: one of :data:`LEADER_POLICIES`.
@@ -131,21 +137,59 @@ def leader_q(mdp: LeaderMDP, kind: str, gamma: float = DEFAULT_GAMMA, seed: int 
     """
     if kind not in LEADER_POLICIES:
         raise ValueError(f'leader policy must be one of {LEADER_POLICIES}, got {kind!r}')
-
-    def compute() -> NDArray[np.float64]:
-        solution = value_iteration(mdp, gamma, 1e-6)
-        assert solution.q is not None
-        if kind == 'mdp':
+    path = _leader_path(mdp, kind, gamma, seed, cache_dir)
+    if kind == 'mdp':
+        def solve() -> NDArray[np.float64]:
+            solution = value_iteration(mdp, gamma, 1e-6)
+            assert solution.q is not None
             return np.ascontiguousarray(solution.q)
-        config = LearnerConfig(alpha=LEADER_LEARNING_RATE, gamma=gamma, rule='eq8',
-                               epsilon=EpsilonSchedule(start=0.2, end=0.05,
-                                                       decay_steps=LEADER_TRAINING_STEPS))
-        result = train_batch(mdp, config, n_envs=LEADER_TRAINING_ENVS,
-                             n_steps=LEADER_TRAINING_STEPS, rng=np.random.default_rng(seed),
-                             q_init=solution.q, values=solution.values)
-        return result.q
+        return cached_array(path, solve, (mdp.n_states, mdp.n_actions))
+    return cached_array(path, lambda: _train_leader(mdp, gamma, seed, cache_dir)[0],
+                        (mdp.n_states, mdp.n_actions))
 
-    key = _key(mdp.n_agents, mdp.n_partitions, mdp.n_goals, mdp.params, kind, gamma, seed,
+
+def leader_q_stderr(mdp: LeaderMDP, gamma: float = DEFAULT_GAMMA, seed: int = 0,
+                    cache_dir: Path | None = None) -> NDArray[np.float64]:
+    """
+    Return the standard errors of the trained leader table of :func:`leader_q`, cached.
+
+    The training's own measure of its noise (``learners.eq8_noise``): how far each learned
+    entry may lie from the value eq. (8) converges to. ``LeaderPolicy(q_stderr=...)``
+    gives no order whose learned advantage over NOOP is within it.
+
+    :param mdp: the leader model.
+    :param gamma: discount factor.
+    :param seed: seed of the training (as for :func:`leader_q`).
+    :param cache_dir: cache folder; None trains without caching.
+    :return: the standard errors, shape (S, A).
+    """
+    path = _leader_path(mdp, 'q_learning-stderr', gamma, seed, cache_dir)
+    return cached_array(path, lambda: _train_leader(mdp, gamma, seed, cache_dir)[1],
+                        (mdp.n_states, mdp.n_actions))[0]
+
+
+def _leader_path(mdp: LeaderMDP, kind: str, gamma: float, seed: int,
+                 cache_dir: Path | None) -> Path | None:
+    table = kind.removesuffix('-stderr')
+    key = _key(mdp.n_agents, mdp.n_partitions, mdp.n_goals, mdp.params, table, gamma, seed,
                LEADER_TRAINING_STEPS, LEADER_TRAINING_ENVS, LEADER_LEARNING_RATE)
-    path = None if cache_dir is None else Path(cache_dir) / f'leader-{kind}-{key}.npy'
-    return cached_array(path, compute, (mdp.n_states, mdp.n_actions))
+    return None if cache_dir is None else Path(cache_dir) / f'leader-{kind}-{key}.npy'
+
+
+def _train_leader(mdp: LeaderMDP, gamma: float, seed: int, cache_dir: Path | None
+                  ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Train the eq. (8) leader table; store it and its standard errors; return both."""
+    solution = value_iteration(mdp, gamma, 1e-6)
+    assert solution.q is not None
+    config = LearnerConfig(alpha=LEADER_LEARNING_RATE, gamma=gamma, rule='eq8',
+                           epsilon=EpsilonSchedule(start=0.2, end=0.05,
+                                                   decay_steps=LEADER_TRAINING_STEPS))
+    result = train_batch(mdp, config, n_envs=LEADER_TRAINING_ENVS,
+                         n_steps=LEADER_TRAINING_STEPS, rng=np.random.default_rng(seed),
+                         q_init=solution.q, values=solution.values, measure_noise=True)
+    assert result.stderr is not None
+    for kind, table in (('q_learning', result.q), ('q_learning-stderr', result.stderr)):
+        path = _leader_path(mdp, kind, gamma, seed, cache_dir)
+        if path is not None:
+            _store(path, table)
+    return result.q, result.stderr

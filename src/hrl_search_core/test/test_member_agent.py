@@ -11,6 +11,7 @@ from hrl_search_core.member_agent import MemberObservation
 from hrl_search_core.member_agent import preferred_action
 from hrl_search_core.member_health import HealthConfig
 from hrl_search_core.member_health import HealthMonitor
+from hrl_search_core.vocabulary import BlockStatus
 from hrl_search_core.vocabulary import Move
 import numpy as np
 import pytest
@@ -200,3 +201,81 @@ def test_a_stay_lasts_its_period_and_news_ends_it(mdp: MemberMDP) -> None:
     assert agent.due(0.2), 'a new order ends a Stay'
     with pytest.raises(ValueError, match='stay_period_s'):
         MemberAgent(mdp, (1, 1), stay_period_s=0.0)
+
+
+def test_the_first_frame_in_a_new_block_is_a_look(mdp: MemberMDP) -> None:
+    agent, learner = _agent(mdp, (1, 1), int(Move.BACK) - 1)
+    agent.order(1, standby=False)
+    assert agent.step(Frame(1, False, 0.9), 0.0).move is Move.BACK
+    agent.located((1, 3))
+    look = agent.step(Frame(1, False, 0.9), 8.0)
+    assert (look.move, look.report, look.block) == (Move.STAY, True, (1, 3))
+    assert len(learner.updates) == 1, 'the move that reached 1.3 is learned at the look'
+    assert agent.step(Frame(1, False, 0.9), 8.5).move is Move.BACK, 'then it moves on'
+    assert len(learner.updates) == 1, 'a look is no move: nothing more to learn'
+
+
+def test_a_companions_report_is_heard_before_moving_on(mdp: MemberMDP) -> None:
+    # member_2's case of the paper building: at 1.4 it would go Left into 1.3, which
+    # member_1 has just seen burning.
+    agent, _ = _agent(mdp, (1, 2), int(Move.LEFT) - 1)
+    agent.order(1, standby=False)
+    agent.step(Frame(1, False, 0.9), 0.0)
+    agent.located((1, 4))
+    agent.step(Frame(1, False, 0.9), 8.0)
+    agent.heard((1, 3), BlockStatus.HAZARDOUS, 8.0)
+    assert agent.state.paper_row() == '0 1 00 2 0 4 0121000 0'
+    assert agent.due(8.1), 'news that changes the state is a step at once'
+    agent.heard((1, 5), BlockStatus.FRIENDLY, 8.0)
+    agent.heard((1, 3), BlockStatus.FRIENDLY, 8.0)
+    assert agent.state.paper_row() == '0 1 00 2 0 4 0121100 0', 'fire is not overwritten'
+    agent.heard((2, 2), BlockStatus.HAZARDOUS, 8.0)
+    assert agent.hazards == {(1, 3), (2, 2)}
+    with pytest.raises(KeyError):
+        agent.heard((3, 1), BlockStatus.HAZARDOUS, 8.0)
+
+
+def test_fire_is_remembered_across_partitions_and_friendly_knowledge_is_not(
+        mdp: MemberMDP) -> None:
+    agent, _ = _agent(mdp, (1, 7), int(Move.STAY) - 1)
+    agent.heard((2, 6), BlockStatus.HAZARDOUS, 0.0)
+    agent.step(Frame(2, False, 0.9), 0.0)
+    agent.located((2, 7))
+    assert agent.state.paper_row() == '0 2 00 2 0 7 0000020 0', 'known fire of partition 2'
+    agent.located((1, 7))
+    assert agent.state.paper_row() == '0 1 00 2 0 7 0000002 0'
+
+
+def test_paper_member_without_shared_reports(mdp: MemberMDP) -> None:
+    learner = _Recorder(int(Move.BACK) - 1)
+    agent = MemberAgent(mdp, (1, 1), learner, HealthMonitor(HealthConfig()),
+                        shares_reports=False)
+    agent.order(1, standby=False)
+    agent.heard((1, 3), BlockStatus.HAZARDOUS, 0.0)
+    assert agent.hazards == set() and agent.state.block_status == (0,) * 7
+    agent.step(Frame(1, False, 0.9), 0.0)
+    agent.located((1, 3))
+    assert agent.step(Frame(2, False, 0.9), 8.0).move is Move.BACK, 'no look'
+    assert agent.hazards == set()
+
+
+def test_the_route_to_an_assignment_keeps_out_of_known_fire(mdp: MemberMDP) -> None:
+    agent = MemberAgent(mdp, (1, 1))
+    agent.order(2, standby=False)
+    # 1.1 -> 1.3 -> 1.5 -> 1.7 (Back from 1.5 reaches 1.7) -> 2.7 is the shortest route.
+    assert agent.select_move(np.zeros((1, 5))) is Move.BACK
+    agent.heard((1, 3), BlockStatus.HAZARDOUS, 0.0)
+    assert agent.select_move(np.zeros((1, 5))) is Move.RIGHT, 'round by 1.2, 1.4, 1.6'
+    agent.heard((1, 2), BlockStatus.HAZARDOUS, 0.0)
+    assert agent.select_move(np.zeros((1, 5))) is Move.BACK, 'no way round: the shortest'
+    assert agent.route_to(2) is Move.BACK
+
+
+def test_exploration_never_enters_known_fire(mdp: MemberMDP) -> None:
+    agent = MemberAgent(mdp, (1, 1))
+    agent.order(1, standby=False)
+    rng = np.random.default_rng(3)
+    assert {agent.select_move(np.zeros((1, 5)), 1.0, rng) for _ in range(200)} == set(Move)
+    agent.heard((1, 3), BlockStatus.HAZARDOUS, 0.0)
+    moves = {agent.select_move(np.zeros((1, 5)), 1.0, rng) for _ in range(200)}
+    assert moves == set(Move) - {Move.BACK}, 'Back enters 1.3; a move into a wall stays'

@@ -2,7 +2,7 @@
 
 from hrl_search_core.building import Building, load_building, parse_building
 from hrl_search_core.learners import EpsilonSchedule, LearnerConfig, QLearner
-from hrl_search_core.mission.runner import MissionConfig, run_mission
+from hrl_search_core.mission.runner import Mission, MissionConfig, run_mission
 from hrl_search_core.mission.sensor_model import CLASSES, SensorModel
 from hrl_search_core.mission.team_policies import (
     GreedyLeader, OverlayLearner, prepare, Tables)
@@ -143,3 +143,28 @@ def test_a_larger_team_runs_on_a_new_building() -> None:
     assert all(r.survivors_total == 3 for r in results)
     found = {e[2].split()[0] for r in results for e in r.events if e[1] == 'found'}
     assert len(found) > 3, 'survivors drawn per seed, not the three of the file'
+
+
+PAIR = """
+name: pair
+grid: |
+  1.1 1.2 1.3
+hazards: [[1, 3]]
+survivors: [[1, 3]]
+robots:
+  - {name: member_1, start: [1, 1]}
+  - {name: member_2, start: [1, 2]}
+fire_spread_per_step: 0.0
+"""
+
+
+@pytest.mark.parametrize('name, shares', [('mdp', True), ('greedy', False)])
+def test_members_hear_each_others_reports_at_the_next_frame(name: str, shares: bool) -> None:
+    pair = parse_building(PAIR, 'pair.yaml')
+    mission = Mission(pair, 0, prepare(name, Tables(pair, None)), perfect_sensor(),
+                      MissionConfig())
+    assert mission.advance() and mission.now_s == 1.0, 'the first decision'
+    # 0.0 s: each member's frame of its start block; 0.5 s: each hears the other's.
+    member_1, member_2 = mission.agents['member_1'], mission.agents['member_2']
+    assert member_1.state.block_status == ((1, 1, 0) if shares else (1, 0, 0))
+    assert member_2.state.block_status == ((1, 1, 0) if shares else (0, 1, 0))

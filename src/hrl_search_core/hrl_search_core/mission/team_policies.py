@@ -24,8 +24,9 @@ A :class:`TeamPolicy` makes, per mission, one leader (anything with the
   MDP from its solution (the live ``q_learning`` leader's settings with the rule
   changed), members learning online with eq. (7) from the member MDP's Q, exploring
   with the live epsilon.
-- ``proposed``: eq. (8): the live default (``q_learning`` leader, trained with eq. (8);
-  members learning online with eq. (8)).
+- ``proposed``: eq. (8): the live default (``q_learning`` leader, trained with eq. (8),
+  giving no order whose learned advantage is within its training's measured noise,
+  ``leader_policy``; members learning online with eq. (8)).
 
 The members of ``mdp``, ``q_learning`` and ``proposed`` are the live team's: they remember
 fire and hear their companions' block reports (``MemberAgent(shares_reports=True)``, the
@@ -59,7 +60,7 @@ from hrl_search_core.member import MemberMDP
 from hrl_search_core.member_agent import DEFAULT_KNOWLEDGE_TTL_S, MemberAgent
 from hrl_search_core.member_health import HealthConfig, HealthMonitor
 from hrl_search_core.policy_cache import (
-    CACHE_REVISION, cached_array, LEADER_LEARNING_RATE, leader_q,
+    CACHE_REVISION, cached_array, LEADER_LEARNING_RATE, leader_q, leader_q_stderr,
     LEADER_TRAINING_ENVS, LEADER_TRAINING_STEPS, member_values)
 from hrl_search_core.solvers import DEFAULT_GAMMA, value_iteration
 from hrl_search_core.team import Order, Team
@@ -364,6 +365,7 @@ def prepare(name: str, tables: Tables,
     else:
         leader_mdp = tables.leader_mdp
         q, values = tables.member()
+        leader_stderr = reference = None
         if name == 'mdp':
             leader_table = leader_q(leader_mdp, 'mdp', cache_dir=cache)[0]
             frozen = FrozenLearner(q)
@@ -374,6 +376,9 @@ def prepare(name: str, tables: Tables,
             rule = 'eq7' if name == 'q_learning' else 'eq8'
             leader_table = (_eq7_leader_q(leader_mdp, cache) if rule == 'eq7'
                             else leader_q(leader_mdp, 'q_learning', cache_dir=cache)[0])
+            if rule == 'eq8':  # the live leader's test of its table's noise (leader_policy)
+                leader_stderr = leader_q_stderr(leader_mdp, cache_dir=cache)
+                reference = leader_q(leader_mdp, 'mdp', cache_dir=cache)[0]
             config = LearnerConfig(alpha=MEMBER_ALPHA, gamma=DEFAULT_GAMMA, rule=rule,
                                    epsilon=EpsilonSchedule(start=0.0, decay_steps=0,
                                                            end=MEMBER_EPSILON))
@@ -383,6 +388,7 @@ def prepare(name: str, tables: Tables,
                 return agent(MemberAgent, learner, robot, rng)
 
         def make_leader(rng: np.random.Generator) -> Leader:
-            return LeaderPolicy(leader_mdp, leader_table, DWELL_S)
+            return LeaderPolicy(leader_mdp, leader_table, DWELL_S, q_stderr=leader_stderr,
+                                reference=reference)
 
     return TeamPolicy(name, make_leader, make_member, time.perf_counter() - start)
