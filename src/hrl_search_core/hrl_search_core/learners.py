@@ -363,8 +363,9 @@ def train_batch(mdp: FactoredMDP, config: LearnerConfig, *, n_envs: int, n_steps
         if v is not None:
             if moments is not None:
                 targets = rewards + config.gamma * v[nxt]
-                for k, term in enumerate((1.0, targets, targets * targets)):
-                    np.add.at(moments[k], (states, actions), term)
+                np.add.at(moments[0], (states, actions), 1.0)
+                np.add.at(moments[1], (states, actions), targets)
+                np.add.at(moments[2], (states, actions), targets * targets)
             value_update(q_view, states, actions, rewards, nxt, False, config.alpha,
                          config.gamma, v)
         else:
@@ -373,7 +374,8 @@ def train_batch(mdp: FactoredMDP, config: LearnerConfig, *, n_envs: int, n_steps
         states = nxt
     return BatchResult(q=np.ascontiguousarray(qt.T), updates=n_envs * n_steps,
                        episodes=episodes,
-                       stderr=None if moments is None else eq8_noise(*moments, config.alpha))
+                       stderr=None if moments is None else eq8_noise(
+                           moments[0], moments[1], moments[2], config.alpha))
 
 
 def eq8_noise(counts: NDArray[np.float64], total: NDArray[np.float64],

@@ -6,7 +6,7 @@ from hrl_search_core.building import load_building
 from hrl_search_core.leader import LeaderMDP, LeaderParams, LeaderState
 from hrl_search_core.leader_extension import team_leader_mdp, TeamLeaderMDP, TeamLeaderParams
 from hrl_search_core.leader_policy import LeaderPolicy
-from hrl_search_core.policy_cache import leader_q
+from hrl_search_core.policy_cache import leader_q, leader_q_stderr
 from hrl_search_core.team import BlockStatus, Health, Reason, Team
 import numpy as np
 import pytest
@@ -144,3 +144,28 @@ def test_a_team_searching_hostile_partitions_is_left_to_search(kind: str) -> Non
     orders = decide(heard(), kind)
     assert not any(standby for _, _, standby in orders)
     assert kind != 'mdp' or orders == []
+
+
+def heard_friendly() -> Team:
+    """Return the team of the first decision: every start block reported friendly."""
+    team = Team(BUILDING)
+    for robot in BUILDING.robots:
+        team.heartbeat(robot.name, 0.5, Health.OK, 1.0, robot.start)
+        team.block_report(robot.start, BlockStatus.FRIENDLY, 0.9, False)
+    return team
+
+
+def test_the_trained_leader_gives_no_order_on_its_noise_alone(tmp_path) -> None:
+    # The first decision of every paper-building mission: the model ties every order with
+    # NOOP; the eq. (8) table, trained from it, rates member_1 -> partition 2 above NOOP
+    # by its noise alone (docs/results.md), which its own standard errors show.
+    mdp = team_leader_mdp(BUILDING)
+    q, reference = leader_q(mdp, 'q_learning', cache_dir=tmp_path)[0], live_policy_q('mdp')
+    stderr = leader_q_stderr(mdp, cache_dir=tmp_path)
+    assert len(list(tmp_path.iterdir())) == 2, 'one training stored the table and its noise'
+    s = mdp.encode(LeaderState.from_strings('111', '11', '112', '00', '111'))
+    assert np.allclose(reference[s, :4], reference[s, mdp.noop])
+    assert q[s, 1] - q[s, mdp.noop] > 1.0
+    assert LeaderPolicy(mdp, q).decide(heard_friendly(), 1.0)[0] != mdp.noop
+    tested = LeaderPolicy(mdp, q, q_stderr=stderr, reference=reference)
+    assert tested.decide(heard_friendly(), 1.0) == (mdp.noop, [])

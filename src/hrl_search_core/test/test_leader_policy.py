@@ -115,3 +115,23 @@ def test_an_adopted_order_is_kept_for_the_dwell_time() -> None:
     assert not policy.possible(team, 14.9)[1]
     assert policy.decide(team, 14.9)[0] != 1
     assert policy.decide(team, 15.0)[0] == 1
+
+
+def test_a_learned_order_within_its_training_noise_is_not_given() -> None:
+    reference = np.zeros((MDP.n_states, MDP.n_actions))  # the model: every order tied
+    q = reference.copy()
+    q[:, 1] = 3.0  # learned: mu_1,2 ahead of NOOP by 3
+    ones = np.ones_like(q)
+
+    def decide(stderr: np.ndarray, ref: np.ndarray | None = reference) -> int:
+        policy = LeaderPolicy(MDP, q, q_stderr=stderr, reference=ref)
+        return policy.decide(team_heard(), 0.0)[0]
+
+    # 3 > 1.96 sqrt(1 + 1) = 2.77: beyond the noise; 3 < 1.96 sqrt(4 + 4): within it.
+    assert decide(ones) == 1 and decide(2.0 * ones) == MDP.noop
+    assert decide(2.0 * ones, None) == MDP.noop, 'without a reference NOOP stands'
+    reference[:, 3] = 1.0  # the model orders mu_2,2 (member_2 to partition 2)
+    assert decide(2.0 * ones) == 3, "within the noise the model's choice stands"
+    assert decide(0.1 * ones) == 1, 'a learned advantage beyond the noise overrules it'
+    with pytest.raises(ValueError, match='q_stderr'):
+        LeaderPolicy(MDP, q, q_stderr=np.ones((2, 2)))

@@ -1,7 +1,7 @@
 """Tests of eq. (7), eq. (8), the per-step learner and the batch trainer."""
 
 from hrl_search_core.leader import LeaderMDP
-from hrl_search_core.learners import (_argmax_rows, EpsilonSchedule, LearnerConfig,
+from hrl_search_core.learners import (_argmax_rows, EpsilonSchedule, eq8_noise, LearnerConfig,
                                       q_learning_update, QLearner, train_batch, value_update)
 from hrl_search_core.solvers import TabularMDP, value_iteration
 import numpy as np
@@ -129,3 +129,50 @@ def test_batch_eq8_learns_mdp_policy():
     assert res.updates == 800_000
     # A constant alpha leaves noise of a few percent of |Q| around the fixed point.
     assert np.abs(res.q - sol.q).max() < 0.05 * np.abs(sol.q).max()
+
+
+def test_eq8_noise_by_hand():
+    # Pair (0, 0): no target; (0, 1): one; (1, 0): targets 1, 3; (1, 1): targets 0, 0, 3.
+    counts = np.array([[0.0, 1.0], [2.0, 3.0]])
+    total = np.array([[0.0, 2.0], [4.0, 3.0]])
+    total_sq = np.array([[0.0, 4.0], [10.0, 9.0]])
+    # Sample variances 2 and 3; pooled (1 * 2 + 2 * 3) / 3 = 8/3 for the single target.
+    # At alpha 0.5 the gain alpha^2 (1 - 0.25^n) / 0.75 is 1/4, 5/16, 21/64 for n = 1, 2, 3.
+    expected = np.sqrt([[0.0, 8 / 3 / 4], [2 * 5 / 16, 3 * 21 / 64]])
+    np.testing.assert_allclose(eq8_noise(counts, total, total_sq, 0.5), expected)
+
+
+def _coin() -> TabularMDP:
+    """Two states; each action goes to either with probability 1/2; no reward."""
+    return TabularMDP(np.full((2, 2, 2), 0.5), np.zeros((2, 2)))
+
+
+def test_measured_noise_is_the_spread_of_the_trained_table():
+    # With V = (0, 10) and gamma 0.5 each target is 0 or 5: the limit of eq. (8) is 2.5
+    # everywhere, and the table's deviations from it are the noise the training measures.
+    values = np.array([0.0, 10.0])
+    config = LearnerConfig(alpha=0.1, gamma=0.5, rule='eq8',
+                           epsilon=EpsilonSchedule(1.0, 1.0, 0))
+    deviations, stderrs = [], []
+    for seed in range(200):
+        result = train_batch(_coin(), config, n_envs=4, n_steps=100,
+                             rng=np.random.default_rng(seed), q_init=np.full((2, 2), 2.5),
+                             values=values, measure_noise=True)
+        assert result.stderr is not None
+        deviations.append(result.q - 2.5)
+        stderrs.append(result.stderr)
+    spread, measured = np.std(deviations), np.sqrt(np.mean(np.square(stderrs)))
+    assert measured == pytest.approx(spread, rel=0.1)
+    # about 100 updates of each pair: sigma alpha sqrt((1 - 0.81^100) / 0.19) = 0.57
+    assert measured == pytest.approx(2.5 * 0.1 / np.sqrt(0.19), rel=0.05)
+
+
+def test_measuring_the_noise_changes_nothing_in_the_table():
+    config = LearnerConfig(alpha=0.1, gamma=0.5, rule='eq8', epsilon=EpsilonSchedule(1, 1, 0))
+    runs = [train_batch(_coin(), config, n_envs=4, n_steps=50, rng=np.random.default_rng(1),
+                        values=np.array([0.0, 10.0]), measure_noise=measure)
+            for measure in (False, True)]
+    assert np.array_equal(runs[0].q, runs[1].q) and runs[0].stderr is None
+    with pytest.raises(ValueError, match='measure_noise'):
+        train_batch(_coin(), LearnerConfig(), n_envs=1, n_steps=1,
+                    rng=np.random.default_rng(0), measure_noise=True)
