@@ -168,3 +168,13 @@ def test_members_hear_each_others_reports_at_the_next_frame(name: str, shares: b
     member_1, member_2 = mission.agents['member_1'], mission.agents['member_2']
     assert member_1.state.block_status == ((1, 1, 0) if shares else (1, 0, 0))
     assert member_2.state.block_status == ((1, 1, 0) if shares else (0, 1, 0))
+
+
+def test_a_member_steps_only_when_a_step_is_due(tiny: Building) -> None:
+    # A Stay of 1 s: the frame at 0.5 s is not a step, and nothing is sent for it; the
+    # leader's order at 0.5 s ends the Stay, so the 1.0 s frame moves as before.
+    policy = prepare('greedy', Tables(tiny, None), stay_period_s=1.0)
+    result = run_mission(tiny, 0, policy, perfect_sensor())
+    assert result.events == [(0.5, 'order', 'member_1: partition 1 (rule-initial)'),
+                             (9.0, 'found', '1.2 by member_1')]
+    assert result.energy_used == pytest.approx(2 * 0.002 + 0.01), 'two Stays, one move'

@@ -14,7 +14,9 @@ graph's order within a tick is the executor's; this one is fixed):
 2. every ``world_step_period_s``: a world step (fire, destruction); a destroyed robot's
    member learns it from its battery and falls silent (no frames, no heartbeats);
 3. every ``frame_period_s``: each robot that sees (alive, not hung) and is not on its way
-   gets a frame; its agent steps; a frame acted on is reported to the leader's
+   gets a frame; its agent steps if a step is due (``MemberAgent.due``, as in the live
+   member: a Stay lasts ``stay_period_s``, 0.3 s, so under the 0.5 s frames every frame
+   after a Stay is one); a frame acted on is reported to the leader's
    :class:`Team`; Stay is executed at once, any other move takes ``move_duration_s``
    (the member learns its new block when the world has moved it, as from a pose); the
    other members hear each report at the next frame tick (the live members' frames of one
@@ -297,8 +299,9 @@ class Mission:
                 if name != sender and name not in self.silent:
                     agent.heard(block, status, sent)
         for name, agent in self.agents.items():
-            if name in self.silent or name in self.in_transit or not world.sees(name):
-                continue
+            if (name in self.silent or name in self.in_transit or not world.sees(name)
+                    or not agent.due(now)):
+                continue  # as the live member: a frame is a step only when one is due
             body = world.robot_state(name)
             block = body.position
             frame = NOISE_FRAME if body.sensor_fault else self.sensor.draw(

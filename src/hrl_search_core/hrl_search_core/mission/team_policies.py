@@ -57,7 +57,8 @@ from hrl_search_core.leader_policy import LeaderPolicy
 from hrl_search_core.learners import (
     EpsilonSchedule, LearnerConfig, q_learning_update, train_batch, value_update)
 from hrl_search_core.member import MemberMDP
-from hrl_search_core.member_agent import DEFAULT_KNOWLEDGE_TTL_S, MemberAgent
+from hrl_search_core.member_agent import (
+    DEFAULT_KNOWLEDGE_TTL_S, DEFAULT_STAY_PERIOD_S, MemberAgent)
 from hrl_search_core.member_health import HealthConfig, HealthMonitor
 from hrl_search_core.policy_cache import (
     CACHE_REVISION, cached_array, LEADER_LEARNING_RATE, leader_q, leader_q_stderr,
@@ -318,14 +319,16 @@ class Tables:
         return self._member
 
 
-def prepare(name: str, tables: Tables,
-            knowledge_ttl_s: float = DEFAULT_KNOWLEDGE_TTL_S) -> TeamPolicy:
+def prepare(name: str, tables: Tables, knowledge_ttl_s: float = DEFAULT_KNOWLEDGE_TTL_S,
+            stay_period_s: float = DEFAULT_STAY_PERIOD_S) -> TeamPolicy:
     """
     Solve or load what a team policy needs; return its mission factories.
 
     :param name: one of :data:`POLICIES`.
     :param tables: the building's shared tables (and cache folder).
     :param knowledge_ttl_s: members' block knowledge lifetime [s, sim time].
+    :param stay_period_s: how long a member's Stay lasts [s, sim time] (member.yaml
+        ``stay_period``).
     :raises ValueError: for an unknown name.
     :raises LeaderModelTooLarge: for a policy with a leader model (every one but
         ``greedy``) on a building whose exact leader MDP is too large.
@@ -340,7 +343,7 @@ def prepare(name: str, tables: Tables,
         # The baselines keep the paper's member knowledge (their own frames of the current
         # partition); the planned and learned teams remember and share fire (member_agent).
         return kind(mdp, robot.start, learner, HealthMonitor(HealthConfig()), rng,  # type: ignore
-                    knowledge_ttl_s=knowledge_ttl_s,
+                    knowledge_ttl_s=knowledge_ttl_s, stay_period_s=stay_period_s,
                     shares_reports=kind not in (RandomMember, GreedyMember))
 
     make_leader: MakeLeader
