@@ -91,6 +91,11 @@ class LeaderPolicy:
         self._ordered_at: dict[str, tuple[float, tuple[int, ...], tuple[int, ...]]] = {}
         """Robot -> (sim time, A, G) of its last policy order."""
 
+    def fresh(self) -> LeaderPolicy:
+        """Return a policy on the same tables and settings that has given no order yet."""
+        return LeaderPolicy(self.mdp, self.q, self.dwell_s, self.switch_rtol, self.q_stderr,
+                            self.reference)
+
     def state(self, team: Team) -> LeaderState:
         """
         Return the leader MDP state of the team.

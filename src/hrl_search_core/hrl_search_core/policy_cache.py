@@ -18,6 +18,7 @@ import tempfile
 
 from hrl_search_core.building import Building
 from hrl_search_core.leader import LeaderMDP
+from hrl_search_core.leader_policy import LeaderPolicy
 from hrl_search_core.learners import EpsilonSchedule, LearnerConfig, train_batch
 from hrl_search_core.member import MemberMDP
 from hrl_search_core.solvers import DEFAULT_GAMMA, value_iteration
@@ -146,6 +147,30 @@ def leader_q(mdp: LeaderMDP, kind: str, gamma: float = DEFAULT_GAMMA, seed: int 
         return cached_array(path, solve, (mdp.n_states, mdp.n_actions))
     return cached_array(path, lambda: _train_leader(mdp, gamma, seed, cache_dir)[0],
                         (mdp.n_states, mdp.n_actions))
+
+
+def leader_policy(mdp: LeaderMDP, kind: str, dwell_s: float, gamma: float = DEFAULT_GAMMA,
+                  cache_dir: Path | None = None) -> tuple[LeaderPolicy, bool]:
+    """
+    Return the live leader's policy of the given kind, from cached tables.
+
+    ``'mdp'``: the value-iteration table. ``'q_learning'``: the eq. (8) table with its
+    standard errors and the value-iteration table as the reference its noise is tested
+    against (``leader_policy`` module docstring, ``docs/team.md``).
+
+    :param mdp: the leader model.
+    :param kind: one of :data:`LEADER_POLICIES`.
+    :param dwell_s: sim time a robot keeps a policy order [s].
+    :param gamma: discount factor.
+    :param cache_dir: cache folder; None computes without caching.
+    :return: (the policy, True if its table was computed now).
+    :raises ValueError: for an unknown kind.
+    """
+    q, computed = leader_q(mdp, kind, gamma, cache_dir=cache_dir)
+    if kind == 'mdp':
+        return LeaderPolicy(mdp, q, dwell_s), computed
+    return LeaderPolicy(mdp, q, dwell_s, q_stderr=leader_q_stderr(mdp, gamma, cache_dir=cache_dir),
+                        reference=leader_q(mdp, 'mdp', gamma, cache_dir=cache_dir)[0]), computed
 
 
 def leader_q_stderr(mdp: LeaderMDP, gamma: float = DEFAULT_GAMMA, seed: int = 0,

@@ -6,7 +6,7 @@ from hrl_search_core.building import load_building
 from hrl_search_core.leader import LeaderMDP, LeaderParams, LeaderState
 from hrl_search_core.leader_extension import team_leader_mdp, TeamLeaderMDP, TeamLeaderParams
 from hrl_search_core.leader_policy import LeaderPolicy
-from hrl_search_core.policy_cache import leader_q, leader_q_stderr
+from hrl_search_core.policy_cache import leader_policy, leader_q, leader_q_stderr
 from hrl_search_core.team import BlockStatus, Health, Reason, Team
 import numpy as np
 import pytest
@@ -169,3 +169,6 @@ def test_the_trained_leader_gives_no_order_on_its_noise_alone(tmp_path) -> None:
     assert LeaderPolicy(mdp, q).decide(heard_friendly(), 1.0)[0] != mdp.noop
     tested = LeaderPolicy(mdp, q, q_stderr=stderr, reference=reference)
     assert tested.decide(heard_friendly(), 1.0) == (mdp.noop, [])
+    live, computed = leader_policy(mdp, 'q_learning', 10.0, cache_dir=tmp_path)
+    assert not computed and np.array_equal(live.q, q) and live.reference is not None
+    assert live.fresh().decide(heard_friendly(), 1.0) == (mdp.noop, [])

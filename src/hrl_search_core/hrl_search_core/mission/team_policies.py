@@ -61,7 +61,7 @@ from hrl_search_core.member_agent import (
     DEFAULT_KNOWLEDGE_TTL_S, DEFAULT_STAY_PERIOD_S, MemberAgent)
 from hrl_search_core.member_health import HealthConfig, HealthMonitor
 from hrl_search_core.policy_cache import (
-    CACHE_REVISION, cached_array, LEADER_LEARNING_RATE, leader_q, leader_q_stderr,
+    CACHE_REVISION, cached_array, LEADER_LEARNING_RATE, leader_policy,
     LEADER_TRAINING_ENVS, LEADER_TRAINING_STEPS, member_values)
 from hrl_search_core.solvers import DEFAULT_GAMMA, value_iteration
 from hrl_search_core.team import Order, Team
@@ -368,20 +368,17 @@ def prepare(name: str, tables: Tables, knowledge_ttl_s: float = DEFAULT_KNOWLEDG
     else:
         leader_mdp = tables.leader_mdp
         q, values = tables.member()
-        leader_stderr = reference = None
         if name == 'mdp':
-            leader_table = leader_q(leader_mdp, 'mdp', cache_dir=cache)[0]
+            live = leader_policy(leader_mdp, 'mdp', DWELL_S, cache_dir=cache)[0]
             frozen = FrozenLearner(q)
 
             def make_member(robot: Robot, rng: np.random.Generator) -> MemberAgent:
                 return agent(MemberAgent, frozen, robot, rng)
         else:
             rule = 'eq7' if name == 'q_learning' else 'eq8'
-            leader_table = (_eq7_leader_q(leader_mdp, cache) if rule == 'eq7'
-                            else leader_q(leader_mdp, 'q_learning', cache_dir=cache)[0])
-            if rule == 'eq8':  # the live leader's test of its table's noise (leader_policy)
-                leader_stderr = leader_q_stderr(leader_mdp, cache_dir=cache)
-                reference = leader_q(leader_mdp, 'mdp', cache_dir=cache)[0]
+            live = (LeaderPolicy(leader_mdp, _eq7_leader_q(leader_mdp, cache), DWELL_S)
+                    if rule == 'eq7'
+                    else leader_policy(leader_mdp, 'q_learning', DWELL_S, cache_dir=cache)[0])
             config = LearnerConfig(alpha=MEMBER_ALPHA, gamma=DEFAULT_GAMMA, rule=rule,
                                    epsilon=EpsilonSchedule(start=0.0, decay_steps=0,
                                                            end=MEMBER_EPSILON))
@@ -391,7 +388,6 @@ def prepare(name: str, tables: Tables, knowledge_ttl_s: float = DEFAULT_KNOWLEDG
                 return agent(MemberAgent, learner, robot, rng)
 
         def make_leader(rng: np.random.Generator) -> Leader:
-            return LeaderPolicy(leader_mdp, leader_table, DWELL_S, q_stderr=leader_stderr,
-                                reference=reference)
+            return live.fresh()
 
     return TeamPolicy(name, make_leader, make_member, time.perf_counter() - start)
