@@ -5,8 +5,7 @@ One run each of a freeze and a restore-link (both in the bench's namespaced team
 restore-link run with the leader and each member in a network namespace of its own, when
 root and ip are here), a short fuzz phase and a short intruder phase, against the real
 processes: the JSON line must show both faults detected within the heartbeat timeout plus
-one period, the cut-off robot recovered, intact Q-tables, false standbys counted (the open
-defect in docs/reliability.md; the benchmark's figure, not asserted here), no node that
+one period, the cut-off robot recovered, intact Q-tables, no false standby, no node that
 died, the fuzz's messages dropped and nothing of the intruder's acted on, and the bench
 must leave no network namespace behind.
 """
@@ -58,8 +57,7 @@ def test_bench_faults_short_form_detects_freeze_and_cut_link(
         assert 0.0 < kind_figures['latency_max_s'] <= (
             HEARTBEAT_TIMEOUT_S + HEARTBEAT_PERIOD_S + CLOCK_SKEW_S), kind_figures
         assert kind_figures['qtables_intact'] == 1, (kind, result.stderr[-4000:])
-    # Counted, not asserted none: the open false-standby defect (docs/reliability.md).
-    assert isinstance(figures['false_standbys'], int) and figures['false_standbys'] >= 0
+    assert figures['false_standbys'] == 0, result.stderr[-4000:]
     assert figures['nodes_died'] == 0, result.stderr[-4000:]
     assert figures['heartbeat_gap_p99_s'] is not None
     assert figures['heartbeat_gap_p99_s'] < HEARTBEAT_TIMEOUT_S

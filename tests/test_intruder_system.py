@@ -168,10 +168,7 @@ def test_an_intruder_without_the_key_steers_nothing(
         start = watcher.now_s()
         wait_for(lambda: watcher.now_s() > start + 10.0, 60.0, intrude)
         assert rounds[0] >= 30
-        # Working (a transient heartbeat-lost standby of a live member is the open defect in
-        # docs/reliability.md; the forged messages themselves are checked below).
-        assert wait_for(lambda: watcher.state_of('member_1') == RobotState.STATE_WORKING,
-                        10.0), processes.log(leader)
+        assert watcher.state_of('member_1') == RobotState.STATE_WORKING, processes.log(leader)
         assert watcher.state_of('member_2') == silent_state
         assert list(watcher.team.partition_status) == status_before
         attacked = [b for b in watcher.beats if b.header.stamp.sec >= start + 1.0]

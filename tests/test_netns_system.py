@@ -91,9 +91,7 @@ def test_a_cut_link_is_detected_in_time_and_a_restored_one_recovers(
                      120.0), processes.log(leader)
         time.sleep(3.0)  # a few heartbeats on the wire
         assert not ordered('member_2', Reason.HEARTBEAT_LOST), processes.log(leader)
-        # member_1 is watched from the cut on: a false standby while the team starts is the
-        # open defect counted by the fault benchmark (false_standbys), not this test's subject.
-        member_1_before = len(ordered('member_1', Reason.HEARTBEAT_LOST))
+        assert not ordered('member_1', Reason.HEARTBEAT_LOST), processes.log(leader)
         cut = subprocess.run([str(SCRIPTS / 'inject_fault.sh'), 'member_2', 'cut-link'],
                              capture_output=True, text=True)
         assert cut.returncode == 0 and 'down' in cut.stdout, cut.stdout + cut.stderr
@@ -102,8 +100,7 @@ def test_a_cut_link_is_detected_in_time_and_a_restored_one_recovers(
         silence = ordered('member_2', Reason.HEARTBEAT_LOST)[0].group(2)
         silent_s = float(re.search(r'no heartbeat for ([\d.]+) s', silence).group(1))
         assert silent_s <= HEARTBEAT_TIMEOUT_S + HEARTBEAT_PERIOD_S + CLOCK_TICK_S, silence
-        assert len(ordered('member_1', Reason.HEARTBEAT_LOST)) == member_1_before, (
-            processes.log(leader))
+        assert not ordered('member_1', Reason.HEARTBEAT_LOST), processes.log(leader)
 
         restore = subprocess.run([str(SCRIPTS / 'inject_fault.sh'), 'member_2', 'restore-link'],
                                  capture_output=True, text=True)

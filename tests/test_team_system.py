@@ -244,15 +244,14 @@ def test_injected_faults_reach_the_leader_as_standby_orders(
         assert wait_for(future.done, 30.0)
         assert future.result().success == (robot != 'nobody'), future.result().message
 
-    def standby_reasons(robot: str) -> set[int]:
-        return {o.reason for o in node.orders if o.robot_name == robot
-                and o.mode == Assignment.MODE_STANDBY}
+    def reason_of(robot: str) -> int | None:
+        return next((o.reason for o in node.orders if o.robot_name == robot
+                     and o.mode == Assignment.MODE_STANDBY), None)
 
-    # Each fault reaches the leader as a standby for that reason (a transient heartbeat-lost
-    # standby may come first: the open false-standby defect, docs/reliability.md).
-    assert wait_for(lambda: Assignment.REASON_FAULT in standby_reasons('member_1')
-                    and Assignment.REASON_LOW_FUEL in standby_reasons('member_3'),
+    assert wait_for(lambda: None not in (reason_of('member_1'), reason_of('member_3')),
                     60.0), processes.log(started['leader'])
+    assert reason_of('member_1') == Assignment.REASON_FAULT
+    assert reason_of('member_3') == Assignment.REASON_LOW_FUEL
 
 
 def test_a_restarted_leader_adopts_the_team_and_fails_no_live_member(
@@ -279,14 +278,10 @@ def test_a_restarted_leader_adopts_the_team_and_fails_no_live_member(
     # No order undoes the team's work while the leader rebuilds (a few heartbeat periods).
     assert wait_for(lambda: node.sim_time_s() > restarted_at + 3 * HEARTBEAT_TIMEOUT_S, 30.0)
     log = processes.log(leader)
-    assert log.count('adopted partition') == 3, log
+    assert 'no heartbeat' not in log and log.count('adopted partition') == 3, log
     after = node.orders[seen:]
-    assert not [o for o in after if o.reason == Assignment.REASON_INITIAL], after
-    # A live member's heartbeats may still come late once (a false standby, counted by
-    # scripts/bench.sh faults and reported in docs/reliability.md); none may stay failed.
-    assert wait_for(lambda: not [robot for robot in BUILDING.robot_names if (
-        order := last_order(node, robot)) is not None
-        and order.reason == Assignment.REASON_HEARTBEAT_LOST], 10.0), after
+    assert not [o for o in after if o.reason in (
+        Assignment.REASON_INITIAL, Assignment.REASON_HEARTBEAT_LOST)], after
 
 
 FUZZ_S = 20.0

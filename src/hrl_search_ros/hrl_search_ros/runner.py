@@ -21,8 +21,7 @@ from hrl_search_ros.auth import KeyFileError, read_key_file, TeamAuth
 from hrl_search_ros.node_help import node_help, wants_help
 import rclpy
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
-from rclpy.executors import (
-    ExternalShutdownException, MultiThreadedExecutor, SingleThreadedExecutor)
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.impl.implementation_singleton import rclpy_implementation
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
@@ -36,7 +35,7 @@ class StartupError(Exception):
 
 
 def run_node(make_node: Callable[[], Node], package: str, executable: str, description: str,
-             args: list[str] | None = None, threads: int = 1) -> int:
+             args: list[str] | None = None) -> int:
     """
     Run one node until Ctrl-C or shutdown; return the process exit code.
 
@@ -45,8 +44,6 @@ def run_node(make_node: Callable[[], Node], package: str, executable: str, descr
     :param executable: its executable name, for ``--help`` and error lines.
     :param description: what it does (the class docstring), for ``--help``.
     :param args: the command line; None = ``sys.argv``.
-    :param threads: executor threads; above 1 a MultiThreadedExecutor runs the node's
-        callback groups in parallel (the member's heartbeat has a group of its own).
     :return: 0 after a normal shutdown, :data:`EXIT_STARTUP_ERROR` if the node cannot start.
     """
     argv = sys.argv if args is None else args
@@ -73,8 +70,9 @@ def run_node(make_node: Callable[[], Node], package: str, executable: str, descr
         rclpy.logging.get_logger(executable).fatal(f'cannot start: {error}')
         rclpy.try_shutdown()
         return EXIT_STARTUP_ERROR
-    executor = (MultiThreadedExecutor(num_threads=threads) if threads > 1
-                else SingleThreadedExecutor())
+    # One thread: a node that needs work beside its executor's has a thread of its own
+    # (the member's heartbeat, hrl_search_ros.heartbeat_thread).
+    executor = SingleThreadedExecutor()
     executor.add_node(node)
     try:
         while rclpy.ok():

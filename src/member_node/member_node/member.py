@@ -27,6 +27,7 @@ from hrl_search_msgs.msg import Assignment, BlockStatus, Heartbeat, MoveCommand,
 from hrl_search_ros.auth import ReplayGuard
 from hrl_search_ros.diagnostics import (
     Diagnostics, drop_values, qtable_values, rate_value, RateMeter, status)
+from hrl_search_ros.heartbeat_thread import HeartbeatThread
 from hrl_search_ros.live_parameters import LiveParameters
 from hrl_search_ros.qos import (
     CAMERA, COMMANDS, heartbeat_publisher, LATCHED, LATEST, POSES, REPORTS)
@@ -44,9 +45,9 @@ from member_node.perception import (
 from member_node.qtable_store import JournaledQLearner, QTableStore
 import numpy as np
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
-from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.context import Context
 from rclpy.node import Node
+from rclpy.time import Time as RosTime
 from sensor_msgs.msg import BatteryState, Image
 from std_msgs.msg import Bool, Header
 
@@ -54,8 +55,6 @@ Signed = TypeVar('Signed', Heartbeat, BlockStatus)
 
 WARN_THROTTLE_S = 5.0
 MODEL = 'member'
-EXECUTOR_THREADS = 3
-"""One thread each for the heartbeat, the robot's work, and the clock with the rest."""
 
 
 def _float(low: float, high: float, description: str, read_only: bool = True
@@ -85,9 +84,9 @@ class MemberNode(Node):
     A robot waits in its start block for the leader's first order; a robot on standby stays
     put and keeps its heartbeat; a robot told it is destroyed (``destroyed``, a
     ``std_msgs/Bool``, true) falls silent; its battery's ``present`` flag is not read. The
-    heartbeat has a callback group and executor thread of its own, so the robot's work
-    never delays it; the Q-table is saved as the rows the robot changed, written by a
-    thread.
+    heartbeat has a node, clock and thread of its own (``<node>_heartbeat``), so the
+    robot's work never delays it; the Q-table is saved as the rows the robot changed,
+    written by a thread.
     """
 
     def __init__(self, context: Context | None = None) -> None:
@@ -191,39 +190,23 @@ class MemberNode(Node):
         self._frames = RateMeter()
         """Camera frames received, per second of the node's clock."""
 
-        # The heartbeat has its own group: the executor runs it on its own thread while a
-        # frame is classified or the Q-table saved (issue 12: a late beat is a false alarm).
-        # The robot's work has another, so the node's default group keeps little but
-        # rclpy's /clock subscription: on sim time the heartbeat timer fires only once /clock
-        # is taken, and a clock queued behind a frame would delay the beat just the same.
-        beat_group = MutuallyExclusiveCallbackGroup()
-        self._work = MutuallyExclusiveCallbackGroup()
-        self._heartbeat_pub = self.create_publisher(
-            Heartbeat, 'heartbeat', heartbeat_publisher(period), callback_group=beat_group)
         self._status_pub = self.create_publisher(BlockStatus, 'block_status', REPORTS)
         self._move_pub = self.create_publisher(MoveCommand, 'cmd_move', COMMANDS)
         self._goal_pub = self.create_publisher(PoseStamped, 'goal_pose', LATCHED)
-        # Pose and camera in the work group: never at once (both touch the agent). A frame
-        # of an arrival taken before its pose is held and stepped on when the pose comes.
-        self.create_subscription(PoseStamped, 'pose', self._on_pose, POSES,
-                                 callback_group=self._work)
-        self.create_subscription(Image, 'camera/image_raw', self._on_image, CAMERA,
-                                 callback_group=self._work)
+        # A frame of an arrival taken before its pose is held and stepped on when the pose
+        # comes.
+        self.create_subscription(PoseStamped, 'pose', self._on_pose, POSES)
+        self.create_subscription(Image, 'camera/image_raw', self._on_image, CAMERA)
         # Volatile, so any publisher connects: battery and team state come every second, and
         # the leader re-sends an order a heartbeat shows was missed (a member restarted).
         for msg_type, topic, callback in (
                 (BatteryState, 'battery', self._on_battery),
                 (Assignment, 'assignment', self._on_assignment),
                 (TeamState, 'team_state', self._on_team_state)):
-            self.create_subscription(msg_type, topic, callback, LATEST,
-                                     callback_group=self._work)
+            self.create_subscription(msg_type, topic, callback, LATEST)
         # With history: a member that (re)starts after its robot was destroyed still learns it.
-        subscribe_with_history(self, Bool, 'destroyed', self._on_destroyed, LATEST,
-                               callback_group=self._work)
-        self._heartbeat_timer = self.create_timer(period, self._on_heartbeat_timer,
-                                                  callback_group=beat_group)
-        self._save_timer = self.create_timer(self._save_period_s, self._save_in_background,
-                                             callback_group=self._work)
+        subscribe_with_history(self, Bool, 'destroyed', self._on_destroyed, LATEST)
+        self._save_timer = self.create_timer(self._save_period_s, self._save_in_background)
         self._diagnostics = Diagnostics(self, self._diagnostic_status)
         self._live = LiveParameters(self, {
             'epsilon': self._set_epsilon,
@@ -237,6 +220,9 @@ class MemberNode(Node):
             'low_fuel_threshold': lambda value: self._set_health(replace(
                 self._health.config, low_fuel_threshold=value)),
             'qtable_save_period': self._set_save_period})
+        # Last: it starts beating at once (issue 12: a late beat is a false alarm).
+        self._heartbeat = HeartbeatThread(self, 'heartbeat', period,
+                                          heartbeat_publisher(period), self._beat)
         self.get_logger().info(
             f'{self._name} ready in block {start[0]}.{start[1]}: {self._mdp.n_states:,} member '
             f'states, {rule} updates, Q-table {self._qtable_path}')
@@ -250,8 +236,7 @@ class MemberNode(Node):
 
     def _set_save_period(self, period: float) -> None:
         self.destroy_timer(self._save_timer)
-        self._save_timer = self.create_timer(period, self._save_in_background,
-                                             callback_group=self._work)
+        self._save_timer = self.create_timer(period, self._save_in_background)
 
     def _make_learner(self, config: LearnerConfig, cache: Path) -> JournaledQLearner:
         """Start from the member MDP solution, with the robot's saved rows if it has them."""
@@ -344,7 +329,6 @@ class MemberNode(Node):
     def _on_destroyed(self, message: Bool) -> None:
         if message.data and not self._destroyed:
             self._destroyed = True
-            self.destroy_timer(self._heartbeat_timer)
             self.get_logger().error(f'{self._name} is destroyed: no more heartbeats or moves')
 
     def _on_assignment(self, message: Assignment) -> None:
@@ -372,20 +356,23 @@ class MemberNode(Node):
             return
         self._agent.team(companions)
 
-    def _on_heartbeat_timer(self) -> None:
-        # Runs on its own thread: it only reads the robot's state (each read is atomic).
-        report = self._health.report(self._now_s())
+    def _beat(self, now: RosTime) -> Heartbeat | None:
+        # On the heartbeat's thread: it only reads the robot's state (each read is atomic).
+        if self._destroyed:
+            return None
+        report = self._health.report(now.nanoseconds * 1e-9)
         position = self._agent.position
-        self._heartbeat_pub.publish(self._signed(Heartbeat(
-            header=Header(stamp=self.get_clock().now().to_msg()), robot_name=self._name,
+        beat = self._signed(Heartbeat(
+            header=Header(stamp=now.to_msg()), robot_name=self._name,
             sequence=self._sequence, health=int(report.health), energy=report.energy,
             fault=int(report.fault), partition=position[0], block=position[1],
             assigned_partition=self._order_partition,
-            mode=Heartbeat.MODE_STANDBY if self._agent.standby else Heartbeat.MODE_ACTIVE)))
+            mode=Heartbeat.MODE_STANDBY if self._agent.standby else Heartbeat.MODE_ACTIVE))
         self._sequence += 1
         if report.health is not Health.OK:
             self.get_logger().warning(f'{report.health.name.lower()}: {report.detail}',
                                       throttle_duration_sec=WARN_THROTTLE_S)
+        return beat
 
     def _signed(self, message: Signed) -> Signed:
         return message if self._auth is None else self._auth.sign(message)
@@ -418,7 +405,8 @@ class MemberNode(Node):
                                     throttle_duration_sec=WARN_THROTTLE_S)
 
     def destroy_node(self) -> None:
-        """Save the Q-table, log what was dropped, then destroy the node."""
+        """Stop the heartbeat, save the Q-table, log what was dropped, destroy the node."""
+        self._heartbeat.close()
         self.save_qtable()
         if self.dropped.total:
             self.get_logger().info(self.dropped.summary())
@@ -427,5 +415,4 @@ class MemberNode(Node):
 
 def main(args: list[str] | None = None) -> int:
     """Run one member node (start it in the robot's namespace); return the exit code."""
-    return run_node(MemberNode, 'member_node', 'member', MemberNode.__doc__ or '', args,
-                    threads=EXECUTOR_THREADS)
+    return run_node(MemberNode, 'member_node', 'member', MemberNode.__doc__ or '', args)
