@@ -2,7 +2,7 @@
 
 from pathlib import Path
 
-from hrl_search_core.member_agent import DEFAULT_KNOWLEDGE_TTL_S
+from hrl_search_core.member_agent import DEFAULT_KNOWLEDGE_TTL_S, DEFAULT_STAY_PERIOD_S
 from hrl_search_core.member_health import HealthConfig
 from hrl_search_core.mission.runner import MissionConfig
 from hrl_search_core.mission.team_policies import DWELL_S, MEMBER_ALPHA, MEMBER_EPSILON
@@ -37,4 +37,5 @@ def test_mission_timing_is_the_live_graphs() -> None:
     assert health.camera_timeout_s == member['camera_timeout']
     assert health.low_fuel_threshold == member['low_fuel_threshold']
     assert DEFAULT_KNOWLEDGE_TTL_S == member['knowledge_ttl']
+    assert DEFAULT_STAY_PERIOD_S == member['stay_period'], 'headless members step on due()'
     assert (MEMBER_ALPHA, MEMBER_EPSILON) == (member['learning_rate'], member['epsilon'])
