@@ -34,16 +34,20 @@ does not age: in this world fire never goes out. The default, 60 s, is about one
 of a seven-block partition at 8 s a move: fresh enough that a block next to a fire
 (1 - 0.99**60, about 45% to have caught) is looked at again before it is trusted.
 
-Shared reports (issue 10, the team's extension beyond the paper; ``docs/team.md``): a
-member is told its companions' block classifications (:meth:`MemberAgent.heard`, the
-other members' ``block_status`` reports). A burning block is remembered for good,
-wherever it is (fire never goes out), and fills ``Bc`` whenever the robot is in its
-partition; a friendly one fills an unknown ``Bc`` entry of the current partition and ages
-like the robot's own. Known fire is also kept out of the way: the route to an assigned
-partition avoids blocks known to burn where another route exists, and an exploring
-(epsilon) move never enters one. Why: in the headless missions of the paper building most
-robots were lost in a block a companion had already seen burning, or driving to an
-assignment through known fire (``docs/results.md``).
+Shared reports (issue 10, the team's extension beyond the paper, ``shares_reports``;
+``docs/team.md``): a member is told its companions' block classifications
+(:meth:`MemberAgent.heard`, the other members' ``block_status`` reports). A burning block
+is remembered for good, wherever it is (fire never goes out), and fills ``Bc`` whenever
+the robot is in its partition; a friendly one fills an unknown ``Bc`` entry of the current
+partition and ages like the robot's own. The first frame in a new block is a *look*: it is
+reported and learned from (the update of the move that got there), and answered with
+Stay; the move out is chosen at the next step (a Stay period later), when the
+companions' reports of the same instant have been heard (their frames of one stamp are
+stepped concurrently, each in its own process). Known fire is also kept out of the way:
+the route to an assigned partition avoids blocks known to burn where another route exists,
+and an exploring (epsilon) move never enters one. Why: in the headless missions of the
+paper building most robots were lost in a block a companion had just seen burning, or
+driving to an assignment through fire (``docs/results.md``).
 """
 
 from __future__ import annotations
@@ -175,9 +179,10 @@ class MemberAgent:
     :param stay_period_s: how long a Stay step lasts [s, sim time].
     :param move_timeout_s: a move not reported done after this long is given up
         [s, sim time].
-    :param shares_reports: True (the live team): known fire is remembered and shared (module
-        docstring: shared reports); False: the paper's member, whose ``Bc`` holds only its
-        own frames of the current partition (the benchmark's baselines).
+    :param shares_reports: True (the live team): companions' reports are heard, fire is
+        remembered and kept out of the way, and a new block is looked at before moving on
+        (module docstring: shared reports); False: the paper's member, whose ``Bc`` holds
+        only its own frames of the current partition (the benchmark's baselines).
     """
 
     def __init__(self, mdp: MemberMDP, start: BlockId, learner: Learner | None = None,
