@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from functools import partial
+import time
 
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticStatus
@@ -30,6 +31,10 @@ from sensor_msgs.msg import BatteryState, Image
 from std_msgs.msg import Bool
 
 
+CLOCK_WAIT_LIMIT_S = 60.0
+"""The longest wall time sim time waits for ``wait_for_clock_subscribers``."""
+
+
 def _float(low: float, high: float, description: str, read_only: bool = True
            ) -> ParameterDescriptor:
     return ParameterDescriptor(
@@ -53,7 +58,9 @@ class SimNode(Node):
     from its hardware), ``<robot>/pose`` (``geometry_msgs/PoseStamped`` in ``map``: the
     centre of the robot's block, every ``pose_period`` and at each arrival, as a
     localisation would report it) and ``<robot>/cmd_move``, and the sim's own
-    ``~/ground_truth`` and ``~/inject_fault`` service.
+    ``~/ground_truth`` and ``~/inject_fault`` service. With ``wait_for_clock_subscribers``
+    N, sim time stays 0 (repeated on ``clock``) until N subscriptions have matched the
+    clock: the team, loaded and connected, starts with the fire (``scripts/demo.sh``).
 
     The cameras run on their own period, answered or not (a member steps once per block);
     a robot on its way between blocks sends no frames and arrives ``move_duration`` after
@@ -98,6 +105,10 @@ class SimNode(Node):
         self._pose_period_s = declare('pose_period', 0.5, _float(
             0.01, 60.0, "Sim time between two reports of each robot's pose (one more at "
             'each arrival) [s]', read_only=False)).value
+        self._clock_subscribers = declare('wait_for_clock_subscribers', 0, _int(
+            0, 10_000, 'Hold sim time at 0 until this many subscriptions have matched '
+            f'/clock, at most {CLOCK_WAIT_LIMIT_S:.0f} s of wall time; 0 = run at once')).value
+        self._waiting_since = time.monotonic()
 
         self._building: Building = building_from_parameter(building_file)
         self._world = BurningBuildingWorld(self._building, params)
@@ -149,7 +160,25 @@ class SimNode(Node):
     def _stamp(self) -> Time:
         return seconds_to_time(self._sim_time_s)
 
+    def _waiting(self) -> bool:
+        """Return True while sim time waits for the clock's subscribers (logged once)."""
+        if not self._clock_subscribers:
+            return False
+        matched = self._clock_pub.get_subscription_count()
+        waited = time.monotonic() - self._waiting_since
+        if matched < self._clock_subscribers and waited < CLOCK_WAIT_LIMIT_S:
+            return True
+        log = self.get_logger().info if matched >= self._clock_subscribers else \
+            self.get_logger().warning
+        log(f'sim time runs: {matched} of {self._clock_subscribers} clock subscribers '
+            f'after {waited:.1f} s')
+        self._clock_subscribers = 0
+        return False
+
     def _on_tick(self) -> None:
+        if self._waiting():  # time 0 again, for every node that joins meanwhile
+            self._clock_pub.publish(ClockMsg(clock=self._stamp()))
+            return
         self._sim_time_s += self._tick_s * self._real_time_factor
         stamp = self._stamp()
         self._clock_pub.publish(ClockMsg(clock=stamp))

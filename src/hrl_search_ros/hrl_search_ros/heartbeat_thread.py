@@ -17,14 +17,16 @@ from __future__ import annotations
 
 from collections.abc import Callable
 import threading
+from typing import Any
 
-from hrl_search_msgs.msg import Heartbeat
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile
 from rclpy.time import Time
 
+HEARTBEAT_NODE_SUFFIX = '_heartbeat'
+"""The heartbeat's node is the owner's name with this after it."""
 WAKE_S = 0.2
 """The thread's longest wait, so :meth:`HeartbeatThread.close` never waits long."""
 
@@ -32,13 +34,14 @@ WAKE_S = 0.2
 class HeartbeatThread:
     """Publish ``beat(now)`` every ``period_s`` of the owner's clock, from a thread of its own."""
 
-    def __init__(self, owner: Node, topic: str, period_s: float, qos: QoSProfile,
-                 beat: Callable[[Time], Heartbeat | None]) -> None:
+    def __init__(self, owner: Node, msg_type: Any, topic: str, period_s: float,
+                 qos: QoSProfile, beat: Callable[[Time], Any]) -> None:
         """
         Make the heartbeat's node beside ``owner`` and start its thread.
 
         :param owner: the node whose heartbeat this is: its context, namespace, ``/clock``
             remapping and ``use_sim_time`` are the heartbeat node's.
+        :param msg_type: the heartbeat's message type.
         :param topic: the heartbeat topic, resolved against the owner (its remappings hold).
         :param period_s: [s, of the owner's clock: sim time on sim time].
         :param qos: the publisher's QoS.
@@ -49,14 +52,14 @@ class HeartbeatThread:
         clock_topic = owner.resolve_topic_name('/clock')
         # Not the process's arguments: they name the owner (``-r __node:=member``).
         self.node = Node(
-            f'{owner.get_name()}_heartbeat', namespace=owner.get_namespace(),
+            owner.get_name() + HEARTBEAT_NODE_SUFFIX, namespace=owner.get_namespace(),
             context=owner.context, use_global_arguments=False, start_parameter_services=False,
             cli_args=['--ros-args', '-r', f'/clock:={clock_topic}'],
             parameter_overrides=[Parameter(
                 'use_sim_time', value=owner.get_parameter('use_sim_time').value)])
         self._beat = beat
         self._publisher = self.node.create_publisher(
-            Heartbeat, owner.resolve_topic_name(topic), qos)
+            msg_type, owner.resolve_topic_name(topic), qos)
         self.node.create_timer(period_s, self._on_timer)
         self._executor = SingleThreadedExecutor(context=owner.context)
         self._executor.add_node(self.node)

@@ -33,7 +33,8 @@ def test_beats_go_on_while_the_owner_executor_is_held_and_stop_when_it_says() ->
         def beat(now: Time) -> Heartbeat | None:
             return None if silent.is_set() else Heartbeat(robot_name='thread')
 
-        heartbeat = HeartbeatThread(owner, 'heartbeat', PERIOD_S, QoSProfile(depth=10), beat)
+        heartbeat = HeartbeatThread(owner, Heartbeat, 'heartbeat', PERIOD_S,
+                                    QoSProfile(depth=10), beat)
         # The same beat from a plain timer of the owner, for contrast.
         plain = owner.create_publisher(Heartbeat, 'heartbeat', 10)
         owner.create_timer(PERIOD_S, lambda: plain.publish(Heartbeat(robot_name='timer')))

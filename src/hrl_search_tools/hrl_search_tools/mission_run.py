@@ -3,8 +3,8 @@ The mission runner behind ``scripts/demo.sh`` (entry point :mod:`hrl_search_tool
 
 Start the team, watch it, stop it, report.
 
-Solves (once, then cached) the policies every node will load, starts the sim, the leader
-and one member per robot of the building as separate processes, as the bringup package's
+Solves (once, then cached) the policies every node will load, starts the leader, one
+member per robot of the building and the sim as separate processes, as the bringup package's
 ``team.launch.yaml`` says (read with :mod:`hrl_search_tools.launch_file`: the installed
 executables with the command lines ``ros2 launch`` would give them; the building, its
 robots, the seed and the mission's cache, Q-table and key paths are the file's launch
@@ -13,6 +13,13 @@ mission until every
 survivor is found, every robot is lost, or the timeout, stops every process it started
 (also on Ctrl-C) and prints a summary, then one JSON object as the last line. ``--kill
 ROBOT@SECONDS`` SIGKILLs a member's process at that sim time, to show the leader noticing.
+
+The sim, which makes sim time and lights the fire, starts last, once the leader and every
+member have loaded (their "ready" log lines, :data:`READY_LINES`), and holds its time at 0
+until all their nodes have matched its clock (:func:`start_team`). Sim time 0 is then the
+moment the whole team listens, as in the headless runner, not however long loading and
+discovery took that time (which moved the team's first order between 3 and 8 s of sim
+time from run to run, the fire burning meanwhile).
 
 While it runs, a status line (sim time, survivors found, robots working / standby / lost,
 last order) goes to stderr: redrawn in place on a terminal, a plain line every
@@ -49,6 +56,7 @@ from hrl_search_core.policy_cache import default_cache_dir, leader_q, member_val
 from hrl_search_core.team import order_source
 from hrl_search_msgs.msg import Assignment, BlockStatus, GroundTruth
 from hrl_search_ros.auth import default_key_file, make_key_file
+from hrl_search_ros.heartbeat_thread import HEARTBEAT_NODE_SUFFIX
 from hrl_search_tools.launch_file import LaunchFile, LaunchFileError
 from hrl_search_tools.map_picture import draw_map
 from hrl_search_tools.mission import Interrupts
@@ -71,6 +79,12 @@ REPORTS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
 STOP_GRACE_S = 15.0
 PROGRESS_WIDTH = 30
 STATUS_PERIOD_S = 10.0
+SIM_PACKAGE = 'hrl_search_sim'
+MEMBER_PACKAGE = 'member_node'
+READY_LINES = {'leader_node': 'leading ', 'member_node': 'ready in block '}
+"""Package -> the line its node logs when it has loaded and listens."""
+READY_TIMEOUT_S = 120.0
+"""How long to wait for the team to load before starting the sim anyway [s, wall time]."""
 """Wall time between two plain status lines when stderr is not a terminal [s]."""
 ROBOT_ARG = re.compile(r'robot_(\d+)')
 """The team launch file's robot arguments, robot_1, robot_2, ...; ``none`` = no robot."""
@@ -96,11 +110,16 @@ class TeamProcess:
     command: list[str]
     log_path: Path
     process: subprocess.Popen[bytes] | None = None
+    package: str = ''
+    """The node's package ('' = not a node of the team launch file)."""
+    node: str = ''
+    """The node's fully qualified name."""
 
-    def start(self) -> None:
+    def start(self, extra_args: tuple[str, ...] = ()) -> None:
         """Start the process in its own session, so Ctrl-C reaches it only through us."""
         with open(self.log_path, 'wb') as log:
-            self.process = subprocess.Popen(self.command, stdout=log, stderr=subprocess.STDOUT,
+            self.process = subprocess.Popen([*self.command, *extra_args], stdout=log,
+                                            stderr=subprocess.STDOUT,
                                             stdin=subprocess.DEVNULL, start_new_session=True)
 
     def signal(self, signum: int) -> None:
@@ -111,6 +130,52 @@ class TeamProcess:
     def running(self) -> bool:
         """Return True while the process runs."""
         return self.process is not None and self.process.poll() is None
+
+    def ready(self) -> bool:
+        """Return True once the node logged its :data:`READY_LINES` line, or its process ended."""
+        line = READY_LINES.get(self.package)
+        if line is None or not self.running():
+            return True
+        return line in self.log_path.read_text(errors='replace')
+
+
+def start_team(processes: list[TeamProcess], observer: Node, executor: SingleThreadedExecutor,
+               interrupts: Interrupts) -> None:
+    """
+    Start every process; sim time runs once the whole team listens (the module docstring).
+
+    The leader and the members first; the sim once each has logged its :data:`READY_LINES`
+    line, told to hold sim time at 0 until every subscription to the clock the graph then
+    shows (the team's nodes, a member's heartbeat node, ``observer``) has matched its
+    clock. What is not ready within :data:`READY_TIMEOUT_S` is reported and the mission
+    runs anyway, to show what it does.
+
+    :param observer: the mission's own node, subscribed to the clock, which sees the graph.
+    """
+    sims = [p for p in processes if p.package == SIM_PACKAGE]
+    for process in processes:
+        if process not in sims and not interrupts.count:
+            process.start()
+    team = {p.node for p in processes if p.package in READY_LINES and p not in sims} | {
+        p.node + HEARTBEAT_NODE_SUFFIX for p in processes if p.package == MEMBER_PACKAGE}
+    clock = observer.resolve_topic_name('/clock')
+
+    def listening() -> set[str]:
+        return {f'{i.node_namespace.rstrip("/")}/{i.node_name}'
+                for i in observer.get_subscriptions_info_by_topic(clock)}
+
+    deadline = time.monotonic() + READY_TIMEOUT_S
+    while not interrupts.count and time.monotonic() < deadline and not (
+            all(p.ready() for p in processes) and team <= listening()):
+        executor.spin_once(timeout_sec=0.05)
+    if not interrupts.count and not all(p.ready() for p in processes):
+        waiting = ', '.join(p.name for p in processes if not p.ready())
+        sys.stderr.write(f'not ready after {READY_TIMEOUT_S:.0f} s: {waiting}; running the '
+                         'mission anyway\n')
+    subscribers = len(observer.get_subscriptions_info_by_topic(clock))
+    for sim in sims:
+        if not interrupts.count:
+            sim.start(('-p', f'wait_for_clock_subscribers:={subscribers}'))
 
 
 def stop_all(processes: list[TeamProcess], interrupts: Interrupts) -> None:
@@ -299,11 +364,12 @@ def team_processes(building: Building, options: argparse.Namespace, building_fil
     for node in team_launch(building, options, building_file, cache_dir, ns,
                             qtables).all_nodes():
         package, name = node.attributes['pkg'], node.attributes['name']
-        if package == 'member_node':
+        fqn = f'{node.namespace.rstrip("/")}/{name}'
+        if package == MEMBER_PACKAGE:
             name = node.namespace.rsplit('/', 1)[-1]
         processes.append(TeamProcess(name, [executable(package, node.attributes['exec']),
                                             '--ros-args', *node.ros_args()],
-                                     run_dir / f'{name}.log'))
+                                     run_dir / f'{name}.log', package=package, node=fqn))
     if options.record:
         # First, so it subscribes before the team talks; stopped (SIGINT) like the nodes.
         processes.insert(0, TeamProcess('recorder', [executable('hrl_search_tools', 'record'),
@@ -402,10 +468,7 @@ def run(options: argparse.Namespace, interrupts: Interrupts) -> tuple[dict[str, 
             observer = MissionObserver(building, context, ns)
             executor = SingleThreadedExecutor(context=context)
             executor.add_node(observer)
-            for process in processes:
-                if interrupts.count:
-                    break
-                process.start()
+            start_team(processes, observer, executor, interrupts)
             start = time.monotonic()
             exit_reason = 'timeout'
             while time.monotonic() - start < options.timeout:

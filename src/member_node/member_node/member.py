@@ -221,7 +221,7 @@ class MemberNode(Node):
                 self._health.config, low_fuel_threshold=value)),
             'qtable_save_period': self._set_save_period})
         # Last: it starts beating at once (issue 12: a late beat is a false alarm).
-        self._heartbeat = HeartbeatThread(self, 'heartbeat', period,
+        self._heartbeat = HeartbeatThread(self, Heartbeat, 'heartbeat', period,
                                           heartbeat_publisher(period), self._beat)
         self.get_logger().info(
             f'{self._name} ready in block {start[0]}.{start[1]}: {self._mdp.n_states:,} member '
