@@ -6,7 +6,8 @@ world renders) and a pose at its start block's centre: it moves once, sends that
 goal (the target block's centre in ``map``), and sends nothing more while no arrival is
 reported; a pose at the goal is the arrival, and the next frame is a step again. The sim
 reports each robot's pose in ``map`` at its block's centre, and a pose at the new block
-after an executed move.
+after an executed move; told to wait for its clock's subscribers, it holds sim time at 0
+until they are there.
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ import rclpy
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
+from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Image
 from std_msgs.msg import Header
 
@@ -174,6 +176,31 @@ def test_the_sim_reports_each_pose_in_map_at_its_block_centre(processes: Process
         assert probe.wait_for(lambda: (seen['member_1'][-1].pose.position.x,
                                        seen['member_1'][-1].pose.position.y) == arrived,
                               30.0), processes.log(sim)
+    finally:
+        probe.close()
+    assert processes.stop(sim, timeout_s=30.0) == 0, processes.log(sim)
+
+
+def test_the_sim_holds_time_at_zero_until_its_clock_has_the_subscribers_it_waits_for(
+        processes: Processes) -> None:
+    sim = processes.start('sim', [executable('hrl_search_sim', 'sim'), '--ros-args',
+                                  '-p', 'wait_for_clock_subscribers:=2'])
+    probe = Probe()
+    try:
+        node = probe.node
+        first: list[float] = []
+        second: list[float] = []
+
+        def keeper(times: list[float]) -> Callable[[Clock], None]:
+            return lambda m: times.append(m.clock.sec + m.clock.nanosec * 1e-9)
+
+        node.create_subscription(Clock, '/clock', keeper(first), DEFAULT_QOS)
+        assert probe.wait_for(lambda: len(first) > 10), processes.log(sim)
+        probe.spin_for(1.0)  # one subscriber of two: time stays 0, repeated
+        assert set(first) == {0.0}, sorted(set(first))[:5]
+        node.create_subscription(Clock, '/clock', keeper(second), DEFAULT_QOS)
+        assert probe.wait_for(lambda: second and second[-1] > 1.0, 30.0), processes.log(sim)
+        assert 'sim time runs: 2 of 2 clock subscribers' in processes.log(sim)
     finally:
         probe.close()
     assert processes.stop(sim, timeout_s=30.0) == 0, processes.log(sim)
