@@ -13,9 +13,9 @@
   <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>ament_index_python</exec_depend>
   <exec_depend>hrl_search_core</exec_depend>
+  <exec_depend>hrl_search_msgs</exec_depend>
 
   <test_depend>std_msgs</test_depend>
-  <test_depend>hrl_search_msgs</test_depend>
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>
   <test_depend>python3-pytest</test_depend>

@@ -52,7 +52,7 @@ from hrl_search_core.building import load_building
 from hrl_search_core.leader import LeaderModelTooLarge
 from hrl_search_core.leader_extension import team_leader_mdp
 from hrl_search_core.member import MemberMDP
-from hrl_search_core.policy_cache import default_cache_dir, leader_q, member_values
+from hrl_search_core.policy_cache import default_cache_dir, leader_policy, member_values
 from hrl_search_core.team import order_source
 from hrl_search_msgs.msg import Assignment, BlockStatus, GroundTruth
 from hrl_search_ros.auth import default_key_file, make_key_file
@@ -283,7 +283,8 @@ def prepare_policies(building: Building, cache_dir: Path, interrupts: Interrupts
     if not announce_solve(f'one-time solve of the member MDP ({member.n_states:,} states)',
                           5.0, work, interrupts):
         return False
-    work = threading.Thread(target=leader_q, args=(leader, 'q_learning'),
+    # What the leader node loads: the trained table, its errors and the reference table.
+    work = threading.Thread(target=leader_policy, args=(leader, 'q_learning', 0.0),
                             kwargs={'cache_dir': cache_dir})
     return announce_solve(f'one-time eq. (8) training of the leader policy '
                           f'({leader.n_states:,} states)', 10.0, work, interrupts)

@@ -14,9 +14,10 @@ import math
 from builtin_interfaces.msg import Time
 from hrl_search_core.building import BlockId, Building
 from hrl_search_core.team import Order, Team
-from hrl_search_core.vocabulary import BlockStatus, Health, RobotMode
-from hrl_search_msgs.msg import Assignment, BlockStatus as BlockStatusMsg, Heartbeat
+from hrl_search_core.vocabulary import Health, RobotMode
+from hrl_search_msgs.msg import Assignment, Heartbeat
 from hrl_search_msgs.msg import RobotState, TeamState
+from hrl_search_ros.block_reports import check_position, check_robot
 from hrl_search_ros.stamps import seconds_to_time
 from hrl_search_ros.validation import check_stamp, MalformedMessage
 from std_msgs.msg import Header
@@ -37,20 +38,6 @@ class HeartbeatReport:
     stamp_s: float
 
 
-def _robot(name: str, topic_robot: str) -> None:
-    if name != topic_robot:
-        raise MalformedMessage('robot_name', f'{name!r} on the topic of {topic_robot!r}')
-
-
-def _position(building: Building, partition: int, block: int) -> BlockId | None:
-    if partition == 0 and block == 0:
-        return None
-    if (partition, block) not in building.cells:
-        raise MalformedMessage('partition, block',
-                               f'{partition}.{block} is not a block of {building.name!r}')
-    return (partition, block)
-
-
 def parse_heartbeat(message: Heartbeat, building: Building, topic_robot: str, now_s: float,
                     max_age_s: float, previous: tuple[int, float] | None = None
                     ) -> HeartbeatReport:
@@ -65,7 +52,7 @@ def parse_heartbeat(message: Heartbeat, building: Building, topic_robot: str, no
         member starts again at sequence 0 with a newer stamp and is accepted.
     :raises MalformedMessage: naming the first field that is out of range.
     """
-    _robot(message.robot_name, topic_robot)
+    check_robot(message.robot_name, topic_robot)
     try:
         health = Health(message.health)
     except ValueError:
@@ -77,7 +64,7 @@ def parse_heartbeat(message: Heartbeat, building: Building, topic_robot: str, no
     energy = float(message.energy)
     if not (math.isnan(energy) or 0.0 <= energy <= 1.0):
         raise MalformedMessage('energy', f'{energy} is outside [0, 1] (NaN = unknown)')
-    position = _position(building, message.partition, message.block)
+    position = check_position(building, message.partition, message.block)
     if message.assigned_partition > building.n_partitions:
         raise MalformedMessage('assigned_partition', f'{message.assigned_partition} is not in '
                                f'0..{building.n_partitions}')
@@ -89,31 +76,6 @@ def parse_heartbeat(message: Heartbeat, building: Building, topic_robot: str, no
                            assigned_partition=int(message.assigned_partition),
                            standby=message.mode == Heartbeat.MODE_STANDBY,
                            sequence=int(message.sequence), stamp_s=stamp_s)
-
-
-def parse_block_status(message: BlockStatusMsg, building: Building, topic_robot: str,
-                       now_s: float) -> tuple[BlockId, BlockStatus, float, bool]:
-    """
-    Check a block report and return (block, status, confidence, survivor_seen).
-
-    A report may be old (a restarted leader receives the reports kept for it), never from
-    the future.
-
-    :raises MalformedMessage: naming the first field that is out of range.
-    """
-    _robot(message.robot_name, topic_robot)
-    block = _position(building, message.partition, message.block)
-    if block is None:
-        raise MalformedMessage('partition, block', 'a block report must name a block')
-    try:
-        status = BlockStatus(message.status)
-    except ValueError:
-        raise MalformedMessage('status', f'{message.status} is not a STATUS_* value') from None
-    confidence = float(message.confidence)
-    if not 0.0 <= confidence <= 1.0:
-        raise MalformedMessage('confidence', f'{confidence} is outside [0, 1]')
-    check_stamp(message.header.stamp, now_s, math.inf)
-    return block, status, confidence, bool(message.survivor_seen)
 
 
 def order_to_msg(order: Order, stamp: Time) -> Assignment:

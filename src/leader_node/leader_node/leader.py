@@ -13,11 +13,12 @@ from hrl_search_core.leader import LeaderModelTooLarge
 from hrl_search_core.leader_extension import team_leader_mdp
 from hrl_search_core.leader_policy import LeaderPolicy
 from hrl_search_core.map_frame import BLOCK_SIZE_M
-from hrl_search_core.policy_cache import default_cache_dir, LEADER_POLICIES, leader_q
+from hrl_search_core.policy_cache import default_cache_dir, LEADER_POLICIES, leader_policy
 from hrl_search_core.team import Order, order_source, Team, TeamConfig
 from hrl_search_msgs.msg import Assignment, BlockStatus, Heartbeat, TeamState
 from hrl_search_ros.after_pending import AfterPending
 from hrl_search_ros.auth import ReplayGuard
+from hrl_search_ros.block_reports import parse_block_status
 from hrl_search_ros.diagnostics import (
     Diagnostics, drop_values, heartbeat_values, status)
 from hrl_search_ros.live_parameters import below, LiveParameters
@@ -29,7 +30,7 @@ from hrl_search_ros.stamps import time_to_seconds
 from hrl_search_ros.subscriptions import subscribe_draining, subscribe_with_history
 from hrl_search_ros.validation import DropCounter, MalformedMessage
 from leader_node.conversions import (
-    HeartbeatReport, order_to_msg, parse_block_status, parse_heartbeat, team_to_msg)
+    HeartbeatReport, order_to_msg, parse_heartbeat, team_to_msg)
 from leader_node.markers import team_markers
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from rclpy.context import Context
@@ -121,9 +122,9 @@ class LeaderNode(Node):
                 mdp = team_leader_mdp(self._building)
             except LeaderModelTooLarge as error:  # checked before anything is allocated
                 raise StartupError(str(error)) from None
-            q, computed = leader_q(
-                mdp, policy_kind, cache_dir=Path(cache_dir) if cache_dir else default_cache_dir())
-            self._policy = LeaderPolicy(mdp, q, dwell)
+            self._policy, computed = leader_policy(
+                mdp, policy_kind, dwell,
+                cache_dir=Path(cache_dir) if cache_dir else default_cache_dir())
             described = (f'{policy_kind} policy over {mdp.n_states:,} states'
                          f'{" (computed now, cached)" if computed else " (from cache)"}')
         self._last_action = 0

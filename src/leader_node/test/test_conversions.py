@@ -5,9 +5,10 @@ import math
 from builtin_interfaces.msg import Time
 from hrl_search_core.building import load_building
 from hrl_search_msgs.msg import BlockStatus, Heartbeat
+from hrl_search_ros.block_reports import parse_block_status
 from hrl_search_ros.validation import FUTURE_TOLERANCE_S, MalformedMessage
 from hypothesis import given, settings, strategies as st
-from leader_node.conversions import parse_block_status, parse_heartbeat
+from leader_node.conversions import parse_heartbeat
 import pytest
 from std_msgs.msg import Header
 

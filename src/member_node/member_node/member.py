@@ -25,12 +25,13 @@ from hrl_search_core.qtable_io import QTableError
 from hrl_search_core.vocabulary import Health, Move
 from hrl_search_msgs.msg import Assignment, BlockStatus, Heartbeat, MoveCommand, TeamState
 from hrl_search_ros.auth import ReplayGuard
+from hrl_search_ros.block_reports import parse_block_status
 from hrl_search_ros.diagnostics import (
     Diagnostics, drop_values, qtable_values, rate_value, RateMeter, status)
 from hrl_search_ros.heartbeat_thread import HeartbeatThread
 from hrl_search_ros.live_parameters import LiveParameters
 from hrl_search_ros.qos import (
-    CAMERA, COMMANDS, heartbeat_publisher, LATCHED, LATEST, POSES, REPORTS)
+    CAMERA, COMMANDS, EVENTS, heartbeat_publisher, LATCHED, LATEST, POSES, REPORTS)
 from hrl_search_ros.runner import (
     building_from_parameter, robot_of_building, run_node, StartupError, team_auth_from_parameter,
     TEAM_KEY_DESCRIPTION)
@@ -83,7 +84,9 @@ class MemberNode(Node):
     pose reports another block (or ``move_timeout``); a Stay lasts ``stay_period``.
     A robot waits in its start block for the leader's first order; a robot on standby stays
     put and keeps its heartbeat; a robot told it is destroyed (``destroyed``, a
-    ``std_msgs/Bool``, true) falls silent; its battery's ``present`` flag is not read. The
+    ``std_msgs/Bool``, true) falls silent; its battery's ``present`` flag is not read. It
+    hears its companions' block reports (``<robot>/block_status`` beside its namespace, at
+    ``min_confidence`` or above): fire one robot saw, every robot avoids. The
     heartbeat has a node, clock and thread of its own (``<node>_heartbeat``), so the
     robot's work never delays it; the Q-table is saved as the rows the robot changed,
     written by a thread.
@@ -204,6 +207,15 @@ class MemberNode(Node):
                 (Assignment, 'assignment', self._on_assignment),
                 (TeamState, 'team_state', self._on_team_state)):
             self.create_subscription(msg_type, topic, callback, LATEST)
+        # Companions' block reports: what one robot sees, every robot knows (shared reports,
+        # hrl_search_core.member_agent). Their topics sit beside this robot's namespace, where
+        # the leader finds them too.
+        team_ns = self.get_namespace().rstrip('/').rsplit('/', 1)[0]
+        self._report_guard = ReplayGuard()
+        for other in self._building.robot_names:
+            if other != self._name:
+                self.create_subscription(BlockStatus, f'{team_ns}/{other}/block_status',
+                                         partial(self._on_companion_report, other), EVENTS)
         # With history: a member that (re)starts after its robot was destroyed still learns it.
         subscribe_with_history(self, Bool, 'destroyed', self._on_destroyed, LATEST)
         self._save_timer = self.create_timer(self._save_period_s, self._save_in_background)
@@ -347,6 +359,21 @@ class MemberNode(Node):
         self._agent.order(partition, standby)
         self.get_logger().info(f'order: {"standby" if standby else "search"} '
                                f'partition {partition} ({message.detail})')
+
+    def _on_companion_report(self, robot: str, message: BlockStatus) -> None:
+        sent = (message.sequence, time_to_seconds(message.header.stamp))
+        try:
+            if self._auth is not None:  # signed reports: also refuse replays
+                self._auth.verify(message)
+                self._report_guard.check(robot, *sent)
+            block, status, confidence, _ = parse_block_status(
+                message, self._building, robot, self._now_s())
+        except MalformedMessage as error:
+            self.dropped.drop('block_status', error)
+            return
+        self._report_guard.accept(robot, *sent)
+        if confidence >= self._agent.min_confidence:
+            self._agent.heard(block, status, sent[1])
 
     def _on_team_state(self, message: TeamState) -> None:
         try:
