@@ -42,7 +42,9 @@ ones killed on purpose). A fuzz phase (``--fuzz-s``) publishes the malformed mes
 ``bad_inputs_dropped`` (the nodes' own counts, from their logs at shutdown). An intruder
 phase (``--intruder-s``, :mod:`hrl_search_tools.intruder`) sends forged and replayed
 heartbeats, block reports and orders without the key beside another team:
-``intruder_sent`` and ``intruder_accepted`` (what the team acted on).
+``intruder_sent``, ``intruder_accepted`` (what the team acted on) and
+``intruder_accepted_by`` (that count by clause of :meth:`Intruder.accepted`; the evidence
+is in ``intruder/accepted.txt`` of ``--out``).
 
 This module is over 400 lines: it is one benchmark, whose phases share the team, the probe
 and the figures; the intruder's messages and the namespaces are modules of their own.
@@ -80,7 +82,7 @@ from hrl_search_msgs.msg import Assignment, BlockStatus, Heartbeat, RobotState, 
 from hrl_search_msgs.srv import InjectFault
 from hrl_search_ros.auth import read_key_file, TeamAuth
 from hrl_search_tools.fuzz import fuzz_publishers, RATE_HZ
-from hrl_search_tools.intruder import DETAIL, Intruder
+from hrl_search_tools.intruder import DETAIL, Intruder, log_time
 from hrl_search_tools.mission import Interrupts
 from hrl_search_tools.mission_run import (
     LATCHED, MissionObserver, prepare_policies, stop_all, team_key, team_processes,
@@ -543,12 +545,12 @@ flood is not this phase's subject: see the flood test and docs/reliability.md)."
 
 def intruder_phase(options: argparse.Namespace, building: Building, building_file: str,
                    cache_dir: Path, out: Path, domain: int,
-                   interrupts: Interrupts) -> tuple[int, int, bool, list[str]]:
+                   interrupts: Interrupts) -> tuple[int, dict[str, int], bool, list[str]]:
     """
     Run an intruder without the key beside a team (:mod:`hrl_search_tools.intruder`).
 
-    :return: messages sent, messages the team acted on, whether the control order signed
-        with the key was taken, processes that died.
+    :return: messages sent, messages the team acted on (by clause), whether the control
+        order signed with the key was taken, processes that died.
     """
     run_dir = out / 'intruder'
     run_dir.mkdir(parents=True)
@@ -566,6 +568,7 @@ def intruder_phase(options: argparse.Namespace, building: Building, building_fil
             team.wait_for(lambda: False, INTRUDER_PERIOD_S)
         team.wait_for(lambda: False, 2.0)
         # the control: an order signed with the key, with the intruder's detail, is taken
+        # and its sequence read (the replay count reads sequences)
         robot = building.robot_names[0]
         control_s = time.time()
         state = probe.robot_state(robot)
@@ -575,11 +578,15 @@ def intruder_phase(options: argparse.Namespace, building: Building, building_fil
     finally:
         team.close()
     # Read after the nodes stopped: a log is complete only then.
-    member_logs = {name: log_between(team, name, began, control_s)
+    member_logs = {name: log_between(team, name, -math.inf, control_s)
                    for name in building.robot_names}
-    control_taken = DETAIL in Intruder.taken(log_between(team, robot, control_s, math.inf))
-    accepted = intruder.accepted(probe.orders[seen_orders:], probe.team_states[states:],
-                                 partial(burning, probe), member_logs)
+    control_taken = (DETAIL, intruder.control_sequence) in Intruder.taken(
+        log_between(team, robot, control_s, math.inf))
+    accepted, why = intruder.accepted(probe.orders[seen_orders:],
+                                      probe.team_states[max(0, states - 1):], member_logs, began)
+    (run_dir / 'accepted.txt').write_text(''.join(line + '\n' for line in why))
+    for line in why:
+        progress(f'  intruder acted on: {line}')
     return intruder.sent, accepted, control_taken, died
 
 
@@ -588,12 +595,6 @@ def log_between(team: Team, name: str, start: float, end: float) -> str:
     text = team.by_name[name].log_path.read_text(errors='replace')
     return '\n'.join(line for line in text.splitlines()
                      if start <= log_time(line) < end)
-
-
-def log_time(line: str) -> float:
-    """Return the wall time of an rclpy log line ('[INFO] [1797305722.03]: ...'), or -1."""
-    found = re.match(r'\[\w+\] \[(\d+\.\d+)\]', line)
-    return float(found.group(1)) if found else -1.0
 
 
 def lie(probe: FaultProbe) -> tuple[int, int, int] | None:
@@ -831,9 +832,11 @@ def main(args: list[str] | None = None) -> int:
     cpu, cpu_reason = leader_load(options, next(domains))
     progress(f'leader under 50 members: {cpu} {cpu_reason}')
     intruder_sent = intruder_accepted = control_taken = None
+    accepted_by: dict[str, int] | None = None
     if options.intruder_s > 0 and not interrupts.count:
-        intruder_sent, intruder_accepted, control_taken, died_in_intruder = intruder_phase(
+        intruder_sent, accepted_by, control_taken, died_in_intruder = intruder_phase(
             options, building, building_file, cache_dir, out, next(domains), interrupts)
+        intruder_accepted = sum(accepted_by.values())
         died_in_fuzz += died_in_intruder
         progress(f'intruder: {intruder_sent} sent, {intruder_accepted} acted on, control '
                  f'taken {control_taken}, died {died_in_intruder}')
@@ -850,6 +853,7 @@ def main(args: list[str] | None = None) -> int:
         'heartbeat_gap_max_s': round(gaps[-1], 3) if gaps else None,
         'bad_inputs_sent': sent, 'bad_inputs_dropped': dropped,
         'intruder_sent': intruder_sent, 'intruder_accepted': intruder_accepted,
+        'intruder_accepted_by': accepted_by,
         'intruder_control_taken': control_taken,
         'nodes_died': sum(len(r.nodes_died) for r in runs) + len(died_in_fuzz),
         'leader_cpu_50_members': cpu, 'leader_cpu_reason': cpu_reason,

@@ -362,7 +362,8 @@ class MemberNode(Node):
         self._order_partition = partition
         self._agent.order(partition, standby)
         self.get_logger().info(f'order: {"standby" if standby else "search"} '
-                               f'partition {partition} ({message.detail})')
+                               f'partition {partition} ({message.detail}), '
+                               f'sequence {message.sequence}')
 
     def _on_team_state(self, message: TeamState) -> None:
         try:
