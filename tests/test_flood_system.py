@@ -6,12 +6,18 @@ for member_1 (signed, every heartbeat period of sim time) and two other processe
 ``/member_1/heartbeat``, one with forged heartbeats (well-formed, without the key) and one
 with malformed ones, ``FLOOD_RATE_HZ`` each. The leader must drop the flood (counted) and
 never put member_1 on standby for a lost heartbeat.
+
+A leader stopped (SIGINT) while it reads a flood as fast as two processes can send ends
+cleanly, exit code 0 and no traceback, however often: a signal that raised in the middle of
+rclpy's take (which the heartbeat subscription calls up to a queue's depth per wake) came out
+as "RuntimeError: Unable to convert call argument" (6 of 15 stops, 2026-12-15).
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
 from pathlib import Path
+import random
 import re
 import sys
 import time
@@ -36,6 +42,9 @@ LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
 HEARTBEAT_PERIOD_S = 0.5
 FLOOD_SIM_S = 20.0
 """Sim time under the flood: ten heartbeat timeouts."""
+STOPS = 10
+"""Leaders stopped under a full-speed flood: before the fix 6 of 15 ended with the traceback,
+and one test run of 6 stops in two caught it."""
 FLOOD_RATE_HZ = 500
 """Messages a second from each flooding process: 1,000 a second on the topic, 500 times the
 member's beat rate in wall time. Before the leader read its heartbeat queue dry at each wake
@@ -127,3 +136,25 @@ def test_a_heartbeat_flood_does_not_push_the_real_heartbeats_out(
     gaps = [b - a for a, b in zip(member.sent_s, member.sent_s[1:]) if a > start]
     assert not lost, (lost, sent, drops, max(gaps))
     assert dropped >= sum(sent) / 10, (sent, drops)
+
+
+def test_a_leader_stopped_under_a_flood_ends_cleanly(
+        processes: Processes, tmp_path: Path) -> None:
+    processes.start('clock', [sys.executable, str(SUPPORT / 'clock.py'), '2.0'])
+    floods = [processes.start(f'flood_{kind}', [
+        sys.executable, str(SUPPORT / 'flood.py'), '/member_1/heartbeat', 'member_1', kind, '0'])
+        for kind in ('forged', 'malformed')]
+    rng = random.Random(3)
+    for stop in range(STOPS):
+        leader = processes.start(f'leader_{stop}', [
+            executable('leader_node', 'leader'), '--ros-args', '-p', 'use_sim_time:=true'])
+        deadline = time.monotonic() + 60.0
+        while 'dropped a malformed heartbeat' not in processes.log(leader):
+            assert time.monotonic() < deadline and leader.poll() is None, processes.log(leader)
+            time.sleep(0.1)
+        time.sleep(rng.uniform(0.5, 2.0))  # anywhere in the flood
+        code = processes.stop(leader)
+        log = processes.log(leader)
+        assert code == 0 and 'Traceback' not in log, (stop, code, log[-3000:])
+    for flood in floods:
+        assert flood.poll() is None, processes.log(flood)

@@ -28,6 +28,8 @@ from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
 EXIT_STARTUP_ERROR = 2
+EXIT_INTERRUPTED = 130
+"""A node stopped by a signal before it was up (the shell's code for SIGINT)."""
 SPIN_WAKE_S = 0.2
 
 
@@ -47,15 +49,17 @@ def run_node(make_node: Callable[[], Node], package: str, executable: str, descr
     :param args: the command line; None = ``sys.argv``.
     :param threads: executor threads; above 1 a MultiThreadedExecutor runs the node's
         callback groups in parallel (the member's heartbeat has a group of its own).
-    :return: 0 after a normal shutdown, :data:`EXIT_STARTUP_ERROR` if the node cannot start.
+    :return: 0 after a normal shutdown, :data:`EXIT_STARTUP_ERROR` if the node cannot start,
+        :data:`EXIT_INTERRUPTED` if a signal stopped it while starting.
     """
     argv = sys.argv if args is None else args
     if wants_help(argv):
         print(node_help(package, executable, description, f'{executable}.yaml'))
         return 0
-    # Our own handlers: SIGINT and SIGTERM end the spin with KeyboardInterrupt while the
-    # context is still valid, so the node saves and logs its last words (to /rosout too)
-    # before rclpy shuts down; rclpy's handlers would shut the context down first.
+    # Our own handlers: SIGINT and SIGTERM end the start-up with KeyboardInterrupt, and the
+    # spin below, while the context is still valid, so the node saves and logs its last
+    # words (to /rosout too) before rclpy shuts down; rclpy's handlers would shut the
+    # context down first.
     try:
         rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
     except rclpy_implementation.RCLError as error:  # a --params-file missing or not YAML
@@ -73,15 +77,26 @@ def run_node(make_node: Callable[[], Node], package: str, executable: str, descr
         rclpy.logging.get_logger(executable).fatal(f'cannot start: {error}')
         rclpy.try_shutdown()
         return EXIT_STARTUP_ERROR
+    except KeyboardInterrupt:  # stopped while starting: nothing to save yet
+        rclpy.logging.get_logger(executable).info('stopped while starting')
+        rclpy.try_shutdown()
+        return EXIT_INTERRUPTED
     executor = (MultiThreadedExecutor(num_threads=threads) if threads > 1
                 else SingleThreadedExecutor())
     executor.add_node(node)
+    # While spinning, a signal only asks the loop to end: an exception raised by a Python
+    # handler lands wherever the main thread is, and inside rclpy's C++ (a take converting
+    # a message, which subscribe_draining does many times a wake) pybind11 turns it into
+    # "RuntimeError: Unable to convert call argument" and the node ends with a traceback.
+    stop: list[int] = []
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(signum, lambda signum, frame: stop.append(signum))
     try:
-        while rclpy.ok():
-            # A bounded wait, so our signal handler runs even when nothing arrives (a node on
+        while rclpy.ok() and not stop:
+            # A bounded wait, so the loop sees the signal even when nothing arrives (a node on
             # sim time before /clock has no timer to wake it).
             executor.spin_once(timeout_sec=SPIN_WAKE_S)
-    except (KeyboardInterrupt, ExternalShutdownException):
+    except ExternalShutdownException:
         pass
     finally:
         signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C must not cut the save
