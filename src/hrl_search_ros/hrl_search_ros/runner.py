@@ -21,8 +21,7 @@ from hrl_search_ros.auth import KeyFileError, read_key_file, TeamAuth
 from hrl_search_ros.node_help import node_help, wants_help
 import rclpy
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
-from rclpy.executors import (
-    ExternalShutdownException, MultiThreadedExecutor, SingleThreadedExecutor)
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.impl.implementation_singleton import rclpy_implementation
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
@@ -38,7 +37,7 @@ class StartupError(Exception):
 
 
 def run_node(make_node: Callable[[], Node], package: str, executable: str, description: str,
-             args: list[str] | None = None, threads: int = 1) -> int:
+             args: list[str] | None = None) -> int:
     """
     Run one node until Ctrl-C or shutdown; return the process exit code.
 
@@ -47,8 +46,6 @@ def run_node(make_node: Callable[[], Node], package: str, executable: str, descr
     :param executable: its executable name, for ``--help`` and error lines.
     :param description: what it does (the class docstring), for ``--help``.
     :param args: the command line; None = ``sys.argv``.
-    :param threads: executor threads; above 1 a MultiThreadedExecutor runs the node's
-        callback groups in parallel (the member's heartbeat has a group of its own).
     :return: 0 after a normal shutdown, :data:`EXIT_STARTUP_ERROR` if the node cannot start,
         :data:`EXIT_INTERRUPTED` if a signal stopped it while starting.
     """
@@ -81,8 +78,9 @@ def run_node(make_node: Callable[[], Node], package: str, executable: str, descr
         rclpy.logging.get_logger(executable).info('stopped while starting')
         rclpy.try_shutdown()
         return EXIT_INTERRUPTED
-    executor = (MultiThreadedExecutor(num_threads=threads) if threads > 1
-                else SingleThreadedExecutor())
+    # One thread: a node that needs work beside its executor's has a thread of its own
+    # (the member's heartbeat, hrl_search_ros.heartbeat_thread).
+    executor = SingleThreadedExecutor()
     executor.add_node(node)
     # While spinning, a signal only asks the loop to end: an exception raised by a Python
     # handler lands wherever the main thread is, and inside rclpy's C++ (a take converting
