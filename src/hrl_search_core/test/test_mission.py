@@ -2,7 +2,7 @@
 
 from hrl_search_core.building import Building, load_building, parse_building
 from hrl_search_core.learners import EpsilonSchedule, LearnerConfig, QLearner
-from hrl_search_core.mission.runner import MissionConfig, run_mission
+from hrl_search_core.mission.runner import Mission, MissionConfig, run_mission
 from hrl_search_core.mission.sensor_model import CLASSES, SensorModel
 from hrl_search_core.mission.team_policies import (
     GreedyLeader, OverlayLearner, prepare, Tables)
@@ -143,3 +143,38 @@ def test_a_larger_team_runs_on_a_new_building() -> None:
     assert all(r.survivors_total == 3 for r in results)
     found = {e[2].split()[0] for r in results for e in r.events if e[1] == 'found'}
     assert len(found) > 3, 'survivors drawn per seed, not the three of the file'
+
+
+PAIR = """
+name: pair
+grid: |
+  1.1 1.2 1.3
+hazards: [[1, 3]]
+survivors: [[1, 3]]
+robots:
+  - {name: member_1, start: [1, 1]}
+  - {name: member_2, start: [1, 2]}
+fire_spread_per_step: 0.0
+"""
+
+
+@pytest.mark.parametrize('name, shares', [('mdp', True), ('greedy', False)])
+def test_members_hear_each_others_reports_at_the_next_frame(name: str, shares: bool) -> None:
+    pair = parse_building(PAIR, 'pair.yaml')
+    mission = Mission(pair, 0, prepare(name, Tables(pair, None)), perfect_sensor(),
+                      MissionConfig())
+    assert mission.advance() and mission.now_s == 1.0, 'the first decision'
+    # 0.0 s: each member's frame of its start block; 0.5 s: each hears the other's.
+    member_1, member_2 = mission.agents['member_1'], mission.agents['member_2']
+    assert member_1.state.block_status == ((1, 1, 0) if shares else (1, 0, 0))
+    assert member_2.state.block_status == ((1, 1, 0) if shares else (0, 1, 0))
+
+
+def test_a_member_steps_only_when_a_step_is_due(tiny: Building) -> None:
+    # A Stay of 1 s: the frame at 0.5 s is not a step, and nothing is sent for it; the
+    # leader's order at 0.5 s ends the Stay, so the 1.0 s frame moves as before.
+    policy = prepare('greedy', Tables(tiny, None), stay_period_s=1.0)
+    result = run_mission(tiny, 0, policy, perfect_sensor())
+    assert result.events == [(0.5, 'order', 'member_1: partition 1 (rule-initial)'),
+                             (9.0, 'found', '1.2 by member_1')]
+    assert result.energy_used == pytest.approx(2 * 0.002 + 0.01), 'two Stays, one move'

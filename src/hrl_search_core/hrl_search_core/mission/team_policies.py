@@ -24,8 +24,14 @@ A :class:`TeamPolicy` makes, per mission, one leader (anything with the
   MDP from its solution (the live ``q_learning`` leader's settings with the rule
   changed), members learning online with eq. (7) from the member MDP's Q, exploring
   with the live epsilon.
-- ``proposed``: eq. (8): the live default (``q_learning`` leader, trained with eq. (8);
-  members learning online with eq. (8)).
+- ``proposed``: eq. (8): the live default (``q_learning`` leader, trained with eq. (8),
+  giving no order whose learned advantage is within its training's measured noise,
+  ``leader_policy``; members learning online with eq. (8)).
+
+The members of ``mdp``, ``q_learning`` and ``proposed`` are the live team's: they remember
+fire and hear their companions' block reports (``MemberAgent(shares_reports=True)``, the
+team's extension, ``docs/team.md``); the baselines' members keep the paper's knowledge,
+their own frames of the partition they are in, as issue 10 defined them.
 
 Members learn within a mission only: every mission starts from the same tables (a
 mission is a pure function of building, seed and policy); the online updates go to a
@@ -51,10 +57,11 @@ from hrl_search_core.leader_policy import LeaderPolicy
 from hrl_search_core.learners import (
     EpsilonSchedule, LearnerConfig, q_learning_update, train_batch, value_update)
 from hrl_search_core.member import MemberMDP
-from hrl_search_core.member_agent import DEFAULT_KNOWLEDGE_TTL_S, MemberAgent
+from hrl_search_core.member_agent import (
+    DEFAULT_KNOWLEDGE_TTL_S, DEFAULT_STAY_PERIOD_S, MemberAgent)
 from hrl_search_core.member_health import HealthConfig, HealthMonitor
 from hrl_search_core.policy_cache import (
-    CACHE_REVISION, cached_array, LEADER_LEARNING_RATE, leader_q,
+    CACHE_REVISION, cached_array, LEADER_LEARNING_RATE, leader_policy,
     LEADER_TRAINING_ENVS, LEADER_TRAINING_STEPS, member_values)
 from hrl_search_core.solvers import DEFAULT_GAMMA, value_iteration
 from hrl_search_core.team import Order, Team
@@ -312,14 +319,16 @@ class Tables:
         return self._member
 
 
-def prepare(name: str, tables: Tables,
-            knowledge_ttl_s: float = DEFAULT_KNOWLEDGE_TTL_S) -> TeamPolicy:
+def prepare(name: str, tables: Tables, knowledge_ttl_s: float = DEFAULT_KNOWLEDGE_TTL_S,
+            stay_period_s: float = DEFAULT_STAY_PERIOD_S) -> TeamPolicy:
     """
     Solve or load what a team policy needs; return its mission factories.
 
     :param name: one of :data:`POLICIES`.
     :param tables: the building's shared tables (and cache folder).
     :param knowledge_ttl_s: members' block knowledge lifetime [s, sim time].
+    :param stay_period_s: how long a member's Stay lasts [s, sim time] (member.yaml
+        ``stay_period``).
     :raises ValueError: for an unknown name.
     :raises LeaderModelTooLarge: for a policy with a leader model (every one but
         ``greedy``) on a building whose exact leader MDP is too large.
@@ -331,8 +340,11 @@ def prepare(name: str, tables: Tables,
 
     def agent(kind: type[MemberAgent], learner: object, robot: Robot,
               rng: np.random.Generator) -> MemberAgent:
+        # The baselines keep the paper's member knowledge (their own frames of the current
+        # partition); the planned and learned teams remember and share fire (member_agent).
         return kind(mdp, robot.start, learner, HealthMonitor(HealthConfig()), rng,  # type: ignore
-                    knowledge_ttl_s=knowledge_ttl_s)
+                    knowledge_ttl_s=knowledge_ttl_s, stay_period_s=stay_period_s,
+                    shares_reports=kind not in (RandomMember, GreedyMember))
 
     make_leader: MakeLeader
     make_member: MakeMember
@@ -357,15 +369,16 @@ def prepare(name: str, tables: Tables,
         leader_mdp = tables.leader_mdp
         q, values = tables.member()
         if name == 'mdp':
-            leader_table = leader_q(leader_mdp, 'mdp', cache_dir=cache)[0]
+            live = leader_policy(leader_mdp, 'mdp', DWELL_S, cache_dir=cache)[0]
             frozen = FrozenLearner(q)
 
             def make_member(robot: Robot, rng: np.random.Generator) -> MemberAgent:
                 return agent(MemberAgent, frozen, robot, rng)
         else:
             rule = 'eq7' if name == 'q_learning' else 'eq8'
-            leader_table = (_eq7_leader_q(leader_mdp, cache) if rule == 'eq7'
-                            else leader_q(leader_mdp, 'q_learning', cache_dir=cache)[0])
+            live = (LeaderPolicy(leader_mdp, _eq7_leader_q(leader_mdp, cache), DWELL_S)
+                    if rule == 'eq7'
+                    else leader_policy(leader_mdp, 'q_learning', DWELL_S, cache_dir=cache)[0])
             config = LearnerConfig(alpha=MEMBER_ALPHA, gamma=DEFAULT_GAMMA, rule=rule,
                                    epsilon=EpsilonSchedule(start=0.0, decay_steps=0,
                                                            end=MEMBER_EPSILON))
@@ -375,6 +388,6 @@ def prepare(name: str, tables: Tables,
                 return agent(MemberAgent, learner, robot, rng)
 
         def make_leader(rng: np.random.Generator) -> Leader:
-            return LeaderPolicy(leader_mdp, leader_table, DWELL_S)
+            return live.fresh()
 
     return TeamPolicy(name, make_leader, make_member, time.perf_counter() - start)
