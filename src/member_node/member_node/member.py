@@ -358,7 +358,8 @@ class MemberNode(Node):
         self._order_partition = partition
         self._agent.order(partition, standby)
         self.get_logger().info(f'order: {"standby" if standby else "search"} '
-                               f'partition {partition} ({message.detail})')
+                               f'partition {partition} ({message.detail}), '
+                               f'sequence {message.sequence}')
 
     def _on_companion_report(self, robot: str, message: BlockStatus) -> None:
         sent = (message.sequence, time_to_seconds(message.header.stamp))
