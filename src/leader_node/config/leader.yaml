@@ -5,7 +5,7 @@
     use_sim_time: true        # follow the sim's /clock
     building_file: ""         # building YAML shared by sim, leader and members; "" = embedded paper building (read-only)
     heartbeat_timeout: 2.0    # a member not heard for this long is failed and put on standby [s, sim time] (writable at run time)
-    heartbeat_period: 0.5     # members' heartbeat period; the leader checks for silent members this often [s, sim time] (writable at run time)
+    heartbeat_period: 0.5     # members' heartbeat period; the leader checks for silent members 4 times as often [s, sim time] (writable at run time)
     team_state_period: 1.0    # period of /leader/team_state [s, sim time] (writable at run time)
     decision_period: 1.0      # period of the leader policy's decisions [s, sim time] (writable at run time)
     policy_dwell: 10.0        # a robot keeps a policy order at least this long [s, sim time]

@@ -50,11 +50,17 @@ NO_POLICY = 'none'
 """The ``policy`` value that switches decisions off (the rules still run)."""
 
 
+CHECKS_PER_HEARTBEAT = 4
+"""Silence checks per heartbeat period. A silent robot is failed at most a quarter period
+after its timeout, so one whose last beat left just after its fault (a destroyed robot beats
+until it hears so) is still failed within the timeout plus one period (issue 12)."""
+
+
 class LeaderNode(Node):
     """
     Track the members' heartbeats and reports, order standby and reassignments.
 
-    Every ``heartbeat_period`` the leader fails silent members (``a_i = 0``, standby); a
+    Four times a ``heartbeat_period`` the leader fails silent members (``a_i = 0``, standby); a
     fault or low fuel in a heartbeat means standby, a robot heard again is working (the
     paper's rules). Every ``decision_period`` it takes the action its leader policy picks on
     its MDP state ``{A, B, C, G, Sb}`` (eq. 1-3 with the goal-cover term of
@@ -82,7 +88,8 @@ class LeaderNode(Node):
         check_period = self.declare_parameter(
             'heartbeat_period', 0.5, _seconds(
                 0.01, 60.0, "Members' heartbeat period; the leader checks for silent "
-                'members this often [s, sim time]', read_only=False)).value
+                f'members {CHECKS_PER_HEARTBEAT} times as often [s, sim time]',
+                read_only=False)).value
         state_period = self.declare_parameter(
             'team_state_period', 1.0, _seconds(
                 0.05, 60.0, 'Period of the team state [s, sim time]', read_only=False)).value
@@ -158,12 +165,14 @@ class LeaderNode(Node):
         # Silence is judged after the heartbeats waiting beside the due timer are taken: a
         # leader that was itself delayed must not fail a robot whose beats came in time.
         self._check_soon = AfterPending(self, self._on_check)
-        self._check_timer = self.create_timer(check_period, self._check_soon)
+        self._check_timer = self.create_timer(check_period / CHECKS_PER_HEARTBEAT,
+                                              self._check_soon)
         self._state_timer = self.create_timer(state_period, self._publish_team_state)
         self._decision_timer = self.create_timer(decision_period, self._on_decide)
         self._live = LiveParameters(self, {
             'heartbeat_timeout': self._set_timeout,
-            'heartbeat_period': partial(self._retime, '_check_timer', self._check_soon),
+            'heartbeat_period': lambda period: self._retime(
+                '_check_timer', self._check_soon, period / CHECKS_PER_HEARTBEAT),
             'team_state_period': partial(self._retime, '_state_timer',
                                          self._publish_team_state),
             'decision_period': partial(self._retime, '_decision_timer', self._on_decide),
