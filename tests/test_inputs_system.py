@@ -21,7 +21,7 @@ from builtin_interfaces.msg import Time
 from harness import executable, Processes, ROOT
 from hrl_search_msgs.msg import (
     Assignment, BlockStatus, Heartbeat, MoveCommand, RobotState, TeamState)
-from leader_node.leader import LeaderNode
+from leader_node.leader import CHECKS_PER_HEARTBEAT, LeaderNode
 from rcl_interfaces.srv import GetParameters, SetParameters
 import pytest
 import rclpy
@@ -302,7 +302,10 @@ def test_run_time_parameters_are_checked_and_applied_over_the_service(
         assert not ok
         [(ok, reason)] = set_parameters(spin, '/leader', policy='mdp')
         assert not ok and 'read-only' in reason, reason
-        assert leader._check_timer.timer_period_ns == 500_000_000  # unchanged
+        # unchanged: the silence check runs CHECKS_PER_HEARTBEAT times a 0.5 s period
+        assert leader._check_timer.timer_period_ns == 500_000_000 // CHECKS_PER_HEARTBEAT
+        assert set_parameters(spin, '/leader', heartbeat_period=0.4) == [(True, '')]
+        assert leader._check_timer.timer_period_ns == 400_000_000 // CHECKS_PER_HEARTBEAT
 
         assert wait_for_log(processes, member, 'ready in block'), processes.log(member)
         assert set_parameters(spin, '/member_1/member', min_confidence=0.9, epsilon=0.2) == [
