@@ -116,14 +116,26 @@ class MissionLog:
 
     pending: list[tuple[BlockId, int, bool]] = field(default_factory=list)
     """Reports heard before the first truth, scored when it arrives."""
+    events: list[tuple[float, str]] = field(default_factory=list)
+    """(sim time, what happened): arrivals, fire, losses, finds and orders, as heard."""
+
+    def _event(self, sim_time_s: float, text: str) -> None:
+        self.events.append((round(sim_time_s, 2), text))
 
     def on_truth(self, truth: Truth) -> None:
-        """Record the latest truth and extend each robot's track."""
-        self.truth = truth
+        """Record the latest truth, extend each robot's track, note what changed."""
+        before, self.truth = self.truth, truth
         for name, block in truth.positions.items():
             track = self.tracks.setdefault(name, [])
             if not track or track[-1] != block:
                 track.append(block)
+                self._event(truth.sim_time_s, f'{name} in block {block[0]}.{block[1]}')
+        for block, status in truth.block_status.items():
+            if status == HAZARDOUS and (before is None or before.block_status.get(block) != status):
+                self._event(truth.sim_time_s, f'fire in block {block[0]}.{block[1]}')
+        for name, alive in truth.alive.items():
+            if not alive and (before is None or before.alive.get(name, True)):
+                self._event(truth.sim_time_s, f'{name} destroyed')
         pending, self.pending = self.pending, []
         for report in pending:
             self.on_report(*report)
@@ -140,8 +152,9 @@ class MissionLog:
         self.frames_classified += 1
         if self.truth.block_status.get(block) == status:
             self.frames_correct += 1
-        if survivor_seen and block in self.truth.survivors:
+        if survivor_seen and block in self.truth.survivors and block not in self.found:
             self.found.add(block)
+            self._event(self.truth.sim_time_s, f'survivor found in block {block[0]}.{block[1]}')
 
     def on_order(self, robot: str, sim_time_s: float, source: str, detail: str,
                  standby: bool, partition: int) -> None:
@@ -156,6 +169,8 @@ class MissionLog:
             return
         self.orders[source] += 1
         reason = f'{source}: {detail}'
+        self._event(sim_time_s, f'order {robot} ' + (
+            'standby' if standby else f'partition {partition}') + f' ({source})')
         if standby:
             self.standby.add(robot)
             self.standby_events.append(OrderEvent(robot, round(sim_time_s, 2), reason))
@@ -204,6 +219,10 @@ class MissionLog:
             return 'all robots lost'
         return None
 
+    def event_lines(self) -> list[str]:
+        """Return the events in sim-time order, one ``<sim time> s: <what>`` string each."""
+        return [f'{t:.2f} s: {text}' for t, text in sorted(self.events, key=lambda e: e[0])]
+
     def summary(self, exit_reason: str, wall_time_s: float, map_png: str) -> dict[str, Any]:
         """Return the mission's summary, the demo's JSON line."""
         truth = self.truth
@@ -225,5 +244,6 @@ class MissionLog:
                                         if self.frames_classified else None),
             'exit_reason': exit_reason,
             'dropped_messages': dict(sorted(self.dropped.items())),
+            'events': self.event_lines(),
             'map_png': map_png,
         }
