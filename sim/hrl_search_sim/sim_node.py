@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 from functools import partial
+import heapq
 import time
 
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import PoseStamped
 from hrl_search_core.building import Building
+from hrl_search_core.inbox import INPUT_DELAY_S
 from hrl_search_core.vocabulary import Move
 from hrl_search_msgs.msg import GroundTruth, MoveCommand
 from hrl_search_msgs.srv import InjectFault
@@ -17,7 +19,7 @@ from hrl_search_ros.diagnostics import (
 from hrl_search_ros.live_parameters import LiveParameters
 from hrl_search_ros.qos import CAMERA, CLOCK, COMMANDS, LATCHED, LATEST
 from hrl_search_ros.runner import building_from_parameter, run_node
-from hrl_search_ros.stamps import seconds_to_time
+from hrl_search_ros.stamps import seconds_to_time, time_to_seconds
 from hrl_search_ros.validation import DropCounter, MalformedMessage
 from hrl_search_sim.conversions import (
     battery_to_msg, image_to_msg, parse_move, pose_msg, truth_to_msg)
@@ -64,7 +66,10 @@ class SimNode(Node):
 
     The cameras run on their own period, answered or not (a member steps once per block);
     a robot on its way between blocks sends no frames and arrives ``move_duration`` after
-    its move command: its pose then jumps to the new block's centre.
+    its move command starts: its pose then jumps to the new block's centre. A command
+    starts ``command_delay`` after its stamp (the frame it answers), or when it comes if
+    that is later: the robots' reaction time is fixed, not the team's delivery time, so a
+    seed's run repeats on a loaded machine (``hrl_search_core.inbox``).
     """
 
     def __init__(self) -> None:
@@ -105,6 +110,10 @@ class SimNode(Node):
         self._pose_period_s = declare('pose_period', 0.5, _float(
             0.01, 60.0, "Sim time between two reports of each robot's pose (one more at "
             'each arrival) [s]', read_only=False)).value
+        self._command_delay_s = declare('command_delay', INPUT_DELAY_S, _float(
+            0.0, 10.0, 'A move command starts this long after its stamp (the frame it '
+            'answers), or when it comes if later: a fixed reaction time, so that a '
+            "seed's run repeats [s, sim time]", read_only=False)).value
         self._clock_subscribers = declare('wait_for_clock_subscribers', 0, _int(
             0, 10_000, 'Hold sim time at 0 until this many subscriptions have matched '
             f'/clock, at most {CLOCK_WAIT_LIMIT_S:.0f} s of wall time; 0 = run at once')).value
@@ -119,6 +128,11 @@ class SimNode(Node):
         self._moves = dict.fromkeys(self._names, 0)
         self._in_transit: dict[str, tuple[float, Move]] = {}
         """Robot -> (sim time it arrives, the move it is making)."""
+        self._commands: list[tuple[float, int, str, Move]] = []
+        """Heap of commands waiting to start: (start sim time, arrival count, robot, move)."""
+        self._commands_in = 0
+        self._commands_late = 0
+        """Commands that came after their start time (started when they came)."""
         self._truth_dirty = True
         self.dropped = DropCounter(self.get_logger())
         self._frames = RateMeter()
@@ -148,7 +162,7 @@ class SimNode(Node):
             name: partial(setattr, self, attribute) for name, attribute in (
                 ('real_time_factor', '_real_time_factor'), ('camera_period', '_camera_period_s'),
                 ('battery_period', '_battery_period_s'), ('move_duration', '_move_duration_s'),
-                ('pose_period', '_pose_period_s'))})
+                ('pose_period', '_pose_period_s'), ('command_delay', '_command_delay_s'))})
         # The sim makes sim time, so its own timer runs on the steady wall clock.
         self._tick_timer = self.create_timer(
             self._tick_s, self._on_tick, clock=Clock(clock_type=ClockType.STEADY_TIME))
@@ -183,6 +197,7 @@ class SimNode(Node):
         stamp = self._stamp()
         self._clock_pub.publish(ClockMsg(clock=stamp))
         self._arrive()
+        self._start_commands()
         if self._sim_time_s >= self._next_pose_s:
             self._next_pose_s += self._pose_period_s
             for name in self._names:
@@ -248,6 +263,19 @@ class SimNode(Node):
         except MalformedMessage as error:
             self.dropped.drop('cmd_move', error, robot)
             return
+        start_s = time_to_seconds(message.header.stamp) + self._command_delay_s
+        if start_s < self._sim_time_s:
+            self._commands_late += 1
+        heapq.heappush(self._commands, (max(start_s, self._sim_time_s), self._commands_in,
+                                        robot, move))
+        self._commands_in += 1
+
+    def _start_commands(self) -> None:
+        while self._commands and self._commands[0][0] <= self._sim_time_s:
+            _, _, robot, move = heapq.heappop(self._commands)
+            self._start(robot, move)
+
+    def _start(self, robot: str, move: Move) -> None:
         if not self._world.model.sees(robot) or robot in self._in_transit:
             return  # a hung robot executes nothing; one on its way finishes its move first
         self._moves[robot] += 1
@@ -263,6 +291,7 @@ class SimNode(Node):
                       f'sim time {self._sim_time_s:.1f} s',
                       rate_value('frames sent /s', self._frames.rate(self._sim_time_s))
                       + [('frames sent', str(self._frames.total)),
+                         ('commands late', str(self._commands_late)),
                          ('sim time', f'{self._sim_time_s:.2f} s')]
                       + drop_values(self.dropped.counts))
 

@@ -16,6 +16,9 @@ from hrl_search_core.vocabulary import BlockStatus
 from hrl_search_msgs.msg import BlockStatus as BlockStatusMsg
 from hrl_search_ros.validation import check_stamp, MalformedMessage
 
+BlockReport = tuple[BlockId, BlockStatus, float, bool]
+"""A checked block report: (block, status, confidence, survivor_seen)."""
+
 
 def check_robot(name: str, topic_robot: str) -> None:
     """Refuse a message that names another robot than the one whose topic it came on."""
@@ -34,7 +37,7 @@ def check_position(building: Building, partition: int, block: int) -> BlockId | 
 
 
 def parse_block_status(message: BlockStatusMsg, building: Building, topic_robot: str,
-                       now_s: float) -> tuple[BlockId, BlockStatus, float, bool]:
+                       now_s: float) -> BlockReport:
     """
     Check a block report and return (block, status, confidence, survivor_seen).
 

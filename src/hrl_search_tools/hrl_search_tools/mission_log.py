@@ -220,8 +220,8 @@ class MissionLog:
         return None
 
     def event_lines(self) -> list[str]:
-        """Return the events in sim-time order, one ``<sim time> s: <what>`` string each."""
-        return [f'{t:.2f} s: {text}' for t, text in sorted(self.events, key=lambda e: e[0])]
+        """Return the events in sim-time order (then by text), one ``<sim time> s: <what>`` string each."""
+        return [f'{t:.2f} s: {text}' for t, text in sorted(self.events)]
 
     def summary(self, exit_reason: str, wall_time_s: float, map_png: str) -> dict[str, Any]:
         """Return the mission's summary, the demo's JSON line."""

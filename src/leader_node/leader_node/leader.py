@@ -5,10 +5,12 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import replace
 from functools import partial
+import math
 from pathlib import Path
 
 from diagnostic_msgs.msg import DiagnosticStatus
 from hrl_search_core.building import Building
+from hrl_search_core.inbox import Inbox
 from hrl_search_core.leader import LeaderModelTooLarge
 from hrl_search_core.leader_extension import team_leader_mdp
 from hrl_search_core.leader_policy import LeaderPolicy
@@ -18,7 +20,7 @@ from hrl_search_core.team import Order, order_source, Team, TeamConfig
 from hrl_search_msgs.msg import Assignment, BlockStatus, Heartbeat, TeamState
 from hrl_search_ros.after_pending import AfterPending
 from hrl_search_ros.auth import ReplayGuard
-from hrl_search_ros.block_reports import parse_block_status
+from hrl_search_ros.block_reports import BlockReport, parse_block_status
 from hrl_search_ros.diagnostics import (
     Diagnostics, drop_values, heartbeat_values, status)
 from hrl_search_ros.live_parameters import below, LiveParameters
@@ -64,7 +66,9 @@ class LeaderNode(Node):
     fault or low fuel in a heartbeat means standby, a robot heard again is working (the
     paper's rules). Every ``decision_period`` it takes the action its leader policy picks on
     its MDP state ``{A, B, C, G, Sb}`` (eq. 1-3 with the goal-cover term of
-    ``hrl_search_core.leader_extension``): every other order is the policy's, and each
+    ``hrl_search_core.leader_extension``), on the block reports stamped at least 0.25 s
+    before the period's due time, whenever they came (``hrl_search_core.inbox``: so a
+    seed's mission repeats): every other order is the policy's, and each
     order names its source (policy or which rule). Robot topics are relative to the
     leader's namespace: orders go out on ``<robot>/assignment`` (latched), the team state
     on ``~/team_state`` and, for each member, ``<robot>/team_state``; its picture as RViz
@@ -168,6 +172,9 @@ class LeaderNode(Node):
         self._check_timer = self.create_timer(check_period / CHECKS_PER_HEARTBEAT,
                                               self._check_soon)
         self._state_timer = self.create_timer(state_period, self._publish_team_state)
+        self._decision_period_s = decision_period
+        self._reports: Inbox[BlockReport] = Inbox()
+        """Block reports, folded into B and G at the decision their stamp is due for."""
         self._decision_timer = self.create_timer(decision_period, self._on_decide)
         self._live = LiveParameters(self, {
             'heartbeat_timeout': self._set_timeout,
@@ -175,7 +182,7 @@ class LeaderNode(Node):
                 '_check_timer', self._check_soon, period / CHECKS_PER_HEARTBEAT),
             'team_state_period': partial(self._retime, '_state_timer',
                                          self._publish_team_state),
-            'decision_period': partial(self._retime, '_decision_timer', self._on_decide),
+            'decision_period': self._set_decision_period,
         }, (below('heartbeat_period', 'heartbeat_timeout'),))
         self.get_logger().info(
             f'leading {len(self._building.robots)} robots in building '
@@ -186,6 +193,10 @@ class LeaderNode(Node):
     def _set_timeout(self, timeout: float) -> None:
         self._timeout_s = timeout
         self._team.config = replace(self._team.config, heartbeat_timeout_s=timeout)
+
+    def _set_decision_period(self, period: float) -> None:
+        self._decision_period_s = period
+        self._retime('_decision_timer', self._on_decide, period)
 
     def _retime(self, attribute: str, callback: Callable[[], None], period: float) -> None:
         """Replace the timer in ``attribute`` with one of the new period."""
@@ -264,8 +275,7 @@ class LeaderNode(Node):
             self.dropped.drop('block_status', error, robot)
             return
         self._report_guard.accept(robot, *sent)
-        if self._team.block_report(*report):
-            self._publish_team_state()
+        self._reports.put(sent[1], (robot, sent[0]), report)
 
     def _on_check(self) -> None:
         now_s = self._now_s()
@@ -274,13 +284,21 @@ class LeaderNode(Node):
         self._send(self._team.check_timeouts(now_s))
 
     def _on_decide(self) -> None:
+        now_s = self._now_s()
+        if now_s is None:
+            return
+        # The period's due time, not the clock when the timer ran: the decision uses the
+        # reports stamped up to the inbox's delay before it, however late this runs.
+        due_s = math.floor(now_s / self._decision_period_s + 1e-9) * self._decision_period_s
+        changed = [self._team.block_report(*report) for report in self._reports.take(due_s)]
+        if any(changed):
+            self._publish_team_state()
         if self._policy is None:
             return  # policy:=none: the rules alone
-        now_s = self._now_s()
-        if now_s is None or not self._settled(now_s) or all(
+        if not self._settled(now_s) or all(
                 robot.last_heard_s is None for robot in self._team.robots.values()):
             return  # nobody to lead yet, or the team is still being rebuilt
-        action, orders = self._policy.decide(self._team, now_s)
+        action, orders = self._policy.decide(self._team, due_s)
         self._last_action = action + 1
         self._send(orders)
 
@@ -319,12 +337,16 @@ class LeaderNode(Node):
             {name: robot.last_heard_s for name, robot in self._team.robots.items()},
             self._timeout_s)
         return status(f'{self.get_fully_qualified_name()}: team', 'leader', level, text,
-                      values + drop_values(self.dropped.counts))
+                      values + [('reports late', str(self._reports.late))]
+                      + drop_values(self.dropped.counts))
 
     def destroy_node(self) -> None:
         """Log what was dropped, then destroy the node."""
         if self.dropped.total:
             self.get_logger().info(self.dropped.summary())
+        if self._reports.late:
+            self.get_logger().info(f'{self._reports.late} block reports came after the decision '
+                                   'that should have used them (a run that may not repeat)')
         super().destroy_node()
 
 

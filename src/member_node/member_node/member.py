@@ -7,6 +7,7 @@ callbacks read best together.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import replace
 from functools import partial
 from pathlib import Path
@@ -15,6 +16,7 @@ from typing import TypeVar
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import PoseStamped
+from hrl_search_core.inbox import Inbox
 from hrl_search_core.learners import EpsilonSchedule, LearnerConfig, RULES
 from hrl_search_core.member import MemberMDP
 from hrl_search_core.member_agent import (
@@ -86,7 +88,10 @@ class MemberNode(Node):
     put and keeps its heartbeat; a robot told it is destroyed (``destroyed``, a
     ``std_msgs/Bool``, true) falls silent; its battery's ``present`` flag is not read. It
     hears its companions' block reports (``<robot>/block_status`` beside its namespace, at
-    ``min_confidence`` or above): fire one robot saw, every robot avoids. The
+    ``min_confidence`` or above): fire one robot saw, every robot avoids. Orders, team
+    states, companions' reports and battery readings are used by their stamps
+    (``hrl_search_core.inbox``): a step on a frame uses those stamped at least 0.25 s before
+    it, whenever they came, so a seed's mission repeats. The
     heartbeat has a node, clock and thread of its own (``<node>_heartbeat``), so the
     robot's work never delays it; the Q-table is saved as the rows the robot changed,
     written by a thread.
@@ -183,6 +188,10 @@ class MemberNode(Node):
             min_confidence, knowledge_ttl, stay_period, move_timeout)
         self._order_partition = 0
         """The partition of the leader's last order (also of a standby order); 0 = none."""
+        self._order_standby = True
+        """True until the first order, and while the last order is standby (as heartbeats say)."""
+        self._inputs: Inbox[Callable[[], None]] = Inbox()
+        """News for the agent, used at the step its stamp is due for (class docstring)."""
         self._destroyed = False
         self._sequence = 0
         self._report_sequence = 0
@@ -278,17 +287,25 @@ class MemberNode(Node):
         field = error.field if isinstance(error, MalformedMessage) else 'value'
         self.dropped.drop(what, MalformedMessage(field, str(error)))
 
+    def _catch_up(self, frame: Image) -> float:
+        """Give the agent the news due for a step on ``frame``; return the frame's stamp [s]."""
+        stamp_s = time_to_seconds(frame.header.stamp)
+        for news in self._inputs.take(stamp_s):
+            news()
+        return stamp_s
+
     def _on_image(self, message: Image) -> None:
         if self._destroyed:
             return
-        now_s = self._now_s()
-        self._frames.tick(now_s)
-        self._health.camera_alive(now_s)
-        if not self._agent.due(now_s):
+        self._frames.tick(self._now_s())
+        # The frame's stamp, not the clock when it came: the step is the same on any machine.
+        stamp_s = self._catch_up(message)
+        self._health.camera_alive(stamp_s)
+        if not self._agent.due(stamp_s):
             # Not classified: one step per block, however fast the camera (the class docstring).
             self._held = message if self._agent.target is not None else None
             return
-        self._step(message, now_s)
+        self._step(message, stamp_s)
 
     def _step(self, message: Image, now_s: float) -> None:
         self._held = None
@@ -323,12 +340,13 @@ class MemberNode(Node):
         except MalformedMessage as error:
             self.dropped.drop('pose', error)
             return
-        if block is None or not self._agent.located(block):
+        held = self._held
+        if block is None or not self._agent.located(block) or held is None or time_to_seconds(
+                held.header.stamp) < time_to_seconds(message.header.stamp):
             return
-        held, now_s = self._held, self._now_s()
-        if held is not None and self._agent.due(now_s) and time_to_seconds(
-                held.header.stamp) >= time_to_seconds(message.header.stamp):
-            self._step(held, now_s)  # the frame of the arrival came before its pose
+        stamp_s = self._catch_up(held)
+        if self._agent.due(stamp_s):
+            self._step(held, stamp_s)  # the frame of the arrival came before its pose
 
     def _on_battery(self, message: BatteryState) -> None:
         try:
@@ -336,7 +354,8 @@ class MemberNode(Node):
         except MalformedMessage as error:
             self.dropped.drop('battery', error)
             return
-        self._agent.battery(reading.percentage)
+        self._inputs.put(time_to_seconds(message.header.stamp), (3, '', 0),
+                         partial(self._agent.battery, reading.percentage))
 
     def _on_destroyed(self, message: Bool) -> None:
         if message.data and not self._destroyed:
@@ -355,8 +374,8 @@ class MemberNode(Node):
             self.dropped.drop('assignment', error)
             return
         self._order_guard.accept('leader', *sent)
-        self._order_partition = partition
-        self._agent.order(partition, standby)
+        self._order_partition, self._order_standby = partition, standby
+        self._inputs.put(sent[1], (0, '', sent[0]), partial(self._agent.order, partition, standby))
         self.get_logger().info(f'order: {"standby" if standby else "search"} '
                                f'partition {partition} ({message.detail}), '
                                f'sequence {message.sequence}')
@@ -374,7 +393,8 @@ class MemberNode(Node):
             return
         self._report_guard.accept(robot, *sent)
         if confidence >= self._agent.min_confidence:
-            self._agent.heard(block, status, sent[1])
+            self._inputs.put(sent[1], (2, robot, sent[0]),
+                             partial(self._agent.heard, block, status, sent[1]))
 
     def _on_team_state(self, message: TeamState) -> None:
         try:
@@ -382,7 +402,8 @@ class MemberNode(Node):
         except MalformedMessage as error:
             self.dropped.drop('team_state', error)
             return
-        self._agent.team(companions)
+        self._inputs.put(time_to_seconds(message.header.stamp), (1, '', 0),
+                         partial(self._agent.team, companions))
 
     def _beat(self, now: RosTime) -> Heartbeat | None:
         # On the heartbeat's thread: it only reads the robot's state (each read is atomic).
@@ -395,7 +416,7 @@ class MemberNode(Node):
             sequence=self._sequence, health=int(report.health), energy=report.energy,
             fault=int(report.fault), partition=position[0], block=position[1],
             assigned_partition=self._order_partition,
-            mode=Heartbeat.MODE_STANDBY if self._agent.standby else Heartbeat.MODE_ACTIVE))
+            mode=Heartbeat.MODE_STANDBY if self._order_standby else Heartbeat.MODE_ACTIVE))
         self._sequence += 1
         if report.health is not Health.OK:
             self.get_logger().warning(f'{report.health.name.lower()}: {report.detail}',
@@ -415,7 +436,9 @@ class MemberNode(Node):
             text = f'destroyed; {text}'
         return status(f'{self.get_fully_qualified_name()}: {self._name}', self._name, level,
                       text, rate_value('frames received /s', self._frames.rate(self._now_s()))
-                      + [('frames received', str(self._frames.total))] + values
+                      + [('frames received', str(self._frames.total)),
+                         ('inputs late', str(self._inputs.late)),
+                         ('inputs dropped', str(self._inputs.dropped))] + values
                       + drop_values(self.dropped.counts))
 
     def save_qtable(self) -> None:
@@ -438,6 +461,9 @@ class MemberNode(Node):
         self.save_qtable()
         if self.dropped.total:
             self.get_logger().info(self.dropped.summary())
+        if self._inputs.late:
+            self.get_logger().info(f'{self._inputs.late} inputs came after the step that should '
+                                   'have used them (a run that may not repeat)')
         super().destroy_node()
 
 

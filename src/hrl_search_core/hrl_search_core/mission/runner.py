@@ -16,8 +16,10 @@ graph's order within a tick is the executor's; this one is fixed):
 3. every ``frame_period_s``: each robot that sees (alive, not hung) and is not on its way
    gets a frame; its agent steps if a step is due (``MemberAgent.due``, as in the live
    member: a Stay lasts ``stay_period_s``, 0.3 s, so under the 0.5 s frames every frame
-   after a Stay is one); a frame acted on is reported to the leader's
-   :class:`Team`; Stay is executed at once, any other move takes ``move_duration_s``
+   after a Stay is one); a frame acted on is reported to the leader, whose
+   :class:`Team` folds it in at its first decision at least 0.25 s later (the live
+   leader's inbox, :mod:`hrl_search_core.inbox`: not the decision of the same tick);
+   Stay is executed at once, any other move takes ``move_duration_s``
    (the member learns its new block when the world has moved it, as from a pose); the
    other members hear each report at the next frame tick (the live members' frames of one
    stamp are stepped concurrently, so a report of the same stamp may come too late);
@@ -46,6 +48,7 @@ import math
 import time
 
 from hrl_search_core.building import BlockId, Building
+from hrl_search_core.inbox import Inbox
 from hrl_search_core.member_agent import MemberAgent
 from hrl_search_core.mission.sensor_model import NOISE_FRAME, SensorModel
 from hrl_search_core.mission.team_policies import Leader, TeamPolicy
@@ -181,6 +184,8 @@ class Mission:
         self.reports: list[tuple[str, BlockId, BlockStatus, float]] = []
         """Block reports of the last frame tick (robot, block, class, time), not yet heard
         by the other members: they hear them at the next frame tick."""
+        self.leader_reports: Inbox[tuple[BlockId, BlockStatus, float, bool]] = Inbox()
+        """Block reports on their way to the leader's :attr:`team` (step 3)."""
         self.result = MissionResult(policy.name, seed, len(self.world.survivors))
         c = config
         self._periods = tuple(c.ticks(period) for period in (
@@ -216,10 +221,12 @@ class Mission:
         while not self.over:
             self._start_tick()
             decide = self._periods[4]
-            if self._tick and self._tick % decide == 0 and any(
-                    r.last_heard_s is not None for r in self.team.robots.values()):
-                self._deciding = True
-                return True
+            if self._tick and self._tick % decide == 0:
+                for report in self.leader_reports.take(self.now_s):
+                    self.team.block_report(*report)
+                if any(r.last_heard_s is not None for r in self.team.robots.values()):
+                    self._deciding = True
+                    return True
             self._finish_tick()
         return False
 
@@ -310,8 +317,8 @@ class Mission:
             outcome = agent.step(frame, now)
             result.member_us[latency_bin(time.thread_time() - start)] += 1
             if outcome.report:
-                self.team.block_report(outcome.block, BlockStatus(frame.status),
-                                       frame.confidence, frame.survivor_seen)
+                self.leader_reports.put(now, name, (outcome.block, BlockStatus(frame.status),
+                                                    frame.confidence, frame.survivor_seen))
                 self.reports.append((name, outcome.block, BlockStatus(frame.status), now))
                 if (frame.survivor_seen and outcome.block in world.survivors
                         and outcome.block not in self.found):
