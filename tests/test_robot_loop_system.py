@@ -204,3 +204,45 @@ def test_the_sim_holds_time_at_zero_until_its_clock_has_the_subscribers_it_waits
     finally:
         probe.close()
     assert processes.stop(sim, timeout_s=30.0) == 0, processes.log(sim)
+
+
+def test_a_move_starts_command_delay_after_its_stamp_however_soon_it_comes(
+        processes: Processes) -> None:
+    # A fixed reaction time, not the delivery time: the run repeats on a loaded machine.
+    building = load_building()
+    sim = processes.start('sim', [
+        executable('hrl_search_sim', 'sim'), '--ros-args', '-p', 'move_duration:=1.0',
+        '-p', 'real_time_factor:=4.0', '-p', 'command_delay:=2.0'])
+    probe = Probe()
+    try:
+        node = probe.node
+        clock: list[float] = []
+        poses: list[PoseStamped] = []
+        node.create_subscription(Clock, '/clock', lambda m: clock.append(
+            m.clock.sec + m.clock.nanosec * 1e-9), DEFAULT_QOS)
+        node.create_subscription(PoseStamped, '/member_1/pose', poses.append, DEFAULT_QOS)
+        moves = node.create_publisher(MoveCommand, '/member_1/cmd_move', DEFAULT_QOS)
+        assert probe.wait_for(lambda: bool(clock) and clock[-1] > 1.0 and bool(poses)
+                              and moves.get_subscription_count() > 0), processes.log(sim)
+        start = building.robot('member_1').start
+        target = building.move(start, Move.BACK)
+        stamp_s = clock[-1]
+        command = MoveCommand(robot_name='member_1', action=int(Move.BACK))
+        command.header.stamp.sec = int(stamp_s)
+        command.header.stamp.nanosec = int(round((stamp_s - int(stamp_s)) * 1e9))
+        moves.publish(command)
+        arrived = block_centre(building, target)
+
+        def arrival() -> PoseStamped | None:
+            return next((p for p in poses if (p.pose.position.x, p.pose.position.y)
+                         == arrived), None)
+
+        assert probe.wait_for(lambda: arrival() is not None, 30.0), processes.log(sim)
+        pose = arrival()
+        assert pose is not None
+        at_s = pose.header.stamp.sec + pose.header.stamp.nanosec * 1e-9
+        # Starts at stamp + 2.0 (the next tick, 0.08 s of sim time apart), takes 1.0.
+        assert stamp_s + 3.0 <= at_s < stamp_s + 3.0 + 0.2, (stamp_s, at_s)
+    finally:
+        probe.close()
+    assert processes.stop(sim, timeout_s=30.0) == 0, processes.log(sim)

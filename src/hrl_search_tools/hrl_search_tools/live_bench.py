@@ -2,6 +2,7 @@
 The live mission benchmark: the real node graph, one demo mission per seed, in sequence.
 
     scripts/bench.sh live --missions N [--building FILE] [--keep-tables] [--first-seed S]
+                          [--repeat K]
 
 Each mission is the demo itself (the installed ``mission`` entry point of
 ``scripts/demo.sh``, run as a subprocess: sim, leader and one member per robot, each its
@@ -22,7 +23,10 @@ of ``scripts/bench.sh mission`` (computed by the same :func:`mission_bench.summa
 ``false_standbys`` and ``frame_to_move_ms_p50`` / ``_p99`` (see :class:`LiveProbe`),
 ``fire_same_as_headless`` per mission (the live fire against the headless world of the
 same seed, :func:`headless_fire`) and ``foreign_traffic`` per mission (a second publisher
-of the clock, the truth or the team state: another team on the domain).
+of the clock, the truth or the team state: another team on the domain). With ``--repeat
+K`` every seed runs K times (all seeds, then all again, each from fresh tables) and
+``repeated`` says how many seeds gave the same events every time (:func:`repeated`: the
+demo's ``events``, arrivals, fire, losses, finds and orders with their sim times).
 
 Over 400 lines: the probe node and the per-mission bookkeeping belong together.
 """
@@ -314,6 +318,42 @@ def run_mission(building: Building, building_file: str, seed: int, domain: int,
                        false_standbys(record, set()))
 
 
+def repeated(missions: list[LiveMission]) -> dict[str, object]:
+    """
+    Return how many seeds repeated: the same events, in the same order, in every run.
+
+    Events are the demo's ``events`` (``<sim time> s: <what>``); runs agree when the
+    sequences of what happened match. An order's stamp is the leader's clock when it sent
+    it, which a loaded machine can put a tick (0.04 s) later, so times are compared apart:
+    ``time_difference_max_s`` over the seeds that agree.
+
+    :return: ``seeds``, ``runs_per_seed``, ``same_events`` (seeds whose runs all agree),
+        ``time_difference_max_s`` and ``differing_seeds``: for each, the first event where
+        two runs part.
+    """
+    runs: dict[int, list[list[tuple[float, str]]]] = {}
+    for mission in missions:
+        lines = mission.summary.get('events')
+        events = [(float(t), what) for t, what in (
+            str(line).split(' s: ', 1) for line in lines)] if isinstance(lines, list) else []
+        runs.setdefault(mission.seed, []).append(events)
+    differing: dict[str, list[str]] = {}
+    drift = 0.0
+    for seed, seen in runs.items():
+        first = [what for _, what in seen[0]]
+        for other in seen[1:]:
+            if [what for _, what in other] != first:
+                at = next((i for i, (a, b) in enumerate(zip(seen[0], other)) if a[1] != b[1]),
+                          min(len(seen[0]), len(other)))
+                differing[str(seed)] = [f'{e[at][0]:.2f} s: {e[at][1]}' if at < len(e)
+                                        else '(ended)' for e in (seen[0], other)]
+                break
+            drift = max([drift] + [abs(a[0] - b[0]) for a, b in zip(seen[0], other)])
+    return {'seeds': len(runs), 'runs_per_seed': max(len(v) for v in runs.values()),
+            'same_events': len(runs) - len(differing), 'time_difference_max_s': round(drift, 2),
+            'differing_seeds': differing}
+
+
 def link_policies(source: Path, target: Path) -> None:
     """Link the solved policies (files, not the Q-table folder) of one cache into another."""
     target.mkdir(parents=True, exist_ok=True)
@@ -391,9 +431,18 @@ def main(args: list[str] | None = None) -> int:
     parser.add_argument('--run-dir', default='', metavar='DIR',
                         help="where each mission's logs and map go (default: "
                              'runs/live-<time>)')
+    parser.add_argument('--repeat', type=int, default=1, metavar='K',
+                        help='run every seed K times (all seeds, then all again), each '
+                             'from fresh tables, and report how many repeated their events '
+                             '(default 1)')
     options = parser.parse_args(sys.argv[1:] if args is None else args)
     if options.missions < 1:
         parser.error('--missions must be at least 1')
+    if options.repeat < 1:
+        parser.error('--repeat must be at least 1')
+    if options.repeat > 1 and options.keep_tables:
+        parser.error('--repeat runs each seed from fresh tables; it does not go with '
+                     '--keep-tables')
     building_file = str(Path(options.building).resolve() if options.building
                         else default_building_path())
     building = load_building(building_file)
@@ -403,17 +452,18 @@ def main(args: list[str] | None = None) -> int:
     run_root.mkdir(parents=True, exist_ok=True)
     shared = run_root / 'cache'
     seeds = range(options.first_seed, options.first_seed + options.missions)
+    plan = [(seed, run) for run in range(1, options.repeat + 1) for seed in seeds]
     missions: list[LiveMission] = []
     prepare_s = 0.0
     start = time.monotonic()
-    for index, seed in enumerate(seeds):
+    for index, (seed, run) in enumerate(plan):
         domain = (first_domain - 1 + index) % 101 + 1
-        cache = shared if options.keep_tables or index == 0 else run_root / f'cache-{seed}'
+        cache = shared if options.keep_tables or index == 0 else run_root / f'cache-{index}'
         if cache != shared:
             link_policies(shared, cache)
-        run_dir = run_root / f'seed{seed}'
+        run_dir = run_root / (f'seed{seed}' if options.repeat == 1 else f'seed{seed}-{run}')
         run_dir.mkdir(parents=True, exist_ok=True)
-        print(f'mission {index + 1}/{len(seeds)}: seed {seed} on domain {domain}...',
+        print(f'mission {index + 1}/{len(plan)}: seed {seed} on domain {domain}...',
               file=sys.stderr, flush=True)
         mission = run_mission(building, building_file, seed, domain, cache, run_dir, options)
         if index == 0 and mission.ready_s is not None:
@@ -429,12 +479,13 @@ def main(args: list[str] | None = None) -> int:
             shutil.rmtree(cache, ignore_errors=True)
     shutil.rmtree(shared, ignore_errors=True)  # the solved member values are large
     figures = summarise_live(building, missions, prepare_s, options.keep_tables)
+    if options.repeat > 1:
+        figures['repeated'] = repeated(missions)
     print(table(building, missions))
     print(json.dumps({
         'bench': 'live', 'building': building.name, 'policy': DEFAULT_POLICY,
-        'missions': options.missions, 'seeds': [seeds.start, seeds.stop - 1],
-        'timeout_s': options.timeout, 'wall_s': round(time.monotonic() - start, 1),
-        'run_dir': str(run_root), **figures}))
+        'seeds': [seeds.start, seeds.stop - 1], 'timeout_s': options.timeout,
+        'wall_s': round(time.monotonic() - start, 1), 'run_dir': str(run_root), **figures}))
     return 0
 
 

@@ -131,7 +131,8 @@ class MissionLog:
                 track.append(block)
                 self._event(truth.sim_time_s, f'{name} in block {block[0]}.{block[1]}')
         for block, status in truth.block_status.items():
-            if status == HAZARDOUS and (before is None or before.block_status.get(block) != status):
+            if status == HAZARDOUS and (before is None
+                                        or before.block_status.get(block) != status):
                 self._event(truth.sim_time_s, f'fire in block {block[0]}.{block[1]}')
         for name, alive in truth.alive.items():
             if not alive and (before is None or before.alive.get(name, True)):
@@ -220,7 +221,7 @@ class MissionLog:
         return None
 
     def event_lines(self) -> list[str]:
-        """Return the events in sim-time order (then by text), one ``<sim time> s: <what>`` string each."""
+        """Return the events by sim time (then text), each ``<sim time> s: <what>``."""
         return [f'{t:.2f} s: {text}' for t, text in sorted(self.events)]
 
     def summary(self, exit_reason: str, wall_time_s: float, map_png: str) -> dict[str, Any]:

@@ -7,7 +7,8 @@ from pathlib import Path
 from hrl_search_core.building import load_building
 from hrl_search_tools.leader_load import stop_times, write_building
 from hrl_search_tools.live_bench import (
-    false_standbys, headless_fire, LiveMission, percentile, ProbeRecord, summarise_live)
+    false_standbys, headless_fire, LiveMission, percentile, ProbeRecord, repeated,
+    summarise_live)
 
 BUILDING = load_building()
 
@@ -96,3 +97,22 @@ def test_a_live_fire_is_compared_with_the_headless_one() -> None:
     assert m.same_fire_as_headless(BUILDING) is True
     m.record.fire_steps[(2, 7)] = 41
     assert m.same_fire_as_headless(BUILDING) is False
+
+
+def test_a_seed_repeated_only_if_every_run_gave_the_same_events() -> None:
+    def run(seed: int, events: list[str]) -> LiveMission:
+        done = mission(seed, 2, [], 18.0)
+        done.summary['events'] = events
+        return done
+
+    same = ['0.52 s: order member_1 partition 1 (rule-initial)', '9.32 s: member_1 in block 1.3']
+    parted = same[:1] + ['9.32 s: member_1 in block 1.4']
+    a_tick_later = ['0.56 s: order member_1 partition 1 (rule-initial)', same[1]]
+    figures = repeated([run(0, same), run(1, same), run(0, a_tick_later), run(1, parted),
+                        run(0, same), run(1, same)])
+    assert figures == {'seeds': 2, 'runs_per_seed': 3, 'same_events': 1,
+                       'time_difference_max_s': 0.04,
+                       'differing_seeds': {'1': [same[1], parted[1]]}}
+    shorter = repeated([run(0, same), run(0, same[:1])])
+    assert shorter['same_events'] == 0
+    assert shorter['differing_seeds'] == {'0': [same[1], '(ended)']}

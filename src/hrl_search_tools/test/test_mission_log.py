@@ -74,3 +74,30 @@ def test_orders_are_counted_by_source_and_shown() -> None:
     assert log.status_line(10.0) == (
         'sim  10.0 s | survivors 0/2 | robots 1 working, 1 standby, 1 lost | '
         'last order: member_1 standby (rule-heartbeat)')
+
+
+def test_the_events_say_what_happened_when_in_sim_time_order() -> None:
+    log = MissionLog(BUILDING)
+    start = truth_message()
+    start.robot_alive = [True, True, True]
+    log.on_truth(truth_of(BUILDING, start, 0.04))
+    log.on_order('member_1', 0.52, 'rule-initial', 'heard', False, 1)
+    moved = truth_message()
+    moved.robot_alive = [True, False, True]
+    moved.robot_block = [4, 2, 1]  # member_1 to 1.4; member_2 destroyed where it was
+    moved.block_status = [2 if b == (1, 3) else 1 for b in BUILDING.blocks]
+    log.on_truth(truth_of(BUILDING, moved, 9.32))
+    survivor = BUILDING.survivors[0]
+    log.on_report(survivor, 1, True)
+    log.on_report(survivor, 1, True)  # found once
+    log.on_order('member_3', 9.1, 'policy', 'policy action 2', False, 2)  # heard late
+    events = log.event_lines()
+    assert events[:3] == ['0.04 s: member_1 in block 1.1', '0.04 s: member_2 in block 1.2',
+                          '0.04 s: member_3 in block 2.1']
+    assert events[3:] == [
+        '0.52 s: order member_1 partition 1 (rule-initial)',
+        '9.10 s: order member_3 partition 2 (policy)',
+        '9.32 s: fire in block 1.3', '9.32 s: member_1 in block 1.4',
+        '9.32 s: member_2 destroyed',
+        f'9.32 s: survivor found in block {survivor[0]}.{survivor[1]}']
+    assert log.summary('timeout', 1.0, 'map.png')['events'] == events

@@ -28,7 +28,7 @@ from hrl_search_ros.qos import EVENTS, HEARTBEATS, LATCHED
 from hrl_search_ros.runner import (
     building_from_parameter, run_node, StartupError, team_auth_from_parameter,
     TEAM_KEY_DESCRIPTION)
-from hrl_search_ros.stamps import time_to_seconds
+from hrl_search_ros.stamps import seconds_to_time, time_to_seconds
 from hrl_search_ros.subscriptions import subscribe_draining, subscribe_with_history
 from hrl_search_ros.validation import DropCounter, MalformedMessage
 from leader_node.conversions import (
@@ -173,6 +173,8 @@ class LeaderNode(Node):
                                               self._check_soon)
         self._state_timer = self.create_timer(state_period, self._publish_team_state)
         self._decision_period_s = decision_period
+        self._order_stamp_s = 0.0
+        """The stamp of the last order sent [s, sim time]."""
         self._reports: Inbox[BlockReport] = Inbox()
         """Block reports, folded into B and G at the decision their stamp is due for."""
         self._decision_timer = self.create_timer(decision_period, self._on_decide)
@@ -243,7 +245,7 @@ class LeaderNode(Node):
                 self._policy.keep(self._team, robot, now_s)
         order = self._team.heartbeat(robot, now_s, beat.health, beat.energy, beat.position)
         if order is not None:
-            self._send([order])
+            self._send([order], beat.stamp_s)
         else:
             self._resend_if_missed(robot, beat, now_s)
 
@@ -259,7 +261,7 @@ class LeaderNode(Node):
             self.get_logger().info(f'{robot} reports partition {beat.assigned_partition}'
                                    f'{" (standby)" if beat.standby else ""}: sending its '
                                    'last order again')
-            self._send([order])
+            self._send([order], beat.stamp_s)
 
     def _on_block_status(self, robot: str, message: BlockStatus) -> None:
         now_s = self._now_s()
@@ -281,7 +283,7 @@ class LeaderNode(Node):
         now_s = self._now_s()
         if now_s is None:
             return
-        self._send(self._team.check_timeouts(now_s))
+        self._send(self._team.check_timeouts(now_s), now_s)
 
     def _on_decide(self) -> None:
         now_s = self._now_s()
@@ -300,13 +302,22 @@ class LeaderNode(Node):
             return  # nobody to lead yet, or the team is still being rebuilt
         action, orders = self._policy.decide(self._team, due_s)
         self._last_action = action + 1
-        self._send(orders)
+        self._send(orders, due_s)
 
-    def _send(self, orders: list[Order]) -> None:
-        now = self.get_clock().now()
-        stamp = now.to_msg()
+    def _send(self, orders: list[Order], cause_s: float) -> None:
+        """
+        Publish orders stamped with the sim time of their cause, not of their sending.
+
+        The cause is the heartbeat that showed a rule's case, the decision's due time or
+        the silence check: so an order's stamp, and the step of the member that uses it
+        (``hrl_search_core.inbox``), do not depend on when this leader took its input.
+        Stamps never go back (a member refuses an order older than the last one).
+        """
+        now_s = self.get_clock().now().nanoseconds * 1e-9
+        self._order_stamp_s = max(cause_s, self._order_stamp_s)
+        stamp = seconds_to_time(self._order_stamp_s)
         for order in orders:
-            self._sent[order.robot] = (order, now.nanoseconds * 1e-9)
+            self._sent[order.robot] = (order, now_s)
             source = order_source(order.reason)
             if order.standby:
                 self.get_logger().warning(f'{order.robot}: standby ({source}: {order.detail})')
