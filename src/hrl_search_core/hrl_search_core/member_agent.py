@@ -228,13 +228,20 @@ class MemberAgent:
         """True from an arrival in another block until the frame that looks at it."""
         self.hazards: set[BlockId] = set()
         """Blocks known to burn, seen by this robot or reported by a companion (kept for good)."""
+        self.energy = math.nan
+        """The charge steps decide on [0, 1], NaN before the first reading (:meth:`battery`)."""
 
     # -- news as it arrives ----------------------------------------------------------------
 
     def battery(self, fraction: float) -> None:
-        """Record a battery reading, a fraction of full charge [0, 1]."""
-        if self.health is not None:
-            self.health.battery(fraction)
+        """
+        Record the charge the next steps decide on, a fraction of full charge [0, 1].
+
+        The health monitor (low fuel, told in heartbeats) takes the same readings from the
+        caller, at once; a step uses the reading given here, which the live member gives
+        when the reading's stamp is due (``hrl_search_core.inbox``).
+        """
+        self.energy = float(fraction)
 
     def order(self, partition: int, standby: bool) -> None:
         """Record a leader's order: search ``partition`` (1-based), or stand by."""
@@ -347,7 +354,7 @@ class MemberAgent:
         if not usable or frame.confidence < self.min_confidence:
             return StepOutcome(Move.STAY, False, block)
         self.forget_stale(now_s)
-        energy = self.health.energy
+        energy = self.energy
         state = self.observe(MemberObservation(
             block_status=frame.status, survivor_seen=frame.survivor_seen,
             energy_fraction=None if math.isnan(energy) else energy,

@@ -1,6 +1,7 @@
 """Tests of the member agent: folding observations, choosing moves, the step, revisits."""
 
 from dataclasses import replace
+import math
 
 from hrl_search_core.building import load_building
 from hrl_search_core.member import MemberMDP
@@ -124,6 +125,8 @@ def _agent(mdp: MemberMDP, start: tuple[int, int], action: int,
 def test_step_waits_for_an_order_then_moves_and_learns(mdp: MemberMDP) -> None:
     agent, learner = _agent(mdp, (1, 1), int(Move.RIGHT) - 1)
     agent.battery(1.0)
+    assert agent.health is not None and math.isnan(agent.health.energy), 'health is fed apart'
+    assert agent.energy == 1.0
     first = agent.step(Frame(1, False, 0.9), 0.0)
     assert (first.move, first.report, first.block) == (Move.STAY, True, (1, 1))
     assert agent.state.block_status[0] == 1 and learner.updates == []

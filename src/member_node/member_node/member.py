@@ -91,7 +91,8 @@ class MemberNode(Node):
     ``min_confidence`` or above): fire one robot saw, every robot avoids. Orders, team
     states, companions' reports and battery readings are used by their stamps
     (``hrl_search_core.inbox``): a step on a frame uses those stamped at least 0.25 s before
-    it, whenever they came, so a seed's mission repeats. The
+    it, whenever they came, so a seed's mission repeats (its health, told in heartbeats,
+    takes each battery reading at once). The
     heartbeat has a node, clock and thread of its own (``<node>_heartbeat``), so the
     robot's work never delays it; the Q-table is saved as the rows the robot changed,
     written by a thread.
@@ -354,6 +355,7 @@ class MemberNode(Node):
         except MalformedMessage as error:
             self.dropped.drop('battery', error)
             return
+        self._health.battery(reading.percentage)  # low fuel is told at once, in heartbeats
         self._inputs.put(time_to_seconds(message.header.stamp), (3, '', 0),
                          partial(self._agent.battery, reading.percentage))
 

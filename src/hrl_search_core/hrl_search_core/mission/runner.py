@@ -257,7 +257,10 @@ class Mission:
         if tick % battery == 0:
             for name, agent in self.agents.items():
                 if name not in self.silent:
-                    agent.battery(self.world.robot_state(name).energy)
+                    energy = self.world.robot_state(name).energy
+                    assert agent.health is not None
+                    agent.health.battery(energy)
+                    agent.battery(energy)
         if tick and tick % beat == 0:
             self._heartbeats(now)
 
