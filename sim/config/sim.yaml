@@ -18,3 +18,4 @@
     battery_period: 1.0         # sim time between battery reports [s] (writable at run time)
     move_duration: 8.0          # sim time a robot takes to drive into the next block (no frames on the way) [s] (writable at run time)
     pose_period: 0.5            # sim time between two pose reports of each robot, one more at each arrival [s] (writable at run time)
+    command_delay: 0.25         # a move command starts this long after its stamp (the frame it answers), or when it comes if later: a fixed reaction time, so a seed repeats [s] (writable at run time)

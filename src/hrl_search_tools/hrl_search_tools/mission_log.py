@@ -114,10 +114,12 @@ class MissionLog:
     dropped: Counter[str] = field(default_factory=Counter)
     """Messages dropped as malformed, by kind (``ground_truth``, ``block_status``)."""
 
-    pending: list[tuple[BlockId, int, bool]] = field(default_factory=list)
+    pending: list[tuple[BlockId, int, bool, float]] = field(default_factory=list)
     """Reports heard before the first truth, scored when it arrives."""
     events: list[tuple[float, str]] = field(default_factory=list)
     """(sim time, what happened): arrivals, fire, losses, finds and orders, as heard."""
+    last_found_s: float | None = None
+    """The stamp of the report of the last survivor found (its frame's sim time) [s]."""
 
     def _event(self, sim_time_s: float, text: str) -> None:
         self.events.append((round(sim_time_s, 2), text))
@@ -141,13 +143,19 @@ class MissionLog:
         for report in pending:
             self.on_report(*report)
 
-    def on_report(self, block: BlockId, status: int, survivor_seen: bool) -> None:
-        """Record one member's block report and score it against the latest truth."""
+    def on_report(self, block: BlockId, status: int, survivor_seen: bool,
+                  stamp_s: float) -> None:
+        """
+        Record one member's block report and score it against the latest truth.
+
+        :param stamp_s: the report's stamp, the sim time of the frame it classified [s]: a
+            find happened then (the truth is sent on changes only, so its time can be older).
+        """
         if block not in self.building.cells or status not in STATUSES:
             self.dropped['block_status'] += 1
             return
         if self.truth is None:
-            self.pending.append((block, status, survivor_seen))
+            self.pending.append((block, status, survivor_seen, stamp_s))
             return
         self.believed[block] = status
         self.frames_classified += 1
@@ -155,7 +163,8 @@ class MissionLog:
             self.frames_correct += 1
         if survivor_seen and block in self.truth.survivors and block not in self.found:
             self.found.add(block)
-            self._event(self.truth.sim_time_s, f'survivor found in block {block[0]}.{block[1]}')
+            self.last_found_s = max(stamp_s, self.last_found_s or 0.0)
+            self._event(stamp_s, f'survivor found in block {block[0]}.{block[1]}')
 
     def on_order(self, robot: str, sim_time_s: float, source: str, detail: str,
                  standby: bool, partition: int) -> None:
@@ -227,13 +236,15 @@ class MissionLog:
     def summary(self, exit_reason: str, wall_time_s: float, map_png: str) -> dict[str, Any]:
         """Return the mission's summary, the demo's JSON line."""
         truth = self.truth
+        end_s = (self.last_found_s if exit_reason == 'all survivors found'
+                 and self.last_found_s is not None else truth.sim_time_s if truth else 0.0)
         return {
             'building': self.building.name,
             'survivors_found': len(self.found),
             'survivors_total': len(self.building.survivors),
             'steps': truth.step if truth else 0,
             'moves': dict(truth.moves) if truth else {},
-            'sim_time_s': round(truth.sim_time_s, 2) if truth else 0.0,
+            'sim_time_s': round(end_s, 2),
             'wall_time_s': round(wall_time_s, 2),
             'robots_lost': self.robots_lost,
             'standby_events': [vars(event) for event in self.standby_events],

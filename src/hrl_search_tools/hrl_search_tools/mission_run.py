@@ -429,8 +429,9 @@ class MissionObserver(Node):
         self.log.on_truth(truth)
 
     def _on_report(self, message: BlockStatus) -> None:
+        stamp = message.header.stamp
         self.log.on_report((message.partition, message.block), message.status,
-                           message.survivor_seen)
+                           message.survivor_seen, stamp.sec + stamp.nanosec * 1e-9)
 
     def _on_order(self, message: Assignment) -> None:
         stamp = message.header.stamp

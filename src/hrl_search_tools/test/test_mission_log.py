@@ -49,9 +49,9 @@ def test_an_out_of_range_status_is_refused_and_the_map_never_sees_it() -> None:
 def test_bad_reports_are_dropped_and_counted() -> None:
     log = MissionLog(BUILDING)
     log.on_truth(truth_of(BUILDING, truth_message(), 1.0))
-    log.on_report((1, 1), 50, False)
-    log.on_report((9, 9), 1, False)
-    log.on_report((1, 1), 1, False)
+    log.on_report((1, 1), 50, False, 1.0)
+    log.on_report((9, 9), 1, False, 1.0)
+    log.on_report((1, 1), 1, False, 1.0)
     assert log.dropped['block_status'] == 2 and log.frames_classified == 1
     assert log.summary('timeout', 1.0, 'map.png')['dropped_messages'] == {'block_status': 2}
 
@@ -88,8 +88,8 @@ def test_the_events_say_what_happened_when_in_sim_time_order() -> None:
     moved.block_status = [2 if b == (1, 3) else 1 for b in BUILDING.blocks]
     log.on_truth(truth_of(BUILDING, moved, 9.32))
     survivor = BUILDING.survivors[0]
-    log.on_report(survivor, 1, True)
-    log.on_report(survivor, 1, True)  # found once
+    log.on_report(survivor, 1, True, 9.52)  # the frame after the arrival; no truth since
+    log.on_report(survivor, 1, True, 10.04)  # found once
     log.on_order('member_3', 9.1, 'policy', 'policy action 2', False, 2)  # heard late
     events = log.event_lines()
     assert events[:3] == ['0.04 s: member_1 in block 1.1', '0.04 s: member_2 in block 1.2',
@@ -99,5 +99,12 @@ def test_the_events_say_what_happened_when_in_sim_time_order() -> None:
         '9.10 s: order member_3 partition 2 (policy)',
         '9.32 s: fire in block 1.3', '9.32 s: member_1 in block 1.4',
         '9.32 s: member_2 destroyed',
-        f'9.32 s: survivor found in block {survivor[0]}.{survivor[1]}']
+        f'9.52 s: survivor found in block {survivor[0]}.{survivor[1]}']
     assert log.summary('timeout', 1.0, 'map.png')['events'] == events
+    assert log.summary('timeout', 1.0, 'map.png')['sim_time_s'] == 9.32  # the last truth
+    assert log.last_found_s == 9.52
+    second = BUILDING.survivors[1]
+    log.on_report(second, 1, True, 18.52)
+    assert log.exit_reason() == 'all survivors found'
+    # The mission ends at the frame of the last find, not at the last truth (9.32 s).
+    assert log.summary('all survivors found', 1.0, 'map.png')['sim_time_s'] == 18.52

@@ -2,6 +2,7 @@
 
 from pathlib import Path
 
+from hrl_search_core.inbox import INPUT_DELAY_S
 from hrl_search_core.member_agent import DEFAULT_KNOWLEDGE_TTL_S, DEFAULT_STAY_PERIOD_S
 from hrl_search_core.member_health import HealthConfig
 from hrl_search_core.mission.runner import MissionConfig
@@ -38,4 +39,7 @@ def test_mission_timing_is_the_live_graphs() -> None:
     assert health.low_fuel_threshold == member['low_fuel_threshold']
     assert DEFAULT_KNOWLEDGE_TTL_S == member['knowledge_ttl']
     assert DEFAULT_STAY_PERIOD_S == member['stay_period'], 'headless members step on due()'
+    # Inputs by their stamps: a frame's reports and orders are used at the next frame, in
+    # the live graph (inbox, the sim's command delay) as in the runner's tick order.
+    assert sim['command_delay'] == INPUT_DELAY_S < config.frame_period_s
     assert (MEMBER_ALPHA, MEMBER_EPSILON) == (member['learning_rate'], member['epsilon'])
