@@ -5,7 +5,9 @@ Each node gets a namespace ``hrl-<run>-<node>`` with a veth pair whose inside en
 ``eth0`` (10.77.0.x/24) and whose outside end is on a bridge ``br0`` in the namespace
 ``hrl-<run>-hub``. DDS discovers across the bridge by multicast
 (``ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET``). Taking a node's ``eth0`` down cuts its link
-(``scripts/inject_fault.sh ROBOT cut-link`` finds the namespace by its ``-ROBOT`` ending).
+(``scripts/inject_fault.sh ROBOT cut-link`` finds the namespace by its ``-ROBOT`` ending and,
+when two runs have one, by the namespace the robot's member process on the shell's domain
+runs in).
 Used by ``scripts/bench.sh faults`` (cut-link runs) and ``tests/test_netns_system.py``;
 both remove every namespace they made. Needs root and ``ip`` (iproute2).
 """
