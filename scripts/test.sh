@@ -5,10 +5,12 @@
 #   scripts/test.sh [pytest args...]      e.g. scripts/test.sh -k heartbeat -x
 #
 # Installs and builds whatever is missing first (scripts/setup.sh). System tests run on
-# their own ROS_DOMAIN_ID with LOCALHOST discovery, so they never hear a demo or a robot.
+# their own ROS_DOMAIN_ID with LOCALHOST discovery, so they never hear a demo or a robot:
+# each claims an id in 1-100 (a lock in $TMPDIR/hrl_search-domains, held for the test),
+# skipping ids another test run holds or a running process of this machine uses.
 set -euo pipefail
 if [[ ${1:-} == -h || ${1:-} == --help ]]; then
-  sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'; exit 0
+  sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'; exit 0
 fi
 source "$(dirname "$0")/lib/env.sh"
 cd "$HRL_ROOT"
