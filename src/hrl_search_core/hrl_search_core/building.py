@@ -300,10 +300,8 @@ class _Parser:
         cells, n_partitions, per_partition = self.grid(fields['grid'])
         doors = frozenset(
             self.door(node, cells) for node in self.sequence(fields.get('doors'), 'doors'))
-        hazards = tuple(self.block(node, cells, 'hazard')
-                        for node in self.sequence(fields.get('hazards'), 'hazards'))
-        survivors = tuple(self.block(node, cells, 'survivor')
-                          for node in self.sequence(fields.get('survivors'), 'survivors'))
+        hazards = self.distinct_blocks(fields.get('hazards'), cells, 'hazard')
+        survivors = self.distinct_blocks(fields.get('survivors'), cells, 'survivor')
         goal_priors = self.goals(fields.get('goals'), cells, len(survivors))
         robots = self.robots(fields['robots'], cells, hazards)
         spread = DEFAULT_FIRE_SPREAD_PER_STEP
@@ -347,6 +345,7 @@ class _Parser:
         # A literal block's text starts on the line after the '|'.
         first_line = self.line(node) + (1 if node.style in ('|', '>') else 0)
         cells: dict[BlockId, tuple[int, int]] = {}
+        lines: dict[BlockId, int] = {}
         rows = node.value.split('\n')
         for row, text in enumerate(rows):
             for col, token in enumerate(text.split()):
@@ -363,22 +362,28 @@ class _Parser:
                 if block in cells:
                     raise self.fail(first_line + row, f'block {token} appears twice in the grid')
                 cells[block] = (row, col)
+                lines[block] = first_line + row
         if not cells:
             raise self.fail(self.line(node), 'grid has no blocks')
         partitions = sorted({p for p, _ in cells})
         if partitions != list(range(1, len(partitions) + 1)):
-            raise self.fail(self.line(node), f'partitions must be numbered 1..r without gaps, '
-                            f'got {partitions}')
+            # the line of the first block of the first partition past a gap
+            past = min(p for i, p in enumerate(partitions) if p != i + 1)
+            raise self.fail(lines[(past, min(b for q, b in cells if q == past))],
+                            f'partitions must be numbered 1..r without gaps, got {partitions}')
         counts = {p: sorted(b for q, b in cells if q == p) for p in partitions}
         size = len(counts[1])
         for p, numbers in counts.items():
+            # the line of the partition's first block out of place, else of its last block
             if numbers != list(range(1, len(numbers) + 1)):
-                raise self.fail(self.line(node), f'blocks of partition {p} must be numbered '
+                wrong = min(b for i, b in enumerate(numbers) if b != i + 1)
+                raise self.fail(lines[(p, wrong)], f'blocks of partition {p} must be numbered '
                                 f'1..x without gaps, got {numbers}')
             if len(numbers) != size:
-                raise self.fail(self.line(node), f'partition {p} has {len(numbers)} blocks and '
-                                f'partition 1 has {size}; every partition needs the same number '
-                                '(the member MDP keeps one status per block, Bc in eq. 4)')
+                raise self.fail(lines[(p, numbers[-1])], f'partition {p} has {len(numbers)} '
+                                f'blocks and partition 1 has {size}; every partition needs the '
+                                'same number (the member MDP keeps one status per block, Bc in '
+                                'eq. 4)')
         return cells, len(partitions), size
 
     def block(self, node: yaml.Node, cells: dict[BlockId, tuple[int, int]], what: str) -> BlockId:
@@ -391,6 +396,24 @@ class _Parser:
             raise self.fail(self.line(node), f'{what} [{block[0]}, {block[1]}] is not a block '
                             'of the grid')
         return block
+
+    def distinct_blocks(self, node: yaml.Node | None, cells: dict[BlockId, tuple[int, int]],
+                        what: str) -> tuple[BlockId, ...]:
+        """
+        Read a list of blocks, each listed once.
+
+        A block twice is refused: two survivors in one block would count as two to find while
+        a find in a block achieves one goal (goals by place), so the mission could never end
+        with all found; a hazard twice would start one fire twice.
+        """
+        blocks: list[BlockId] = []
+        for item in self.sequence(node, f'{what}s'):
+            block = self.block(item, cells, what)
+            if block in blocks:
+                raise self.fail(self.line(item), f'{what} [{block[0]}, {block[1]}] is listed '
+                                f'twice; one {what} per block')
+            blocks.append(block)
+        return tuple(blocks)
 
     def door(self, node: yaml.Node, cells: dict[BlockId, tuple[int, int]]) -> frozenset[BlockId]:
         ends = self.sequence(node, 'door')

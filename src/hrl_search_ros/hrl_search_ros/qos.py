@@ -88,7 +88,9 @@ EVENTS = _profile(100)
 
 HISTORY = _profile(100, latched=True)
 """The history our own latched publishers keep, for a node that starts late; used only beside
-a volatile subscription (see hrl_search_ros.subscriptions), never alone. Only the leader's
-block reports use it: a restarted leader must relearn which blocks were seen (and where the
-survivors are). A volatile block-report publisher then also sees an "incompatible QoS"
-warning for this second subscription, and its reports arrive through the first."""
+a volatile subscription (see hrl_search_ros.subscriptions), never alone. The leader's block
+reports use it (a restarted leader must relearn which blocks were seen, and where the
+survivors are) and a member's ``destroyed`` (a member restarted after its robot was destroyed
+still learns it). A volatile publisher's messages arrive through the first subscription; its
+own process warns of "incompatible QoS" for this second one (rclpy's publisher-side default),
+and the subscribing node logs once that it keeps no history."""

@@ -5,6 +5,13 @@ A volatile subscription matches every publisher, a default one included, but rec
 history; a transient-local one receives what our latched publishers kept (the current
 order, the block reports seen before a leader restarted) but matches no volatile publisher.
 :func:`subscribe_with_history` makes both and hands each message to the callback once.
+
+A publisher the transient-local one cannot match is never lost through it alone: whatever
+matches it (reliable, transient local) matches the volatile one too. So rclpy's default
+warning for it, "offering incompatible QoS. No messages will be received from it", is
+wrong for a volatile publisher, whose messages do arrive; the history subscription says what
+is true instead, once per topic, and leaves a publisher the live subscription cannot hear
+either (best effort) to the live one's own warning.
 """
 
 from __future__ import annotations
@@ -15,6 +22,7 @@ from typing import Any
 
 from hrl_search_ros.qos import HISTORY
 from rclpy.callback_groups import CallbackGroup
+from rclpy.event_handler import QoSRequestedIncompatibleQoSInfo, SubscriptionEventCallbacks
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
 from rclpy.subscription import Subscription
@@ -54,10 +62,22 @@ def subscribe_with_history(node: Node, msg_type: Any, topic: str,
     :return: (the live subscription, the history subscription).
     """
     once = _Once(callback)
+    said: list[bool] = []
+
+    def no_history(event: QoSRequestedIncompatibleQoSInfo) -> None:
+        # The event names one policy, not the publisher: say what holds for any of them.
+        if not said:
+            said.append(True)
+            node.get_logger().info(
+                f"a publisher on '{topic}' keeps no history for this node (not reliable and "
+                'transient local): its messages from before this node started are not '
+                'received; later ones arrive through the live subscription if it is reliable')
+
     return (node.create_subscription(msg_type, topic, once, live,
                                      callback_group=callback_group),
-            node.create_subscription(msg_type, topic, once, HISTORY,
-                                     callback_group=callback_group))
+            node.create_subscription(
+                msg_type, topic, once, HISTORY, callback_group=callback_group,
+                event_callbacks=SubscriptionEventCallbacks(incompatible_qos=no_history)))
 
 
 def subscribe_draining(node: Node, msg_type: Any, topic: str,
