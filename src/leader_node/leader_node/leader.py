@@ -5,10 +5,12 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import replace
 from functools import partial
+import math
 from pathlib import Path
 
 from diagnostic_msgs.msg import DiagnosticStatus
 from hrl_search_core.building import Building
+from hrl_search_core.inbox import Inbox
 from hrl_search_core.leader import LeaderModelTooLarge
 from hrl_search_core.leader_extension import team_leader_mdp
 from hrl_search_core.leader_policy import LeaderPolicy
@@ -18,7 +20,7 @@ from hrl_search_core.team import Order, order_source, Team, TeamConfig
 from hrl_search_msgs.msg import Assignment, BlockStatus, Heartbeat, TeamState
 from hrl_search_ros.after_pending import AfterPending
 from hrl_search_ros.auth import ReplayGuard
-from hrl_search_ros.block_reports import parse_block_status
+from hrl_search_ros.block_reports import BlockReport, parse_block_status
 from hrl_search_ros.diagnostics import (
     Diagnostics, drop_values, heartbeat_values, status)
 from hrl_search_ros.live_parameters import below, LiveParameters
@@ -26,7 +28,7 @@ from hrl_search_ros.qos import EVENTS, HEARTBEATS, LATCHED
 from hrl_search_ros.runner import (
     building_from_parameter, run_node, StartupError, team_auth_from_parameter,
     TEAM_KEY_DESCRIPTION)
-from hrl_search_ros.stamps import time_to_seconds
+from hrl_search_ros.stamps import seconds_to_time, time_to_seconds
 from hrl_search_ros.subscriptions import subscribe_draining, subscribe_with_history
 from hrl_search_ros.validation import DropCounter, MalformedMessage
 from leader_node.conversions import (
@@ -64,7 +66,9 @@ class LeaderNode(Node):
     fault or low fuel in a heartbeat means standby, a robot heard again is working (the
     paper's rules). Every ``decision_period`` it takes the action its leader policy picks on
     its MDP state ``{A, B, C, G, Sb}`` (eq. 1-3 with the goal-cover term of
-    ``hrl_search_core.leader_extension``): every other order is the policy's, and each
+    ``hrl_search_core.leader_extension``), on the block reports stamped at least 0.25 s
+    before the period's due time, whenever they came (``hrl_search_core.inbox``: so a
+    seed's mission repeats): every other order is the policy's, and each
     order names its source (policy or which rule). Robot topics are relative to the
     leader's namespace: orders go out on ``<robot>/assignment`` (latched), the team state
     on ``~/team_state`` and, for each member, ``<robot>/team_state``; its picture as RViz
@@ -168,6 +172,11 @@ class LeaderNode(Node):
         self._check_timer = self.create_timer(check_period / CHECKS_PER_HEARTBEAT,
                                               self._check_soon)
         self._state_timer = self.create_timer(state_period, self._publish_team_state)
+        self._decision_period_s = decision_period
+        self._order_stamp_s = 0.0
+        """The stamp of the last order sent [s, sim time]."""
+        self._reports: Inbox[BlockReport] = Inbox()
+        """Block reports, folded into B and G at the decision their stamp is due for."""
         self._decision_timer = self.create_timer(decision_period, self._on_decide)
         self._live = LiveParameters(self, {
             'heartbeat_timeout': self._set_timeout,
@@ -175,7 +184,7 @@ class LeaderNode(Node):
                 '_check_timer', self._check_soon, period / CHECKS_PER_HEARTBEAT),
             'team_state_period': partial(self._retime, '_state_timer',
                                          self._publish_team_state),
-            'decision_period': partial(self._retime, '_decision_timer', self._on_decide),
+            'decision_period': self._set_decision_period,
         }, (below('heartbeat_period', 'heartbeat_timeout'),))
         self.get_logger().info(
             f'leading {len(self._building.robots)} robots in building '
@@ -186,6 +195,10 @@ class LeaderNode(Node):
     def _set_timeout(self, timeout: float) -> None:
         self._timeout_s = timeout
         self._team.config = replace(self._team.config, heartbeat_timeout_s=timeout)
+
+    def _set_decision_period(self, period: float) -> None:
+        self._decision_period_s = period
+        self._retime('_decision_timer', self._on_decide, period)
 
     def _retime(self, attribute: str, callback: Callable[[], None], period: float) -> None:
         """Replace the timer in ``attribute`` with one of the new period."""
@@ -232,7 +245,7 @@ class LeaderNode(Node):
                 self._policy.keep(self._team, robot, now_s)
         order = self._team.heartbeat(robot, now_s, beat.health, beat.energy, beat.position)
         if order is not None:
-            self._send([order])
+            self._send([order], beat.stamp_s)
         else:
             self._resend_if_missed(robot, beat, now_s)
 
@@ -248,7 +261,7 @@ class LeaderNode(Node):
             self.get_logger().info(f'{robot} reports partition {beat.assigned_partition}'
                                    f'{" (standby)" if beat.standby else ""}: sending its '
                                    'last order again')
-            self._send([order])
+            self._send([order], beat.stamp_s)
 
     def _on_block_status(self, robot: str, message: BlockStatus) -> None:
         now_s = self._now_s()
@@ -264,31 +277,47 @@ class LeaderNode(Node):
             self.dropped.drop('block_status', error, robot)
             return
         self._report_guard.accept(robot, *sent)
-        if self._team.block_report(*report):
-            self._publish_team_state()
+        self._reports.put(sent[1], (robot, sent[0]), report)
 
     def _on_check(self) -> None:
         now_s = self._now_s()
         if now_s is None:
             return
-        self._send(self._team.check_timeouts(now_s))
+        self._send(self._team.check_timeouts(now_s), now_s)
 
     def _on_decide(self) -> None:
+        now_s = self._now_s()
+        if now_s is None:
+            return
+        # The period's due time, not the clock when the timer ran: the decision uses the
+        # reports stamped up to the inbox's delay before it, however late this runs.
+        due_s = math.floor(now_s / self._decision_period_s + 1e-9) * self._decision_period_s
+        changed = [self._team.block_report(*report) for report in self._reports.take(due_s)]
+        if any(changed):
+            self._publish_team_state()
         if self._policy is None:
             return  # policy:=none: the rules alone
-        now_s = self._now_s()
-        if now_s is None or not self._settled(now_s) or all(
+        if not self._settled(now_s) or all(
                 robot.last_heard_s is None for robot in self._team.robots.values()):
             return  # nobody to lead yet, or the team is still being rebuilt
-        action, orders = self._policy.decide(self._team, now_s)
+        action, orders = self._policy.decide(self._team, due_s)
         self._last_action = action + 1
-        self._send(orders)
+        self._send(orders, due_s)
 
-    def _send(self, orders: list[Order]) -> None:
-        now = self.get_clock().now()
-        stamp = now.to_msg()
+    def _send(self, orders: list[Order], cause_s: float) -> None:
+        """
+        Publish orders stamped with the sim time of their cause, not of their sending.
+
+        The cause is the heartbeat that showed a rule's case, the decision's due time or
+        the silence check: so an order's stamp, and the step of the member that uses it
+        (``hrl_search_core.inbox``), do not depend on when this leader took its input.
+        Stamps never go back (a member refuses an order older than the last one).
+        """
+        now_s = self.get_clock().now().nanoseconds * 1e-9
+        self._order_stamp_s = max(cause_s, self._order_stamp_s)
+        stamp = seconds_to_time(self._order_stamp_s)
         for order in orders:
-            self._sent[order.robot] = (order, now.nanoseconds * 1e-9)
+            self._sent[order.robot] = (order, now_s)
             source = order_source(order.reason)
             if order.standby:
                 self.get_logger().warning(f'{order.robot}: standby ({source}: {order.detail})')
@@ -319,12 +348,16 @@ class LeaderNode(Node):
             {name: robot.last_heard_s for name, robot in self._team.robots.items()},
             self._timeout_s)
         return status(f'{self.get_fully_qualified_name()}: team', 'leader', level, text,
-                      values + drop_values(self.dropped.counts))
+                      values + [('reports late', str(self._reports.late))]
+                      + drop_values(self.dropped.counts))
 
     def destroy_node(self) -> None:
         """Log what was dropped, then destroy the node."""
         if self.dropped.total:
             self.get_logger().info(self.dropped.summary())
+        if self._reports.late:
+            self.get_logger().info(f'{self._reports.late} block reports came after the decision '
+                                   'that should have used them (a run that may not repeat)')
         super().destroy_node()
 
 
