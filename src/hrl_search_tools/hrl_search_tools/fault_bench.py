@@ -518,7 +518,7 @@ def fuzz_phase(options: argparse.Namespace, building: Building, building_file: s
         rng = random.Random(12)
         makers = []
         for robot in building.robot_names:
-            makers += fuzz_publishers(team.probe, robot, rng)
+            makers += fuzz_publishers(team.probe, robot, rng, building=building)
         team.wait_for(lambda: all(p.get_subscription_count() for p, _, _ in makers), 10.0)
         weights = [w for _, _, w in makers]
         end = time.monotonic() + options.fuzz_s
