@@ -39,7 +39,9 @@ COMMANDS = _profile(20)
 """Moves (published and subscribed): commands the sim must not miss, meaningless later."""
 
 CLOCK = _profile(1)
-"""``/clock``: rclpy's time source subscribes reliable, volatile; only the latest matters."""
+"""``/clock``: only the latest matters. rclpy's time source subscribes best effort, depth 1
+(Jazzy's ``TimeSource``), so every clock publisher matches; a reliable one also matches a
+default subscriber (an echo)."""
 
 CAMERA = qos_profile_sensor_data
 """Camera frames (published and subscribed): best effort, latest only; a stale frame is
