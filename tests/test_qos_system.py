@@ -27,7 +27,7 @@ from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-from sensor_msgs.msg import BatteryState
+from sensor_msgs.msg import BatteryState, Image
 from std_msgs.msg import Bool, Header
 
 pytestmark = pytest.mark.system
@@ -139,6 +139,13 @@ def test_other_qos_is_received_or_refused_in_one_clear_line(
 
         # The member: latched and depth-1 battery readings are read; a best-effort one is
         # refused in one warning; a default publisher of destroyed is matched, not warned of.
+        # A member uses its inputs at its camera frames' stamps (hrl_search_core.inbox): a
+        # camera runs, as on a robot.
+        camera = probe.node.create_publisher(Image, '/member_1/camera/image_raw', 10)
+        green = bytes([90, 160, 90]) * (160 * 120)
+        probe.node.create_timer(0.25, lambda: camera.publish(Image(
+            header=probe.stamp(), encoding='rgb8', width=160, height=120, step=480,
+            data=green)))
         for level, qos in ((0.61, LATCHED), (0.62, DEPTH_1)):
             battery = probe.node.create_publisher(BatteryState, '/member_1/battery', qos)
             assert probe.spin(30.0, lambda: battery.get_subscription_count() == 1)
