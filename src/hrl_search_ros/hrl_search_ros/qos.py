@@ -39,7 +39,9 @@ COMMANDS = _profile(20)
 """Moves (published and subscribed): commands the sim must not miss, meaningless later."""
 
 CLOCK = _profile(1)
-"""``/clock``: rclpy's time source subscribes reliable, volatile; only the latest matters."""
+"""``/clock``: only the latest matters. rclpy's time source subscribes best effort, depth 1
+(Jazzy's ``TimeSource``), so every clock publisher matches; a reliable one also matches a
+default subscriber (an echo)."""
 
 CAMERA = qos_profile_sensor_data
 """Camera frames (published and subscribed): best effort, latest only; a stale frame is
@@ -88,7 +90,9 @@ EVENTS = _profile(100)
 
 HISTORY = _profile(100, latched=True)
 """The history our own latched publishers keep, for a node that starts late; used only beside
-a volatile subscription (see hrl_search_ros.subscriptions), never alone. Only the leader's
-block reports use it: a restarted leader must relearn which blocks were seen (and where the
-survivors are). A volatile block-report publisher then also sees an "incompatible QoS"
-warning for this second subscription, and its reports arrive through the first."""
+a volatile subscription (see hrl_search_ros.subscriptions), never alone. The leader's block
+reports use it (a restarted leader must relearn which blocks were seen, and where the
+survivors are) and a member's ``destroyed`` (a member restarted after its robot was destroyed
+still learns it). A volatile publisher's messages arrive through the first subscription; its
+own process warns of "incompatible QoS" for this second one (rclpy's publisher-side default),
+and the subscribing node logs once that it keeps no history."""
