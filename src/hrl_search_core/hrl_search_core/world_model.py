@@ -325,7 +325,8 @@ class WorldModel:
 def draw_truth(building: Building, rng: np.random.Generator
                ) -> tuple[tuple[BlockId, ...], tuple[BlockId, ...]]:
     """
-    Draw a mission's initial fire and survivors, as many of each as the building file has.
+    Draw a mission's initial fire and survivors: one survivor per goal the team knows of,
+    as much fire as the building file has (a file may list no survivors, only ``goals:``).
 
     Survivor k is drawn from goal k's prior (``building.goal_priors``), so the team's
     priors are the distribution the survivors come from (a uniform prior, the default,
@@ -340,9 +341,8 @@ def draw_truth(building: Building, rng: np.random.Generator
     """
     blocks = building.blocks
     survivors: list[BlockId] = []
-    for k in range(len(building.survivors)):
-        weights = np.array([0.0 if block in survivors else
-                            (building.goal_prior(k, block) if k < building.n_goals else 1.0)
+    for k in range(building.n_goals):
+        weights = np.array([0.0 if block in survivors else building.goal_prior(k, block)
                             for block in blocks])
         if not weights.sum() > 0.0:
             weights = np.array([0.0 if block in survivors else 1.0 for block in blocks])

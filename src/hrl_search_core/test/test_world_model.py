@@ -1,6 +1,6 @@
 """Tests of the pure world model: fire, destruction, energy, moves, faults, truth draws."""
 
-from hrl_search_core.building import Building, load_building
+from hrl_search_core.building import Building, load_building, parse_building
 from hrl_search_core.vocabulary import Move
 from hrl_search_core.world_model import (
     draw_truth, dynamics_rngs, DynamicsParams, SensorFault, WorldModel)
@@ -63,6 +63,25 @@ def test_drawn_truth_keeps_robots_out_of_fire(paper: Building) -> None:
         assert not starts & set(fire) and not set(fire) & set(survivors)
         seen.add((fire, survivors))
     assert len(seen) > 40, 'draws differ between seeds'
+
+
+def test_a_file_of_goals_alone_draws_one_survivor_per_goal() -> None:
+    # Survivors are the sim's to know: a file may give only what the team knows.
+    building = parse_building('''
+name: goals-only
+grid: |
+  1.1 1.2 2.1 2.2
+doors: [[[1, 2], [2, 1]]]
+goals: [{partitions: [2]}, any]
+hazards: []
+survivors: []
+robots:
+  - {name: member_1, start: [1, 1]}
+''')
+    for seed in range(20):
+        _, survivors = draw_truth(building, np.random.default_rng(seed))
+        assert len(survivors) == 2 and len(set(survivors)) == 2
+        assert any(block[0] == 2 for block in survivors), 'goal 1 lies in partition 2'
 
 
 def test_given_truth_overrides_the_file(paper: Building) -> None:

@@ -118,6 +118,9 @@ SETTLE_S = 3.0
 """Sim time after every robot works before the fault [s]."""
 WATCH_S = 30.0
 """Sim time watched after the fault at least, for detection, cover and recovery [s]."""
+WATCH_WALL_S = 180.0
+"""Wall time a member fault is watched at most: if sim time stops (a node blocked inside
+DDS, docs/reliability.md), the run ends as not completed instead of the bench hanging."""
 NAMESPACE = '/faults'
 BLOCK_HAZARDOUS = BlockStatus.STATUS_HAZARDOUS
 
@@ -389,7 +392,13 @@ def watch_member_fault(team: Team, run: Run, partition: int) -> None:
     assert run.fault_s is not None
     end_s = run.fault_s + WATCH_S
     thawed_s: float | None = None
+    wall_end = time.monotonic() + WATCH_WALL_S
     while not team.interrupts.count:
+        if time.monotonic() > wall_end:
+            print(f'  {run.kind} {robot}: watched {WATCH_WALL_S:.0f} s of wall time, sim '
+                  f'time at {team.sim_s():.2f} s (stopped?); the run ends', file=sys.stderr,
+                  flush=True)
+            break
         team.wait_for(lambda: False, 0.2)
         now = team.sim_s()
         order = standby()

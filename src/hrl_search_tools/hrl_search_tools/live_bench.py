@@ -6,7 +6,8 @@ The live mission benchmark: the real node graph, one demo mission per seed, in s
 
 Each mission is the demo itself (the installed ``mission`` entry point of
 ``scripts/demo.sh``, run as a subprocess: sim, leader and one member per robot, each its
-own process) on a DDS domain of its own (``--domain``, then one more per mission), so a
+own process) on a DDS domain of its own (``--domain`` for the first, then one claimed free
+for each mission, :mod:`hrl_search_tools.domains`: no test or other bench shares it), so a
 straggler of one mission is never heard in the next. Beside it, on the same domain, a
 probe node of this process listens to what the demo does not report: the ground truth
 (when each robot was destroyed, the team's energy), every order with its reason, and each
@@ -35,6 +36,7 @@ from __future__ import annotations
 
 import argparse
 from collections import Counter
+from contextlib import ExitStack
 from dataclasses import dataclass, field
 from functools import partial
 import json
@@ -52,6 +54,7 @@ from hrl_search_core.team import order_source
 from hrl_search_core.vocabulary import Reason
 from hrl_search_core.world_model import dynamics_rngs, WorldModel
 from hrl_search_msgs.msg import Assignment, GroundTruth, MoveCommand
+from hrl_search_tools.domains import claim_domain
 from hrl_search_tools.mission_bench import summarise
 import numpy as np
 import rclpy
@@ -426,8 +429,9 @@ def main(args: list[str] | None = None) -> int:
                         help="each mission's wall-time limit, the demo's --timeout "
                              '(default 180)')
     parser.add_argument('--domain', type=int, default=None, metavar='D',
-                        help='DDS domain of the first mission, then one more per mission, '
-                             'within 1..101 (default: $ROS_DOMAIN_ID + 1)')
+                        help='DDS domain of the first mission (default: a free one); every '
+                             'other mission claims a free domain for its run '
+                             '(hrl_search_tools.domains)')
     parser.add_argument('--run-dir', default='', metavar='DIR',
                         help="where each mission's logs and map go (default: "
                              'runs/live-<time>)')
@@ -446,8 +450,6 @@ def main(args: list[str] | None = None) -> int:
     building_file = str(Path(options.building).resolve() if options.building
                         else default_building_path())
     building = load_building(building_file)
-    first_domain = (options.domain if options.domain is not None
-                    else int(os.environ.get('ROS_DOMAIN_ID', '0')) + 1)
     run_root = Path(options.run_dir or Path('runs') / f'live-{time.strftime("%Y%m%d-%H%M%S")}')
     run_root.mkdir(parents=True, exist_ok=True)
     shared = run_root / 'cache'
@@ -456,13 +458,18 @@ def main(args: list[str] | None = None) -> int:
     missions: list[LiveMission] = []
     prepare_s = 0.0
     start = time.monotonic()
+    claims = ExitStack()
     for index, (seed, run) in enumerate(plan):
-        domain = (first_domain - 1 + index) % 101 + 1
         cache = shared if options.keep_tables or index == 0 else run_root / f'cache-{index}'
         if cache != shared:
             link_policies(shared, cache)
         run_dir = run_root / (f'seed{seed}' if options.repeat == 1 else f'seed{seed}-{run}')
         run_dir.mkdir(parents=True, exist_ok=True)
+        # The caller's domain for the first mission; a claimed one for every other
+        # (hrl_search_tools.domains), held to the end, so no test or bench shares it and no
+        # straggler of one mission is heard in the next.
+        given = index == 0 and options.domain is not None
+        domain = options.domain if given else claims.enter_context(claim_domain())
         print(f'mission {index + 1}/{len(plan)}: seed {seed} on domain {domain}...',
               file=sys.stderr, flush=True)
         mission = run_mission(building, building_file, seed, domain, cache, run_dir, options)
@@ -477,6 +484,7 @@ def main(args: list[str] | None = None) -> int:
               file=sys.stderr, flush=True)
         if cache != shared:
             shutil.rmtree(cache, ignore_errors=True)
+    claims.close()
     shutil.rmtree(shared, ignore_errors=True)  # the solved member values are large
     figures = summarise_live(building, missions, prepare_s, options.keep_tables)
     if options.repeat > 1:
