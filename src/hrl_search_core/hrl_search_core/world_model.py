@@ -325,8 +325,10 @@ class WorldModel:
 def draw_truth(building: Building, rng: np.random.Generator
                ) -> tuple[tuple[BlockId, ...], tuple[BlockId, ...]]:
     """
-    Draw a mission's initial fire and survivors: one survivor per goal the team knows of,
-    as much fire as the building file has (a file may list no survivors, only ``goals:``).
+    Draw a mission's initial fire and survivors: one per goal, fire as the file has it.
+
+    One survivor per goal the team knows of, as many burning blocks as the building file
+    lists (a file may list no survivors, only ``goals:``).
 
     Survivor k is drawn from goal k's prior (``building.goal_priors``), so the team's
     priors are the distribution the survivors come from (a uniform prior, the default,

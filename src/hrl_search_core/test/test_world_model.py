@@ -67,7 +67,7 @@ def test_drawn_truth_keeps_robots_out_of_fire(paper: Building) -> None:
 
 def test_a_file_of_goals_alone_draws_one_survivor_per_goal() -> None:
     # Survivors are the sim's to know: a file may give only what the team knows.
-    building = parse_building('''
+    building = parse_building("""
 name: goals-only
 grid: |
   1.1 1.2 2.1 2.2
@@ -77,7 +77,7 @@ hazards: []
 survivors: []
 robots:
   - {name: member_1, start: [1, 1]}
-''')
+""")
     for seed in range(20):
         _, survivors = draw_truth(building, np.random.default_rng(seed))
         assert len(survivors) == 2 and len(set(survivors)) == 2
