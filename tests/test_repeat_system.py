@@ -48,8 +48,9 @@ def test_the_same_seed_gives_the_same_mission(ros_domain: int, tmp_path: Path,
         return [float(line.split(' s: ', 1)[0]) for line in lines]
 
     assert what(second['events']) == what(events)
-    # An order's stamp is the leader's clock when it sent it: a loaded machine may send it
-    # a tick (0.04 s of sim time) or two later; arrivals, fire and finds are exact.
-    assert max(abs(a - b) for a, b in zip(when(events), when(second['events']))) <= 0.2
+    # Times may differ by less than a frame period, never by a step: a heartbeat's order
+    # is stamped with the beat, a tick (0.04 s) later on a loaded machine, and the demo's
+    # observer can hear its first, latched, ground truth late (0.32 s instead of 0.04 s).
+    assert max(abs(a - b) for a, b in zip(when(events), when(second['events']))) < 0.5
     for key in ('survivors_found', 'robots_lost', 'moves', 'sim_time_s', 'exit_reason'):
         assert second[key] == first[key], key
