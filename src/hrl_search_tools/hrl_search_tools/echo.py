@@ -120,8 +120,10 @@ class TopicEcho(Node):
         topic = self.resolve_topic_name(self._topic)
         deadline = time.monotonic() + timeout_s
         while rclpy.ok(context=self.context):
+            # The QoS is chosen from the publishers (matching_qos): wait until the graph has
+            # one, not only the topic's name (a latched message is missed by a volatile echo).
             for name, types in self.get_topic_names_and_types():
-                if name == topic and types:
+                if name == topic and types and self.get_publishers_info_by_topic(topic):
                     return str(types[0])
             if time.monotonic() >= deadline:
                 return None
