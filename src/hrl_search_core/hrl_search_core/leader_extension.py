@@ -55,10 +55,12 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
+import functools
 import math
 
 from hrl_search_core.building import Building
-from hrl_search_core.leader import LeaderMDP, LeaderParams
+from hrl_search_core.leader import ActionKind, LeaderMDP, LeaderParams, LeaderState
+from hrl_search_core.vocabulary import BlockStatus
 import numpy as np
 from numpy.typing import NDArray
 
@@ -134,12 +136,21 @@ class TeamLeaderMDP(LeaderMDP):
         return mass
 
     def _goal_table(self) -> NDArray[np.float64]:
-        """p_goal[k, j] = m_kj p_goal_likely + (1 - m_kj) p_goal_elsewhere (module docstring)."""
-        m, prm = self.goal_mass, self.params
-        return m * prm.p_goal_likely + (1.0 - m) * prm.p_goal_elsewhere
+        """p_goal[k, j] of the prior masses (:meth:`goal_chances`)."""
+        return self.goal_chances(self.goal_mass)
+
+    def goal_chances(self, mass: NDArray[np.float64]) -> NDArray[np.float64]:
+        """
+        Return p_goal[k, j] = m_kj p_goal_likely + (1 - m_kj) p_goal_elsewhere (docstring).
+
+        :param mass: m[k, j], shape (q, r).
+        """
+        prm = self.params
+        return mass * prm.p_goal_likely + (1.0 - mass) * prm.p_goal_elsewhere
 
     def uncovered_goals(self, a: NDArray[np.int64], sb: NDArray[np.int64],
-                        c: NDArray[np.int64], g: NDArray[np.int64]) -> NDArray[np.float64]:
+                        c: NDArray[np.int64], g: NDArray[np.int64],
+                        mass: NDArray[np.float64] | None = None) -> NDArray[np.float64]:
         """
         Return n(s): the expected number of open goals in a partition with no active searcher.
 
@@ -147,11 +158,12 @@ class TeamLeaderMDP(LeaderMDP):
         :param sb: Sb digits, shape (p, ...).
         :param c: C digits, 0-based partitions, shape (p, ...).
         :param g: G digits, shape (q, ...).
+        :param mass: m[k, j], shape (q, r); None: the prior's (:attr:`goal_mass`).
         :return: shape (...), ``sum_k (1 - g_k) sum_j m_kj [partition j unsearched]``.
         """
         searching = a * sb
         total = np.zeros(np.broadcast_shapes(a.shape[1:], g.shape[1:]))
-        mass = self.goal_mass
+        mass = self.goal_mass if mass is None else mass
         for j in range(self.n_partitions):
             empty = 1 - (searching * (c == j)).max(axis=0)
             for k in range(self.n_goals):
@@ -172,6 +184,102 @@ class TeamLeaderMDP(LeaderMDP):
                               self.a_axes + self.sb_axes + self.c_axes + self.g_axes)
         return (table.reshape(self.shape) - penalty).reshape(-1)
 
+    def belief_q(self, state: LeaderState, mass: NDArray[np.float64],
+                 values: NDArray[np.float64], gamma: float,
+                 value_stderr: NDArray[np.float64] | None = None
+                 ) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
+        """
+        Return Q_m(s, .): one backup of ``values`` under goal masses ``mass`` (docstring).
+
+        The model's transition and reward with the belief's masses in place of the
+        prior's: goal chances :meth:`goal_chances` of ``mass`` and the cover term counting
+        ``mass``; ``Q_m(s, a) = sum_{s'} T_m(s' | s, a) (R_m(s') + gamma V(s'))``. With the
+        prior's masses and a solved V it is the solved Q (a test holds both to the kernel's
+        backup). Enumerates the successors of one state: the digits a step can change
+        (unknown partitions, working agents, open goals), at most 3^r 2^p 2^q of them.
+
+        :param state: the leader's state s.
+        :param mass: m[k, j], shape (q, r), rows summing to 1.
+        :param values: V, shape (S,), e.g. ``max_a Q`` of a solved or learned table.
+        :param gamma: the discount ``values`` were computed with.
+        :param value_stderr: standard errors of ``values``, shape (S,), or None.
+        :return: (Q_m(s, a) per action, shape (A,); its standard errors from
+            ``value_stderr`` (``gamma sqrt(sum T^2 se^2)``, independent entries), or None).
+        """
+        p, r, q, prm = self.n_agents, self.n_partitions, self.n_goals, self.params
+        mass = np.asarray(mass, dtype=np.float64).reshape(q, r)
+        now = self.digits(np.array([self.encode(state)]))[:, 0]
+        rows, cols, set_to, strides = self._action_digits
+        post = np.repeat(now[:, np.newaxis], self.n_actions, axis=1)
+        post[rows, cols] = set_to
+        c, sb = post[self.c_axes], post[self.sb_axes]
+        active = now[self.a_axes][:, np.newaxis] * sb
+        # The digits one step can change, and each outcome of them (columns of `grid`).
+        b_now, a_now, g_now = now[self.b_axes], now[self.a_axes], now[self.g_axes]
+        b_var = [j for j in range(r) if b_now[j] == BlockStatus.UNKNOWN.value]
+        a_var = [i for i in range(p) if a_now[i] == 1 or prm.p_recover > 0.0]
+        g_var = [k for k in range(q) if g_now[k] == 0]
+        radix = [3] * len(b_var) + [2] * (len(a_var) + len(g_var))
+        grid = (np.indices(radix).reshape(len(radix), -1) if radix
+                else np.zeros((0, 1), dtype=np.int64))
+        n_out = grid.shape[1]
+        b_next = np.repeat(b_now[:, np.newaxis], n_out, axis=1)
+        b_next[b_var] = grid[:len(b_var)]
+        a_next = np.repeat(a_now[:, np.newaxis], n_out, axis=1)
+        a_next[a_var] = grid[len(b_var):len(b_var) + len(a_var)]
+        g_next = np.repeat(g_now[:, np.newaxis], n_out, axis=1)
+        g_next[g_var] = grid[len(b_var) + len(a_var):]
+        axes = ([self.b_axes[j] for j in b_var] + [self.a_axes[i] for i in a_var]
+                + [self.g_axes[k] for k in g_var])
+        shift = ((grid - now[axes][:, np.newaxis]) * strides[axes][:, np.newaxis]).sum(axis=0)
+        index = (strides @ post)[:, np.newaxis] + shift[np.newaxis, :]
+        prob = np.ones(index.shape)
+        for j in b_var:
+            found = 1.0 - (1.0 - prm.p_discover) ** (active * (c == j)).sum(axis=0)
+            table = np.stack([1.0 - found, found * prm.p_friendly, found * (1.0 - prm.p_friendly)])
+            prob *= table[b_next[j]].T
+        for i in a_var:
+            fail = np.where(sb[i][:, np.newaxis] == 1,
+                            self._p_fail_by_status[b_next[c[i]]], prm.p_fail_standby)
+            alive = 1.0 - fail if a_now[i] == 1 else np.full(fail.shape, prm.p_recover)
+            prob *= np.where(a_next[i] == 1, alive, 1.0 - alive)
+        chances = self.goal_chances(mass)
+        for k in g_var:
+            achieved = (1.0 - (1.0 - active * chances[k][c]).prod(axis=0))[:, np.newaxis]
+            prob *= np.where(g_next[k] == 1, achieved, 1.0 - achieved)
+        rewards = self.state_rewards()[index]
+        if self.params.lambda_goal_cover > 0.0 and q:
+            # n(s') of the prior (in the table's R) and of the belief, as uncovered_goals.
+            searcher = sb[:, np.newaxis, :] * (c[:, np.newaxis, :] == np.arange(r)[:, np.newaxis])
+            uncovered = 1.0 - (searcher[..., np.newaxis] * a_next[:, np.newaxis, np.newaxis, :]
+                               ).max(axis=0)
+            open_next = 1.0 - g_next
+            n_prior, n_belief = (((m.T @ open_next)[:, np.newaxis, :] * uncovered).sum(axis=0)
+                                 for m in (self.goal_mass, mass))
+            rewards = rewards + self.params.lambda_goal_cover * (np.exp(n_prior)
+                                                                 - np.exp(n_belief))
+        q_row = (prob * (rewards + gamma * values[index])).sum(axis=1)
+        if value_stderr is None:
+            return q_row, None
+        return q_row, gamma * np.sqrt((prob ** 2 * value_stderr[index] ** 2).sum(axis=1))
+
+    @functools.cached_property
+    def _action_digits(self) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64],
+                                      NDArray[np.int64]]:
+        """Return (digit, action, value) of what each action sets, and the digits' strides."""
+        rows, cols, set_to = [], [], []
+        for action in range(self.n_actions):
+            kind, agent, partition = self.decode_action(action)
+            if kind is ActionKind.ASSIGN:
+                rows += [self.c_axes[agent], self.sb_axes[agent]]
+                cols += [action, action]
+                set_to += [partition, 1]
+            elif kind is ActionKind.STANDBY:
+                rows.append(self.sb_axes[agent])
+                cols.append(action)
+                set_to.append(0)
+        strides = np.cumprod((self.shape[1:] + (1,))[::-1])[::-1].astype(np.int64)
+        return np.array(rows), np.array(cols), np.array(set_to), strides
 
 def team_leader_mdp(building: Building, params: TeamLeaderParams | None = None
                     ) -> TeamLeaderMDP:

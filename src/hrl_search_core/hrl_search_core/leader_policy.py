@@ -8,7 +8,19 @@ cannot be assigned, a robot already in a partition is not assigned to it again, 
 on standby is not put on standby again), so the policy never stalls on an impossible
 order; NOOP is always possible. Nothing else is masked: which partition keeps a searcher
 is the model's to say (the live team's model, :mod:`hrl_search_core.leader_extension`,
-penalises an open goal whose likely partition has none). A robot the policy has just
+penalises an open goal whose likely partition has none).
+
+Planning on the belief (the live team's extension): the table is the plan for the goal
+priors, but the leader also learns where the open goals are not
+(:class:`~hrl_search_core.goal_belief.GoalBelief`: a partition searched without a find
+gives its mass to the others). Once the belief's partition masses differ from the
+prior's, the row the decision reads is one backup of the table's values under the
+belief's masses (:meth:`~hrl_search_core.leader_extension.TeamLeaderMDP.belief_q`): the
+model with the goals where they may still be, for this step, and the table's value
+beyond it (a one-step lookahead on the belief; the standard errors of a learned table's
+values carry through it). Where the masses are the prior's the table's own row is
+that plan (for a solved table, the same numbers), so on buildings whose priors put each
+goal in one partition (the paper's, ``large.yaml``) nothing changes. A robot the policy has just
 ordered keeps that order for ``dwell_s`` of sim time: a Q-table learned from samples is
 noisy, and where two assignments are nearly tied it would send a robot back and forth
 every decision (seen on the larger building) before it could drive anywhere. The dwell
@@ -37,18 +49,27 @@ NOOP exceeds ``SIGNIFICANCE_Z`` standard errors of that difference.
 
 from __future__ import annotations
 
+import copy
 import math
+from typing import TYPE_CHECKING
 
 from hrl_search_core.leader import ActionKind, LeaderMDP, LeaderState
+from hrl_search_core.leader_extension import TeamLeaderMDP
 from hrl_search_core.mdp import greedy_actions, TIE_RTOL
+from hrl_search_core.solvers import DEFAULT_GAMMA
 from hrl_search_core.team import Order, Team
 from hrl_search_core.vocabulary import Reason, RobotMode
 import numpy as np
 from numpy.typing import NDArray
 
+if TYPE_CHECKING:
+    from hrl_search_core.goal_belief import GoalBelief
+
 SIGNIFICANCE_Z = 1.96
 """Standard errors an order's learned advantage over NOOP must exceed (two-sided 95%, the
 benchmark's intervals)."""
+BELIEF_ATOL = 1e-9
+"""Partition masses within this of the prior's are the prior's (the table's own plan)."""
 
 
 class LeaderPolicy:
@@ -65,14 +86,20 @@ class LeaderPolicy:
     :param reference: with ``q_stderr``, the exact table the learned one started from
         (the MDP's Q): its choice stands unless the learned table beats it significantly;
         None: NOOP stands so.
+    :param belief: the leader's belief over where the open goals are, planned on once it
+        departs from the prior (module docstring; ``mdp`` must be a
+        :class:`~hrl_search_core.leader_extension.TeamLeaderMDP`); None: the table alone.
+    :param gamma: the discount the tables were solved or trained with (for ``belief``).
     :raises ValueError: if ``q`` or ``q_stderr`` does not fit the model, or ``dwell_s`` or
         ``switch_rtol`` is negative.
+    :raises TypeError: for a belief over a model without goal masses.
     """
 
     def __init__(self, mdp: LeaderMDP, q: NDArray[np.float64], dwell_s: float = 10.0,
                  switch_rtol: float = TIE_RTOL,
                  q_stderr: NDArray[np.float64] | None = None,
-                 reference: NDArray[np.float64] | None = None) -> None:
+                 reference: NDArray[np.float64] | None = None,
+                 belief: GoalBelief | None = None, gamma: float = DEFAULT_GAMMA) -> None:
         """Keep the model and its table."""
         for name, table in (('Q', q), ('q_stderr', q_stderr), ('reference', reference)):
             if table is not None and table.shape != (mdp.n_states, mdp.n_actions):
@@ -82,19 +109,25 @@ class LeaderPolicy:
             raise ValueError(f'dwell_s must be >= 0, got {dwell_s}')
         if not switch_rtol >= 0.0:
             raise ValueError(f'switch_rtol must be >= 0, got {switch_rtol}')
+        if belief is not None and not isinstance(mdp, TeamLeaderMDP):
+            raise TypeError('planning on a goal belief needs the TeamLeaderMDP (goal masses)')
         self.mdp = mdp
         self.q = q
         self.dwell_s = dwell_s
         self.switch_rtol = switch_rtol
         self.q_stderr = q_stderr
         self.reference = reference
+        self.belief = belief
+        self.gamma = gamma
+        self._values = None if belief is None else self._table_values()
         self._ordered_at: dict[str, tuple[float, tuple[int, ...], tuple[int, ...]]] = {}
         """Robot -> (sim time, A, G) of its last policy order."""
 
     def fresh(self) -> LeaderPolicy:
         """Return a policy on the same tables and settings that has given no order yet."""
-        return LeaderPolicy(self.mdp, self.q, self.dwell_s, self.switch_rtol, self.q_stderr,
-                            self.reference)
+        policy = copy.copy(self)  # the tables and their values are shared, not copied
+        policy._ordered_at = {}
+        return policy
 
     def state(self, team: Team) -> LeaderState:
         """
@@ -159,15 +192,16 @@ class LeaderPolicy:
         :return: (the action, 0-based; the orders it gives, none for NOOP).
         """
         state = self.state(team)
-        s = self.mdp.encode(state)
         possible = self.possible(team, now_s)
-        if self.q_stderr is None:
-            action = self._choice(self.q[s], possible)
+        q_row, q_stderr, reference, on_belief = self.rows(team, state)
+        if q_stderr is None:
+            action = self._choice(q_row, possible)
         else:
-            action = self._tested_choice(s, possible)
+            action = self._tested_choice(q_row, q_stderr, reference, possible)
         kind, agent, partition = self.mdp.decode_action(action)
         names = list(team.robots)
-        detail = f'policy action {self.mdp.action_name(action)}'
+        detail = (f'policy action {self.mdp.action_name(action)}'
+                  f'{" on the goal belief" if on_belief else ""}')
         if kind is ActionKind.ASSIGN:
             name = names[agent]
             team.assign(name, partition + 1)
@@ -189,12 +223,49 @@ class LeaderPolicy:
             return noop
         return action
 
-    def _tested_choice(self, s: int, possible: NDArray[np.bool_]) -> int:
-        """Return the reference's choice unless the learned table beats it significantly."""
-        assert self.q_stderr is not None
-        q, se = self.q[s], self.q_stderr[s]
-        base = self.mdp.noop if self.reference is None else self._choice(
-            self.reference[s], possible)
+    def rows(self, team: Team, state: LeaderState
+             ) -> tuple[NDArray[np.float64], NDArray[np.float64] | None,
+                        NDArray[np.float64] | None, bool]:
+        """
+        Return the rows a decision in ``state`` reads: Q, its standard errors, the reference.
+
+        The table's rows, or, once the belief's masses depart from the prior's, their
+        backups under the belief (module docstring).
+
+        :return: (Q, standard errors or None, reference or None, True if on the belief).
+        """
+        s = self.mdp.encode(state)
+        q_row = self.q[s]
+        q_stderr = None if self.q_stderr is None else self.q_stderr[s]
+        reference = None if self.reference is None else self.reference[s]
+        if self.belief is None:
+            return q_row, q_stderr, reference, False
+        assert isinstance(self.mdp, TeamLeaderMDP)
+        mass = self.belief.partition_masses(team)
+        if np.allclose(mass, self.mdp.goal_mass, rtol=0.0, atol=BELIEF_ATOL):
+            return q_row, q_stderr, reference, False
+        assert self._values is not None
+        values, value_stderr, reference_values = self._values
+        q_row, q_stderr = self.mdp.belief_q(state, mass, values, self.gamma, value_stderr)
+        if reference_values is not None:
+            reference = self.mdp.belief_q(state, mass, reference_values, self.gamma)[0]
+        return q_row, q_stderr, reference, True
+
+    def _table_values(self) -> tuple[NDArray[np.float64], NDArray[np.float64] | None,
+                                     NDArray[np.float64] | None]:
+        """Return V = max_a Q, its standard errors (at the argmax) and the reference's V."""
+        q = np.asarray(self.q)
+        best = q.argmax(axis=1)
+        rows = np.arange(len(best))
+        return (q[rows, best],
+                None if self.q_stderr is None else self.q_stderr[rows, best],
+                None if self.reference is None else self.reference.max(axis=1))
+
+    def _tested_choice(self, q: NDArray[np.float64], se: NDArray[np.float64],
+                       reference: NDArray[np.float64] | None,
+                       possible: NDArray[np.bool_]) -> int:
+        """Return the reference's choice unless the learned row beats it significantly."""
+        base = self.mdp.noop if reference is None else self._choice(reference, possible)
         margin = np.maximum(self.switch_rtol * max(1.0, abs(q[base])),
                             SIGNIFICANCE_Z * np.sqrt(se * se + se[base] ** 2))
         values = np.where(possible & (q - q[base] > margin), q, -np.inf)

@@ -17,6 +17,7 @@ from pathlib import Path
 import tempfile
 
 from hrl_search_core.building import Building
+from hrl_search_core.goal_belief import GoalBelief
 from hrl_search_core.leader import LeaderMDP
 from hrl_search_core.leader_policy import LeaderPolicy
 from hrl_search_core.learners import EpsilonSchedule, LearnerConfig, train_batch
@@ -150,7 +151,8 @@ def leader_q(mdp: LeaderMDP, kind: str, gamma: float = DEFAULT_GAMMA, seed: int 
 
 
 def leader_policy(mdp: LeaderMDP, kind: str, dwell_s: float, gamma: float = DEFAULT_GAMMA,
-                  cache_dir: Path | None = None) -> tuple[LeaderPolicy, bool]:
+                  cache_dir: Path | None = None, belief: GoalBelief | None = None
+                  ) -> tuple[LeaderPolicy, bool]:
     """
     Return the live leader's policy of the given kind, from cached tables.
 
@@ -163,14 +165,16 @@ def leader_policy(mdp: LeaderMDP, kind: str, dwell_s: float, gamma: float = DEFA
     :param dwell_s: sim time a robot keeps a policy order [s].
     :param gamma: discount factor.
     :param cache_dir: cache folder; None computes without caching.
+    :param belief: the goal belief the policy plans on (``LeaderPolicy``), or None.
     :return: (the policy, True if its table was computed now).
     :raises ValueError: for an unknown kind.
     """
     q, computed = leader_q(mdp, kind, gamma, cache_dir=cache_dir)
     if kind == 'mdp':
-        return LeaderPolicy(mdp, q, dwell_s), computed
+        return LeaderPolicy(mdp, q, dwell_s, belief=belief, gamma=gamma), computed
     return LeaderPolicy(mdp, q, dwell_s, q_stderr=leader_q_stderr(mdp, gamma, cache_dir=cache_dir),
-                        reference=leader_q(mdp, 'mdp', gamma, cache_dir=cache_dir)[0]), computed
+                        reference=leader_q(mdp, 'mdp', gamma, cache_dir=cache_dir)[0],
+                        belief=belief, gamma=gamma), computed
 
 
 def leader_q_stderr(mdp: LeaderMDP, gamma: float = DEFAULT_GAMMA, seed: int = 0,

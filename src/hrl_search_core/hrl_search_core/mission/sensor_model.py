@@ -92,6 +92,27 @@ class SensorModel:
         index = int(np.searchsorted(outcomes.cumulative, rng.random(), side='right'))
         return outcomes.frames[min(index, len(outcomes.frames) - 1)]
 
+    def survivor_miss_rate(self, min_confidence: float = 0.5) -> float:
+        """
+        Return P(a frame acted on misses a survivor in view), by the rule of succession.
+
+        Over the frames of both survivor classes classified at or above ``min_confidence``
+        (those a leader and a member act on): ``(misses + 1) / (frames + 2)``, so a
+        measurement with no miss still leaves a survivor's block some chance (the leader's
+        :class:`~hrl_search_core.goal_belief.GoalBelief`).
+
+        :param min_confidence: the confidence below which frames are ignored [0, 1].
+        """
+        misses = frames = 0
+        for name in ('friendly_survivor', 'hazardous_survivor'):
+            rows = self.table[name]['outcomes']
+            assert isinstance(rows, list)
+            for _, seen, confidence, count in rows:
+                if confidence >= min_confidence:
+                    frames += count
+                    misses += 0 if seen else count
+        return (misses + 1) / (frames + 2)
+
     def rates(self, name: str) -> tuple[float, float, float]:
         """
         Return the rates of one class: status right, survivor right, confident (>= 0.5).

@@ -51,6 +51,7 @@ import time
 from typing import Protocol
 
 from hrl_search_core.building import BlockId, Building, Robot
+from hrl_search_core.goal_belief import GoalBelief
 from hrl_search_core.leader import LeaderMDP
 from hrl_search_core.leader_extension import team_leader_mdp
 from hrl_search_core.leader_policy import LeaderPolicy
@@ -64,7 +65,7 @@ from hrl_search_core.policy_cache import (
     CACHE_REVISION, cached_array, LEADER_LEARNING_RATE, leader_policy,
     LEADER_TRAINING_ENVS, LEADER_TRAINING_STEPS, member_values)
 from hrl_search_core.solvers import DEFAULT_GAMMA, value_iteration
-from hrl_search_core.team import Order, Team
+from hrl_search_core.team import Order, Team, TeamConfig
 from hrl_search_core.vocabulary import BlockStatus, Move, Reason, RobotMode
 import numpy as np
 from numpy.typing import NDArray
@@ -368,17 +369,20 @@ def prepare(name: str, tables: Tables, knowledge_ttl_s: float = DEFAULT_KNOWLEDG
     else:
         leader_mdp = tables.leader_mdp
         q, values = tables.member()
+        belief = GoalBelief.measured(building, TeamConfig().min_confidence)
         if name == 'mdp':
-            live = leader_policy(leader_mdp, 'mdp', DWELL_S, cache_dir=cache)[0]
+            live = leader_policy(leader_mdp, 'mdp', DWELL_S, cache_dir=cache, belief=belief)[0]
             frozen = FrozenLearner(q)
 
             def make_member(robot: Robot, rng: np.random.Generator) -> MemberAgent:
                 return agent(MemberAgent, frozen, robot, rng)
         else:
             rule = 'eq7' if name == 'q_learning' else 'eq8'
-            live = (LeaderPolicy(leader_mdp, _eq7_leader_q(leader_mdp, cache), DWELL_S)
+            live = (LeaderPolicy(leader_mdp, _eq7_leader_q(leader_mdp, cache), DWELL_S,
+                                 belief=belief)
                     if rule == 'eq7'
-                    else leader_policy(leader_mdp, 'q_learning', DWELL_S, cache_dir=cache)[0])
+                    else leader_policy(leader_mdp, 'q_learning', DWELL_S, cache_dir=cache,
+                                       belief=belief)[0])
             config = LearnerConfig(alpha=MEMBER_ALPHA, gamma=DEFAULT_GAMMA, rule=rule,
                                    epsilon=EpsilonSchedule(start=0.0, decay_steps=0,
                                                            end=MEMBER_EPSILON))
