@@ -281,6 +281,7 @@ class TeamLeaderMDP(LeaderMDP):
         strides = np.cumprod((self.shape[1:] + (1,))[::-1])[::-1].astype(np.int64)
         return np.array(rows), np.array(cols), np.array(set_to), strides
 
+
 def team_leader_mdp(building: Building, params: TeamLeaderParams | None = None
                     ) -> TeamLeaderMDP:
     """
