@@ -31,10 +31,20 @@ uniform prior over all), and one likely partition per goal then leaves the other
 unsearched. Here goal k's per-step chance for one active agent in partition j is the
 mixture over where its survivor is, ``m_kj p_goal_likely + (1 - m_kj) p_goal_elsewhere``,
 and the cover term counts the mass. For a goal whose prior lies in one partition (the
-paper's building, ``large.yaml``) both are the paper's model exactly. The state keeps no
-belief: a partition searched without a find keeps its prior mass (the members' aging
-block knowledge and the revisit rule search it again), a limit of the state {A, B, C, G,
-Sb} of eq. (1), stated, not patched.
+paper's building, ``large.yaml``) both are the paper's model exactly.
+
+*Belief* (ours): the state {A, B, C, G, Sb} of eq. (1) keeps no belief, so a partition
+searched without a find would keep its prior mass, and with a uniform prior the policy
+kept a robot where it had searched (a partition seen friendly is safer than an unknown
+one; a one-robot building was never searched past its first partition). The leader
+keeps a belief over where each open goal's survivor may still be
+(:class:`~hrl_search_core.goal_belief.GoalBelief`) and, once its masses depart from the
+prior's, plans one step on them: :meth:`TeamLeaderMDP.belief_q` is this model's backup
+with the belief's masses in the goal chances and the cover term, over the table's values
+(solved or learned for the prior) for what follows. Solving a model per belief would be
+exact, but a belief is continuous and the larger building's tables take minutes each;
+the one-step lookahead is the usual approximation of a belief MDP by its underlying
+MDP's values. The tables themselves are solved for the prior, as before.
 
 *Hostile*: the transitions are Fig. 2's with one probability of ours: a working agent in a
 hostile partition fails with 0.05 per step (the unknown partition's), not the paper
@@ -185,83 +195,81 @@ class TeamLeaderMDP(LeaderMDP):
         return (table.reshape(self.shape) - penalty).reshape(-1)
 
     def belief_q(self, state: LeaderState, mass: NDArray[np.float64],
-                 values: NDArray[np.float64], gamma: float,
-                 value_stderr: NDArray[np.float64] | None = None
+                 next_values: NDArray[np.float64],
+                 next_stderr: NDArray[np.float64] | None = None
                  ) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
         """
-        Return Q_m(s, .): one backup of ``values`` under goal masses ``mass`` (docstring).
+        Return Q_m(s, .): one backup under goal masses ``mass`` (module docstring, "Belief").
 
         The model's transition and reward with the belief's masses in place of the
         prior's: goal chances :meth:`goal_chances` of ``mass`` and the cover term counting
-        ``mass``; ``Q_m(s, a) = sum_{s'} T_m(s' | s, a) (R_m(s') + gamma V(s'))``. With the
-        prior's masses and a solved V it is the solved Q (a test holds both to the kernel's
-        backup). Enumerates the successors of one state: the digits a step can change
-        (unknown partitions, working agents, open goals), at most 3^r 2^p 2^q of them.
+        ``mass``; ``Q_m(s, a) = sum_{s'} T_m(s' | s, a) (R_m(s') + gamma V(s'))``, given
+        ``W = R + gamma V`` of this model (the prior's cover term in R is swapped for the
+        belief's). With the prior's masses and a solved V it is the solved Q (a test holds
+        both to the kernel's backup). The successors of one state are enumerated as the
+        product of what a step can change: unknown partitions (B'), working agents given
+        B' (A'), open goals (G'); at most 3^r 2^p 2^q of them.
 
         :param state: the leader's state s.
         :param mass: m[k, j], shape (q, r), rows summing to 1.
-        :param values: V, shape (S,), e.g. ``max_a Q`` of a solved or learned table.
-        :param gamma: the discount ``values`` were computed with.
-        :param value_stderr: standard errors of ``values``, shape (S,), or None.
-        :return: (Q_m(s, a) per action, shape (A,); its standard errors from
-            ``value_stderr`` (``gamma sqrt(sum T^2 se^2)``, independent entries), or None).
+        :param next_values: W(s') = R(s') + gamma V(s'), shape (S,), for a table's V; or
+            shape (K, S), K tables' at once.
+        :param next_stderr: standard errors of ``next_values``, shape (S,), or None.
+        :return: (Q_m(s, a) per action, shape (A,) or (K, A); the standard errors of the
+            first from ``next_stderr`` (``sqrt(sum T^2 se^2)``, independent entries), or
+            None).
         """
-        p, r, q, prm = self.n_agents, self.n_partitions, self.n_goals, self.params
-        mass = np.asarray(mass, dtype=np.float64).reshape(q, r)
+        p, r, prm = self.n_agents, self.n_partitions, self.params
+        mass = np.asarray(mass, dtype=np.float64).reshape(self.n_goals, r)
         now = self.digits(np.array([self.encode(state)]))[:, 0]
         rows, cols, set_to, strides = self._action_digits
         post = np.repeat(now[:, np.newaxis], self.n_actions, axis=1)
         post[rows, cols] = set_to
         c, sb = post[self.c_axes], post[self.sb_axes]
-        active = now[self.a_axes][:, np.newaxis] * sb
-        # The digits one step can change, and each outcome of them (columns of `grid`).
-        b_now, a_now, g_now = now[self.b_axes], now[self.a_axes], now[self.g_axes]
+        a_now, b_now, g_now = now[self.a_axes], now[self.b_axes], now[self.g_axes]
+        active = a_now[:, np.newaxis] * sb
         b_var = [j for j in range(r) if b_now[j] == BlockStatus.UNKNOWN.value]
         a_var = [i for i in range(p) if a_now[i] == 1 or prm.p_recover > 0.0]
-        g_var = [k for k in range(q) if g_now[k] == 0]
-        radix = [3] * len(b_var) + [2] * (len(a_var) + len(g_var))
-        grid = (np.indices(radix).reshape(len(radix), -1) if radix
-                else np.zeros((0, 1), dtype=np.int64))
-        n_out = grid.shape[1]
-        b_next = np.repeat(b_now[:, np.newaxis], n_out, axis=1)
-        b_next[b_var] = grid[:len(b_var)]
-        a_next = np.repeat(a_now[:, np.newaxis], n_out, axis=1)
-        a_next[a_var] = grid[len(b_var):len(b_var) + len(a_var)]
-        g_next = np.repeat(g_now[:, np.newaxis], n_out, axis=1)
-        g_next[g_var] = grid[len(b_var) + len(a_var):]
-        axes = ([self.b_axes[j] for j in b_var] + [self.a_axes[i] for i in a_var]
-                + [self.g_axes[k] for k in g_var])
-        shift = ((grid - now[axes][:, np.newaxis]) * strides[axes][:, np.newaxis]).sum(axis=0)
-        index = (strides @ post)[:, np.newaxis] + shift[np.newaxis, :]
-        prob = np.ones(index.shape)
-        for j in b_var:
+        g_var = [k for k in range(self.n_goals) if g_now[k] == 0]
+        # Outcomes of B', A', G' (columns), the digits they set and their shift of s'.
+        b_grid, b_next, b_shift = _outcomes(b_now, b_var, 3, strides[self.b_axes])
+        a_grid, a_next, a_shift = _outcomes(a_now, a_var, 2, strides[self.a_axes])
+        g_grid, g_next, g_shift = _outcomes(g_now, g_var, 2, strides[self.g_axes])
+        p_b = np.ones((self.n_actions, b_grid.shape[1]))
+        for row, j in enumerate(b_var):
             found = 1.0 - (1.0 - prm.p_discover) ** (active * (c == j)).sum(axis=0)
-            table = np.stack([1.0 - found, found * prm.p_friendly, found * (1.0 - prm.p_friendly)])
-            prob *= table[b_next[j]].T
-        for i in a_var:
-            fail = np.where(sb[i][:, np.newaxis] == 1,
-                            self._p_fail_by_status[b_next[c[i]]], prm.p_fail_standby)
+            table = np.stack([1.0 - found, found * prm.p_friendly,
+                              found * (1.0 - prm.p_friendly)], axis=1)
+            p_b *= table[:, b_grid[row]]
+        p_a = np.ones(p_b.shape + (a_grid.shape[1],))
+        for row, i in enumerate(a_var):
+            fail = np.where(sb[i][:, np.newaxis] == 1, self._p_fail_by_status[b_next[c[i]]],
+                            prm.p_fail_standby)[..., np.newaxis]
             alive = 1.0 - fail if a_now[i] == 1 else np.full(fail.shape, prm.p_recover)
-            prob *= np.where(a_next[i] == 1, alive, 1.0 - alive)
+            p_a *= np.where(a_grid[row] == 1, alive, 1.0 - alive)
         chances = self.goal_chances(mass)
-        for k in g_var:
+        p_g = np.ones((self.n_actions, g_grid.shape[1]))
+        for row, k in enumerate(g_var):
             achieved = (1.0 - (1.0 - active * chances[k][c]).prod(axis=0))[:, np.newaxis]
-            prob *= np.where(g_next[k] == 1, achieved, 1.0 - achieved)
-        rewards = self.state_rewards()[index]
-        if self.params.lambda_goal_cover > 0.0 and q:
-            # n(s') of the prior (in the table's R) and of the belief, as uncovered_goals.
+            p_g *= np.where(g_grid[row] == 1, achieved, 1.0 - achieved)
+        prob = (p_a[..., np.newaxis] * p_b[:, :, np.newaxis, np.newaxis]
+                * p_g[:, np.newaxis, np.newaxis, :])
+        index = ((strides @ post)[:, np.newaxis, np.newaxis, np.newaxis]
+                 + b_shift[:, np.newaxis, np.newaxis] + a_shift[:, np.newaxis] + g_shift)
+        q_row = (prob * next_values[..., index]).sum(axis=(-3, -2, -1))
+        if prm.lambda_goal_cover > 0.0 and self.n_goals:
+            # n(s') of the prior (in the table's R) and of the belief, as uncovered_goals;
+            # they depend on A' and G' only.
             searcher = sb[:, np.newaxis, :] * (c[:, np.newaxis, :] == np.arange(r)[:, np.newaxis])
             uncovered = 1.0 - (searcher[..., np.newaxis] * a_next[:, np.newaxis, np.newaxis, :]
                                ).max(axis=0)
-            open_next = 1.0 - g_next
-            n_prior, n_belief = (((m.T @ open_next)[:, np.newaxis, :] * uncovered).sum(axis=0)
+            n_prior, n_belief = (np.einsum('jn,jam->amn', m.T @ (1 - g_next), uncovered)
                                  for m in (self.goal_mass, mass))
-            rewards = rewards + self.params.lambda_goal_cover * (np.exp(n_prior)
-                                                                 - np.exp(n_belief))
-        q_row = (prob * (rewards + gamma * values[index])).sum(axis=1)
-        if value_stderr is None:
+            swap = prm.lambda_goal_cover * (np.exp(n_prior) - np.exp(n_belief))
+            q_row = q_row + (prob.sum(axis=1) * swap).sum(axis=(1, 2))
+        if next_stderr is None:
             return q_row, None
-        return q_row, gamma * np.sqrt((prob ** 2 * value_stderr[index] ** 2).sum(axis=1))
+        return q_row, np.sqrt((prob ** 2 * next_stderr[index] ** 2).sum(axis=(-3, -2, -1)))
 
     @functools.cached_property
     def _action_digits(self) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64],
@@ -280,6 +288,26 @@ class TeamLeaderMDP(LeaderMDP):
                 set_to.append(0)
         strides = np.cumprod((self.shape[1:] + (1,))[::-1])[::-1].astype(np.int64)
         return np.array(rows), np.array(cols), np.array(set_to), strides
+
+
+def _outcomes(now: NDArray[np.int64], changing: list[int], radix: int,
+              strides: NDArray[np.int64]
+              ) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64]]:
+    """
+    Return the outcomes of a group of digits of which ``changing`` may change.
+
+    :param now: the group's digits now, shape (n,).
+    :param changing: which of them may change.
+    :param radix: each digit's radix.
+    :param strides: each digit's stride in the state index, shape (n,).
+    :return: (the changing digits per outcome, shape (len(changing), N); the group's
+        digits per outcome, shape (n, N); each outcome's shift of the index, shape (N,)).
+    """
+    grid = (np.indices((radix,) * len(changing)).reshape(len(changing), -1) if changing
+            else np.zeros((0, 1), dtype=np.int64))
+    digits = np.repeat(now[:, np.newaxis], grid.shape[1], axis=1)
+    digits[changing] = grid
+    return grid, digits, ((digits - now[:, np.newaxis]) * strides[:, np.newaxis]).sum(axis=0)
 
 
 def team_leader_mdp(building: Building, params: TeamLeaderParams | None = None

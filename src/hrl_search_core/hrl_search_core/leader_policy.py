@@ -245,21 +245,26 @@ class LeaderPolicy:
         if np.allclose(mass, self.mdp.goal_mass, rtol=0.0, atol=BELIEF_ATOL):
             return q_row, q_stderr, reference, False
         assert self._values is not None
-        values, value_stderr, reference_values = self._values
-        q_row, q_stderr = self.mdp.belief_q(state, mass, values, self.gamma, value_stderr)
-        if reference_values is not None:
-            reference = self.mdp.belief_q(state, mass, reference_values, self.gamma)[0]
-        return q_row, q_stderr, reference, True
+        next_values, next_stderr = self._values
+        planned, q_stderr = self.mdp.belief_q(state, mass, next_values, next_stderr)
+        return planned[0], q_stderr, None if reference is None else planned[1], True
 
-    def _table_values(self) -> tuple[NDArray[np.float64], NDArray[np.float64] | None,
-                                     NDArray[np.float64] | None]:
-        """Return V = max_a Q, its standard errors (at the argmax) and the reference's V."""
+    def _table_values(self) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
+        """
+        Return R + gamma V (V = max_a Q) of the table and the reference, and their errors.
+
+        Once per policy (:meth:`fresh` shares them): ``belief_q`` reads one entry per
+        successor. Shape (1, S), or (2, S) with the reference's second; the standard
+        errors (of the table's), shape (S,), or None.
+        """
         q = np.asarray(self.q)
         best = q.argmax(axis=1)
         rows = np.arange(len(best))
-        return (q[rows, best],
-                None if self.q_stderr is None else self.q_stderr[rows, best],
-                None if self.reference is None else self.reference.max(axis=1))
+        rewards = self.mdp.state_rewards()
+        tables = [q[rows, best]] + ([] if self.reference is None
+                                    else [self.reference.max(axis=1)])
+        return (rewards + self.gamma * np.stack(tables),
+                None if self.q_stderr is None else self.gamma * self.q_stderr[rows, best])
 
     def _tested_choice(self, q: NDArray[np.float64], se: NDArray[np.float64],
                        reference: NDArray[np.float64] | None,

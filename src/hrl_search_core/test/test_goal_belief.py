@@ -1,0 +1,162 @@
+"""
+The leader's goal belief and the plan on it: a partition searched empty gives its mass away.
+
+``GoalBelief`` (posterior partition masses from the reports), ``TeamLeaderMDP.belief_q``
+(held to the kernel's backup of a model built with those masses as its priors) and the
+policy that plans on it (``solo.yaml``: one robot, the survivor in the partition it does
+not start in; before the belief, the planned leaders kept it in the partition it had
+searched, in every mission).
+"""
+
+import dataclasses
+from pathlib import Path
+
+from hrl_search_core.building import load_building
+from hrl_search_core.goal_belief import GoalBelief
+from hrl_search_core.leader_extension import team_leader_mdp, TeamLeaderMDP
+from hrl_search_core.leader_policy import LeaderPolicy
+from hrl_search_core.mission.runner import MissionConfig, run_mission
+from hrl_search_core.mission.sensor_model import SensorModel
+from hrl_search_core.mission.team_policies import prepare, Tables
+from hrl_search_core.policy_cache import leader_policy
+from hrl_search_core.solvers import DEFAULT_GAMMA, value_iteration
+from hrl_search_core.team import Team
+from hrl_search_core.vocabulary import BlockStatus, Health
+import numpy as np
+import pytest
+
+HERE = Path(__file__).parent / 'buildings'
+SOLO = load_building(HERE / 'solo.yaml')
+ELL = load_building(HERE / 'ell.yaml')
+MISS = 0.01
+
+
+def heard(building) -> Team:  # type: ignore[no-untyped-def]
+    team = Team(building)
+    for robot in building.robots:
+        team.heartbeat(robot.name, 0.0, Health.OK, 1.0, robot.start)
+    return team
+
+
+def test_with_no_report_the_belief_is_the_prior() -> None:
+    belief = GoalBelief(ELL, MISS)
+    prior = [[ELL.partition_prior(k, j) for j in (1, 2, 3)] for k in range(ELL.n_goals)]
+    assert np.allclose(belief.partition_masses(heard(ELL)), prior)
+    assert np.allclose(prior, [[4 / 12, 4 / 12, 4 / 12]] * 2)
+
+
+def test_a_partition_searched_empty_gives_its_mass_to_the_others() -> None:
+    team = heard(SOLO)
+    belief = GoalBelief(SOLO, MISS)
+    team.block_report((1, 1), BlockStatus.FRIENDLY, 0.9, False)
+    one_block = belief.partition_masses(team)[0]
+    assert one_block[0] == pytest.approx((0.25 * MISS + 0.25) / (0.25 * MISS + 0.75))
+    team.block_report((1, 2), BlockStatus.FRIENDLY, 0.9, False)
+    assert belief.partition_masses(team)[0] == pytest.approx(
+        [2 * MISS / (2 * MISS + 2), 2 / (2 * MISS + 2)])
+    # A frame below the leader's confidence is no look (Team ignores it).
+    team.block_report((2, 1), BlockStatus.FRIENDLY, 0.2, False)
+    assert belief.partition_masses(team)[0] == pytest.approx([MISS / (1 + MISS), 1 / (1 + MISS)])
+
+
+def test_a_block_where_a_survivor_was_found_holds_no_other_goal() -> None:
+    team = heard(ELL)
+    belief = GoalBelief(ELL, MISS)
+    team.block_report((3, 4), BlockStatus.FRIENDLY, 0.9, True)
+    goal = team.goal_achieved.index(True)
+    other = 1 - goal
+    masses = belief.partition_masses(team)
+    assert masses[other] == pytest.approx([4 / 11, 4 / 11, 3 / 11])
+    assert masses[goal] == pytest.approx([1 / 3] * 3)  # an achieved goal keeps its prior
+
+
+def test_every_block_searched_empty_leaves_the_priors_proportions() -> None:
+    team = heard(ELL)
+    for block in ELL.blocks:
+        team.block_report(block, BlockStatus.FRIENDLY, 0.9, False)
+    assert np.allclose(GoalBelief(ELL, MISS).partition_masses(team), [[1 / 3] * 3] * 2)
+
+
+def test_the_miss_rate_is_the_classifiers_measured_one() -> None:
+    sensor = SensorModel.load()
+    confident = sum(count for name in ('friendly_survivor', 'hazardous_survivor')
+                    for _, _, confidence, count in sensor.table[name]['outcomes']
+                    if confidence >= 0.5)
+    missed = sum(count for name in ('friendly_survivor', 'hazardous_survivor')
+                 for _, seen, confidence, count in sensor.table[name]['outcomes']
+                 if confidence >= 0.5 and not seen)
+    rate = sensor.survivor_miss_rate(0.5)
+    assert rate == pytest.approx((missed + 1) / (confident + 2)) and 0.0 < rate < 0.05
+    assert GoalBelief.measured(SOLO, 0.5, sensor).miss_rate == rate
+    with pytest.raises(ValueError, match='miss_rate'):
+        GoalBelief(SOLO, 1.0)
+
+
+@pytest.mark.parametrize('building', [load_building(), ELL], ids=['paper', 'ell'])
+def test_the_plan_on_a_belief_is_the_models_backup_with_those_masses(building) -> None:
+    mdp = team_leader_mdp(building)
+    solution = value_iteration(mdp, DEFAULT_GAMMA, 1e-6)
+    assert solution.q is not None
+    values = solution.q.max(axis=1)
+    next_values = mdp.state_rewards() + DEFAULT_GAMMA * values
+    rng = np.random.default_rng(1)
+    states = rng.integers(0, mdp.n_states, 60)
+    # The prior's masses: the solved Q itself.
+    for s in states[:20]:
+        row, _ = mdp.belief_q(mdp.decode(int(s)), mdp.goal_mass, next_values)
+        assert np.allclose(row, solution.q[s], atol=1e-4)
+    # Other masses: the kernel's backup of a model whose priors are those masses.
+    mass = rng.dirichlet(np.ones(building.n_partitions), building.n_goals)
+    other = TeamLeaderMDP(mdp.n_agents, mdp.n_partitions, mdp.n_goals, dataclasses.replace(
+        mdp.params, goal_partition_priors=tuple(tuple(row) for row in mass)))
+    backup = other.q_backup(values, DEFAULT_GAMMA).reshape(mdp.n_states, -1)
+    for s in states:
+        rows, _ = mdp.belief_q(mdp.decode(int(s)), mass, np.stack([next_values, -next_values]))
+        assert np.allclose(rows[0], backup[s], atol=1e-9)
+        assert rows.shape == (2, mdp.n_actions)
+
+
+def test_the_plans_standard_errors_carry_the_tables() -> None:
+    mdp = team_leader_mdp(SOLO)
+    rng = np.random.default_rng(2)
+    stderr = rng.random(mdp.n_states)
+    mass = np.array([[0.1, 0.9]])
+    state = mdp.initial_state()
+    _, se = mdp.belief_q(state, mass, np.zeros(mdp.n_states), stderr)
+    assert se is not None
+    other = TeamLeaderMDP(1, 2, 1, dataclasses.replace(mdp.params, goal_partition_priors=((
+        0.1, 0.9),)))
+    for action in range(mdp.n_actions):
+        expected = np.sqrt(sum(prob ** 2 * stderr[other.encode(nxt)] ** 2
+                               for nxt, prob in other.transition(state, action)))
+        assert se[action] == pytest.approx(expected)
+
+
+def searched_partition_one(policy: LeaderPolicy) -> tuple[Team, list]:  # type: ignore[type-arg]
+    team = heard(SOLO)
+    team.block_report((1, 1), BlockStatus.FRIENDLY, 0.9, False)
+    team.block_report((1, 2), BlockStatus.FRIENDLY, 0.9, False)
+    return team, policy.decide(team, 20.0)[1]
+
+
+@pytest.mark.parametrize('kind', ['mdp', 'q_learning'])
+def test_a_robot_that_searched_its_partition_empty_is_sent_on(kind: str, tmp_path) -> None:
+    mdp = team_leader_mdp(SOLO)
+    belief = GoalBelief.measured(SOLO)
+    policy, _ = leader_policy(mdp, kind, 10.0, cache_dir=tmp_path, belief=belief)
+    team, [order] = searched_partition_one(policy)
+    assert (order.robot, order.partition, order.standby) == ('member_1', 2, False)
+    assert 'on the goal belief' in order.detail
+    # Without the belief the same table keeps it where it searched (the miss mended).
+    blind, _ = leader_policy(mdp, kind, 10.0, cache_dir=tmp_path)
+    assert searched_partition_one(blind)[1] == []
+
+
+def test_the_planned_teams_find_solos_survivor_in_every_seed(tmp_path) -> None:
+    tables = Tables(SOLO, tmp_path)
+    sensor = SensorModel.load()
+    for name in ('mdp', 'proposed'):
+        policy = prepare(name, tables)
+        for seed in range(6):
+            result = run_mission(SOLO, seed, policy, sensor, MissionConfig(time_limit_s=300.0))
+            assert result.survivors_found == 1, (name, seed, result.exit_reason)
