@@ -17,18 +17,18 @@ survivor's block,
 and its partition masses ``m_kj = sum_{b in j} P(k in b | reports)``, which the live
 leader model plans on (:meth:`~hrl_search_core.leader_extension.TeamLeaderMDP.belief_q`).
 ``miss`` is the classifier's rate of confident frames that miss a survivor in view,
-measured on rendered frames (:meth:`SensorModel.survivor_miss_rate`). A block counts once,
-however many frames of it were classified: frames of one visit are not independent looks
-(the same view, the same light). Survivors do not move, so a searched block's evidence
-does not age (the members' block knowledge does: fire spreads). If every block of a
-goal's prior is ruled out (the reports contradict the prior: more survivors found than
-it allows), the belief falls back to the prior rather than divide by zero.
+measured on rendered frames (``SensorModel.survivor_miss_rate``, what the leader node and
+the benchmark pass). A block counts once, however many frames of it were classified:
+frames of one visit are not independent looks (the same view, the same light).
+Survivors do not move, so a searched block's evidence does not age (the members' block
+knowledge does: fire spreads). If every block of a goal's prior is ruled out (the
+reports contradict the prior: more survivors found than it allows), the belief falls
+back to the prior rather than divide by zero.
 """
 
 from __future__ import annotations
 
 from hrl_search_core.building import Building
-from hrl_search_core.mission.sensor_model import SensorModel
 from hrl_search_core.team import Team
 from hrl_search_core.vocabulary import BlockStatus
 import numpy as np
@@ -56,19 +56,6 @@ class GoalBelief:
             building.n_goals, len(blocks))
         self._in_partition = np.zeros((len(blocks), building.n_partitions))
         self._in_partition[np.arange(len(blocks)), [b[0] - 1 for b in blocks]] = 1.0
-
-    @classmethod
-    def measured(cls, building: Building, min_confidence: float = 0.5,
-                 sensor: SensorModel | None = None) -> GoalBelief:
-        """
-        Return the belief with the classifier's measured miss rate.
-
-        :param building: the building.
-        :param min_confidence: the leader's ``TeamConfig.min_confidence``.
-        :param sensor: the confusion measurement; None loads the installed one.
-        """
-        sensor = sensor if sensor is not None else SensorModel.load()
-        return cls(building, sensor.survivor_miss_rate(min_confidence))
 
     def block_likelihood(self, team: Team) -> NDArray[np.float64]:
         """Return L(b) of the module docstring for every block, in ``building.blocks`` order."""

@@ -87,7 +87,6 @@ def test_the_miss_rate_is_the_classifiers_measured_one() -> None:
                  if confidence >= 0.5 and not seen)
     rate = sensor.survivor_miss_rate(0.5)
     assert rate == pytest.approx((missed + 1) / (confident + 2)) and 0.0 < rate < 0.05
-    assert GoalBelief.measured(SOLO, 0.5, sensor).miss_rate == rate
     with pytest.raises(ValueError, match='miss_rate'):
         GoalBelief(SOLO, 1.0)
 
@@ -142,7 +141,7 @@ def searched_partition_one(policy: LeaderPolicy) -> tuple[Team, list]:  # type: 
 @pytest.mark.parametrize('kind', ['mdp', 'q_learning'])
 def test_a_robot_that_searched_its_partition_empty_is_sent_on(kind: str, tmp_path) -> None:
     mdp = team_leader_mdp(SOLO)
-    belief = GoalBelief.measured(SOLO)
+    belief = GoalBelief(SOLO, SensorModel.load().survivor_miss_rate())
     policy, _ = leader_policy(mdp, kind, 10.0, cache_dir=tmp_path, belief=belief)
     team, [order] = searched_partition_one(policy)
     assert (order.robot, order.partition, order.standby) == ('member_1', 2, False)

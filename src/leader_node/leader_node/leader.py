@@ -10,12 +10,13 @@ from pathlib import Path
 
 from diagnostic_msgs.msg import DiagnosticStatus
 from hrl_search_core.building import Building
+from hrl_search_core.goal_belief import GoalBelief
 from hrl_search_core.inbox import Inbox
 from hrl_search_core.leader import LeaderModelTooLarge
-from hrl_search_core.goal_belief import GoalBelief
 from hrl_search_core.leader_extension import team_leader_mdp
 from hrl_search_core.leader_policy import LeaderPolicy
 from hrl_search_core.map_frame import BLOCK_SIZE_M
+from hrl_search_core.mission.sensor_model import SensorModel
 from hrl_search_core.policy_cache import default_cache_dir, LEADER_POLICIES, leader_policy
 from hrl_search_core.team import Order, order_source, Team, TeamConfig
 from hrl_search_msgs.msg import Assignment, BlockStatus, Heartbeat, TeamState
@@ -137,7 +138,8 @@ class LeaderNode(Node):
             self._policy, computed = leader_policy(
                 mdp, policy_kind, dwell,
                 cache_dir=Path(cache_dir) if cache_dir else default_cache_dir(),
-                belief=GoalBelief.measured(self._building, self._team.config.min_confidence))
+                belief=GoalBelief(self._building, SensorModel.load().survivor_miss_rate(
+                    self._team.config.min_confidence)))
             described = (f'{policy_kind} policy over {mdp.n_states:,} states'
                          f'{" (computed now, cached)" if computed else " (from cache)"}')
         self._last_action = 0

@@ -61,6 +61,7 @@ from hrl_search_core.member import MemberMDP
 from hrl_search_core.member_agent import (
     DEFAULT_KNOWLEDGE_TTL_S, DEFAULT_STAY_PERIOD_S, MemberAgent)
 from hrl_search_core.member_health import HealthConfig, HealthMonitor
+from hrl_search_core.mission.sensor_model import SensorModel
 from hrl_search_core.policy_cache import (
     CACHE_REVISION, cached_array, LEADER_LEARNING_RATE, leader_policy,
     LEADER_TRAINING_ENVS, LEADER_TRAINING_STEPS, member_values)
@@ -369,7 +370,8 @@ def prepare(name: str, tables: Tables, knowledge_ttl_s: float = DEFAULT_KNOWLEDG
     else:
         leader_mdp = tables.leader_mdp
         q, values = tables.member()
-        belief = GoalBelief.measured(building, TeamConfig().min_confidence)
+        belief = GoalBelief(building, SensorModel.load().survivor_miss_rate(
+            TeamConfig().min_confidence))
         if name == 'mdp':
             live = leader_policy(leader_mdp, 'mdp', DWELL_S, cache_dir=cache, belief=belief)[0]
             frozen = FrozenLearner(q)
