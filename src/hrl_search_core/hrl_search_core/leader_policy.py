@@ -242,21 +242,23 @@ class LeaderPolicy:
             return q_row, q_stderr, reference, False
         assert isinstance(self.mdp, TeamLeaderMDP)
         mass = self.belief.partition_masses(team)
-        if np.allclose(mass, self.mdp.goal_mass, rtol=0.0, atol=BELIEF_ATOL):
-            return q_row, q_stderr, reference, False
         assert self._values is not None
-        next_values, next_stderr = self._values
+        next_values, next_stderr, prior_mass = self._values
+        if np.abs(mass - prior_mass).max(initial=0.0) <= BELIEF_ATOL:
+            return q_row, q_stderr, reference, False
         planned, q_stderr = self.mdp.belief_q(state, mass, next_values, next_stderr)
         return planned[0], q_stderr, None if reference is None else planned[1], True
 
-    def _table_values(self) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
+    def _table_values(self) -> tuple[NDArray[np.float64], NDArray[np.float64] | None,
+                                     NDArray[np.float64]]:
         """
-        Return R + gamma V (V = max_a Q) of the table and the reference, and their errors.
+        Return R + gamma V (V = max_a Q) of the table and the reference, and the priors.
 
         Once per policy (:meth:`fresh` shares them): ``belief_q`` reads one entry per
         successor. Shape (1, S), or (2, S) with the reference's second; the standard
-        errors (of the table's), shape (S,), or None.
+        errors (of the table's), shape (S,), or None; the model's prior goal masses.
         """
+        assert isinstance(self.mdp, TeamLeaderMDP)
         q = np.asarray(self.q)
         best = q.argmax(axis=1)
         rows = np.arange(len(best))
@@ -264,7 +266,8 @@ class LeaderPolicy:
         tables = [q[rows, best]] + ([] if self.reference is None
                                     else [self.reference.max(axis=1)])
         return (rewards + self.gamma * np.stack(tables),
-                None if self.q_stderr is None else self.gamma * self.q_stderr[rows, best])
+                None if self.q_stderr is None else self.gamma * self.q_stderr[rows, best],
+                self.mdp.goal_mass)
 
     def _tested_choice(self, q: NDArray[np.float64], se: NDArray[np.float64],
                        reference: NDArray[np.float64] | None,
