@@ -213,15 +213,15 @@ class TeamLeaderMDP(LeaderMDP):
         :param state: the leader's state s.
         :param mass: m[k, j], shape (q, r), rows summing to 1.
         :param next_values: W(s') = R(s') + gamma V(s'), shape (S,), for a table's V; or
-            shape (K, S), K tables' at once.
+            shape (S, K), K tables' at once (a row per state: one read per successor).
         :param next_stderr: standard errors of ``next_values``, shape (S,), or None.
-        :return: (Q_m(s, a) per action, shape (A,) or (K, A); the standard errors of the
+        :return: (Q_m(s, a) per action, shape (A,) or (A, K); the standard errors of the
             first from ``next_stderr`` (``sqrt(sum T^2 se^2)``, independent entries), or
             None).
         """
         p, r, prm = self.n_agents, self.n_partitions, self.params
         mass = np.asarray(mass, dtype=np.float64).reshape(self.n_goals, r)
-        now = self.digits(np.array([self.encode(state)]))[:, 0]
+        now = np.array(self.state_digits(state))
         rows, cols, set_to, strides = self._action_digits
         post = np.repeat(now[:, np.newaxis], self.n_actions, axis=1)
         post[rows, cols] = set_to
@@ -235,38 +235,47 @@ class TeamLeaderMDP(LeaderMDP):
         b_grid, b_next, b_shift = _outcomes(b_now, b_var, 3, strides[self.b_axes])
         a_grid, a_next, a_shift = _outcomes(a_now, a_var, 2, strides[self.a_axes])
         g_grid, g_next, g_shift = _outcomes(g_now, g_var, 2, strides[self.g_axes])
-        p_b = np.ones((self.n_actions, b_grid.shape[1]))
-        for row, j in enumerate(b_var):
-            found = 1.0 - (1.0 - prm.p_discover) ** (active * (c == j)).sum(axis=0)
-            table = np.stack([1.0 - found, found * prm.p_friendly,
-                              found * (1.0 - prm.p_friendly)], axis=1)
-            p_b *= table[:, b_grid[row]]
-        p_a = np.ones(p_b.shape + (a_grid.shape[1],))
-        for row, i in enumerate(a_var):
-            fail = np.where(sb[i][:, np.newaxis] == 1, self._p_fail_by_status[b_next[c[i]]],
-                            prm.p_fail_standby)[..., np.newaxis]
-            alive = 1.0 - fail if a_now[i] == 1 else np.full(fail.shape, prm.p_recover)
-            p_a *= np.where(a_grid[row] == 1, alive, 1.0 - alive)
+        # Each factor for every partition, agent or goal at once; a digit that cannot
+        # change has probability 1 of its value (known status, failed agent, achieved goal).
+        n_j = (active[np.newaxis] * (c[np.newaxis] == np.arange(r)[:, np.newaxis, np.newaxis])
+               ).sum(axis=1)
+        found = np.where(b_now[:, np.newaxis] == BlockStatus.UNKNOWN.value,
+                         1.0 - (1.0 - prm.p_discover) ** n_j, 0.0)
+        b_table = np.stack([1.0 - found, found * prm.p_friendly,
+                            found * (1.0 - prm.p_friendly)], axis=-1)
+        known = b_now != BlockStatus.UNKNOWN.value
+        b_table[known] = np.eye(3)[b_now[known]][:, np.newaxis, :]
+        p_b = np.take_along_axis(b_table, np.broadcast_to(
+            b_next[:, np.newaxis, :], (r, self.n_actions, b_next.shape[1])), axis=2).prod(axis=0)
+        fail = np.where(sb[..., np.newaxis] == 1, self._p_fail_by_status[b_next[c]],
+                        prm.p_fail_standby)
+        alive = np.where(a_now[:, np.newaxis, np.newaxis] == 1, 1.0 - fail, prm.p_recover)
+        p_a = np.where(a_next[:, np.newaxis, np.newaxis, :] == 1, alive[..., np.newaxis],
+                       1.0 - alive[..., np.newaxis]).prod(axis=0)
         chances = self.goal_chances(mass)
-        p_g = np.ones((self.n_actions, g_grid.shape[1]))
-        for row, k in enumerate(g_var):
-            achieved = (1.0 - (1.0 - active * chances[k][c]).prod(axis=0))[:, np.newaxis]
-            p_g *= np.where(g_grid[row] == 1, achieved, 1.0 - achieved)
+        achieved = np.where(g_now[:, np.newaxis] == 1, 1.0, 1.0 - (
+            1.0 - active[np.newaxis] * chances[:, c]).prod(axis=1))
+        p_g = np.where(g_next[:, np.newaxis, :] == 1, achieved[..., np.newaxis],
+                       1.0 - achieved[..., np.newaxis]).prod(axis=0)
         prob = (p_a[..., np.newaxis] * p_b[:, :, np.newaxis, np.newaxis]
                 * p_g[:, np.newaxis, np.newaxis, :])
         index = ((strides @ post)[:, np.newaxis, np.newaxis, np.newaxis]
                  + b_shift[:, np.newaxis, np.newaxis] + a_shift[:, np.newaxis] + g_shift)
-        q_row = (prob * next_values[..., index]).sum(axis=(-3, -2, -1))
+        ahead = next_values[index]
+        q_row = np.einsum('abcd,abcd...->a...', prob, ahead)
         if prm.lambda_goal_cover > 0.0 and self.n_goals:
             # n(s') of the prior (in the table's R) and of the belief, as uncovered_goals;
             # they depend on A' and G' only.
             searcher = sb[:, np.newaxis, :] * (c[:, np.newaxis, :] == np.arange(r)[:, np.newaxis])
             uncovered = 1.0 - (searcher[..., np.newaxis] * a_next[:, np.newaxis, np.newaxis, :]
                                ).max(axis=0)
-            n_prior, n_belief = (np.einsum('jn,jam->amn', m.T @ (1 - g_next), uncovered)
+            open_next = 1 - g_next
+            n_prior, n_belief = (((m.T @ open_next)[:, np.newaxis, np.newaxis, :]
+                                  * uncovered[..., np.newaxis]).sum(axis=0)
                                  for m in (self.goal_mass, mass))
             swap = prm.lambda_goal_cover * (np.exp(n_prior) - np.exp(n_belief))
-            q_row = q_row + (prob.sum(axis=1) * swap).sum(axis=(1, 2))
+            covered = (prob.sum(axis=1) * swap).sum(axis=(1, 2))
+            q_row = q_row + (covered[:, np.newaxis] if q_row.ndim == 2 else covered)
         if next_stderr is None:
             return q_row, None
         return q_row, np.sqrt((prob ** 2 * next_stderr[index] ** 2).sum(axis=(-3, -2, -1)))

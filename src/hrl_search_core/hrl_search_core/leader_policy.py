@@ -247,7 +247,7 @@ class LeaderPolicy:
         if np.abs(mass - prior_mass).max(initial=0.0) <= BELIEF_ATOL:
             return q_row, q_stderr, reference, False
         planned, q_stderr = self.mdp.belief_q(state, mass, next_values, next_stderr)
-        return planned[0], q_stderr, None if reference is None else planned[1], True
+        return planned[:, 0], q_stderr, None if reference is None else planned[:, 1], True
 
     def _table_values(self) -> tuple[NDArray[np.float64], NDArray[np.float64] | None,
                                      NDArray[np.float64]]:
@@ -255,7 +255,7 @@ class LeaderPolicy:
         Return R + gamma V (V = max_a Q) of the table and the reference, and the priors.
 
         Once per policy (:meth:`fresh` shares them): ``belief_q`` reads one entry per
-        successor. Shape (1, S), or (2, S) with the reference's second; the standard
+        successor. Shape (S, 1), or (S, 2) with the reference's second; the standard
         errors (of the table's), shape (S,), or None; the model's prior goal masses.
         """
         assert isinstance(self.mdp, TeamLeaderMDP)
@@ -265,7 +265,7 @@ class LeaderPolicy:
         rewards = self.mdp.state_rewards()
         tables = [q[rows, best]] + ([] if self.reference is None
                                     else [self.reference.max(axis=1)])
-        return (rewards + self.gamma * np.stack(tables),
+        return (np.ascontiguousarray((rewards + self.gamma * np.stack(tables)).T),
                 None if self.q_stderr is None else self.gamma * self.q_stderr[rows, best],
                 self.mdp.goal_mass)
 

@@ -110,9 +110,11 @@ def test_the_plan_on_a_belief_is_the_models_backup_with_those_masses(building) -
         mdp.params, goal_partition_priors=tuple(tuple(row) for row in mass)))
     backup = other.q_backup(values, DEFAULT_GAMMA).reshape(mdp.n_states, -1)
     for s in states:
-        rows, _ = mdp.belief_q(mdp.decode(int(s)), mass, np.stack([next_values, -next_values]))
-        assert np.allclose(rows[0], backup[s], atol=1e-9)
-        assert rows.shape == (2, mdp.n_actions)
+        both = np.stack([next_values, next_values + 1], axis=1)
+        rows, _ = mdp.belief_q(mdp.decode(int(s)), mass, both)
+        assert rows.shape == (mdp.n_actions, 2)
+        assert np.allclose(rows[:, 0], backup[s], atol=1e-9)
+        assert np.allclose(rows[:, 1] - rows[:, 0], 1.0)  # a table's column each; T sums to 1
 
 
 def test_the_plans_standard_errors_carry_the_tables() -> None:

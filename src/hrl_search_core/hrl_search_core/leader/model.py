@@ -445,6 +445,14 @@ class LeaderModel:
         :return: index in 0..S-1.
         :raises ValueError: if a tuple has the wrong length or a value its range.
         """
+        return int(ravel(tuple(self.state_digits(state)), self.shape))
+
+    def state_digits(self, state: LeaderState) -> list[int]:
+        """
+        Return a readable state's digits in encoding order (see the class docstring).
+
+        :raises ValueError: if a tuple has the wrong length or a value its range.
+        """
         p, r, q = self.n_agents, self.n_partitions, self.n_goals
         lengths = (len(state.working), len(state.partition_status), len(state.assigned),
                    len(state.goals), len(state.standby))
@@ -460,7 +468,7 @@ class LeaderModel:
         for value, radix in zip(digits, self.shape):
             if not 0 <= value < radix:
                 raise ValueError(f'state {state} has a value out of range')
-        return int(ravel(tuple(digits), self.shape))
+        return digits
 
     def decode(self, index: int) -> LeaderState:
         """
