@@ -232,9 +232,12 @@ class TeamLeaderMDP(LeaderMDP):
         a_var = [i for i in range(p) if a_now[i] == 1 or prm.p_recover > 0.0]
         g_var = [k for k in range(self.n_goals) if g_now[k] == 0]
         # Outcomes of B', A', G' (columns), the digits they set and their shift of s'.
-        b_grid, b_next, b_shift = _outcomes(b_now, b_var, 3, strides[self.b_axes])
-        a_grid, a_next, a_shift = _outcomes(a_now, a_var, 2, strides[self.a_axes])
-        g_grid, g_next, g_shift = _outcomes(g_now, g_var, 2, strides[self.g_axes])
+        b_next, b_shift = _outcomes(tuple(b_now), tuple(b_var), 3,
+                                    tuple(strides[self.b_axes]))
+        a_next, a_shift = _outcomes(tuple(a_now), tuple(a_var), 2,
+                                    tuple(strides[self.a_axes]))
+        g_next, g_shift = _outcomes(tuple(g_now), tuple(g_var), 2,
+                                    tuple(strides[self.g_axes]))
         # Each factor for every partition, agent or goal at once; a digit that cannot
         # change has probability 1 of its value (known status, failed agent, achieved goal).
         n_j = (active[np.newaxis] * (c[np.newaxis] == np.arange(r)[:, np.newaxis, np.newaxis])
@@ -299,24 +302,28 @@ class TeamLeaderMDP(LeaderMDP):
         return np.array(rows), np.array(cols), np.array(set_to), strides
 
 
-def _outcomes(now: NDArray[np.int64], changing: list[int], radix: int,
-              strides: NDArray[np.int64]
-              ) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64]]:
+@functools.lru_cache(maxsize=4096)
+def _outcomes(now: tuple[int, ...], changing: tuple[int, ...], radix: int,
+              strides: tuple[int, ...]) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
     """
-    Return the outcomes of a group of digits of which ``changing`` may change.
+    Return the outcomes of a group of digits of which ``changing`` may change (cached).
 
-    :param now: the group's digits now, shape (n,).
+    :param now: the group's digits now, length n.
     :param changing: which of them may change.
     :param radix: each digit's radix.
-    :param strides: each digit's stride in the state index, shape (n,).
-    :return: (the changing digits per outcome, shape (len(changing), N); the group's
-        digits per outcome, shape (n, N); each outcome's shift of the index, shape (N,)).
+    :param strides: each digit's stride in the state index, length n.
+    :return: (the group's digits per outcome, shape (n, N); each outcome's shift of the
+        state index, shape (N,)); read-only.
     """
     grid = (np.indices((radix,) * len(changing)).reshape(len(changing), -1) if changing
             else np.zeros((0, 1), dtype=np.int64))
-    digits = np.repeat(now[:, np.newaxis], grid.shape[1], axis=1)
-    digits[changing] = grid
-    return grid, digits, ((digits - now[:, np.newaxis]) * strides[:, np.newaxis]).sum(axis=0)
+    start = np.array(now, dtype=np.int64).reshape(len(now), 1)
+    digits = np.repeat(start, grid.shape[1], axis=1)
+    digits[list(changing)] = grid
+    shift = ((digits - start) * np.array(strides, dtype=np.int64).reshape(-1, 1)).sum(axis=0)
+    for table in (digits, shift):
+        table.flags.writeable = False
+    return digits, shift
 
 
 def team_leader_mdp(building: Building, params: TeamLeaderParams | None = None

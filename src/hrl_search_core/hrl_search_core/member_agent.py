@@ -228,6 +228,8 @@ class MemberAgent:
         """True from an arrival in another block until the frame that looks at it."""
         self.hazards: set[BlockId] = set()
         """Blocks known to burn, seen by this robot or reported by a companion (kept for good)."""
+        self.survivors_seen: set[BlockId] = set()
+        """Blocks where this robot saw a survivor: each achieved one goal (goals by place)."""
         self.energy = math.nan
         """The charge steps decide on [0, 1], NaN before the first reading (:meth:`battery`)."""
 
@@ -438,7 +440,11 @@ class MemberAgent:
         if obs.block_status is not None:
             status[s.block - 1] = int(obs.block_status)
         goals = list(s.goals)
-        if obs.survivor_seen and 0 in goals:
+        here = (s.partition, s.block)
+        if obs.survivor_seen and 0 in goals and here not in self.survivors_seen:
+            # One survivor per block: the frames after the first, and a later visit, see
+            # the same one (as the leader's Team counts it once).
+            self.survivors_seen.add(here)
             likely = self.mdp.goal_likelihood[:, s.partition - 1, s.block - 1]
             open_goals = [k for k, g in enumerate(goals) if not g]
             goals[max(open_goals, key=lambda k: (likely[k], -k))] = 1
@@ -500,13 +506,21 @@ class MemberAgent:
             toward = self.route_to(self.assignment, self.hazards)
             if toward is not None:
                 return toward
+        here = self.position
+        # In its assigned partition a member searches it: a move through one of its doors
+        # is no choice (the MDP's r2 pays for leaving a partition a companion shares, and
+        # two members the leader put in one partition drove out and back at its door).
+        inside = [move for move in Move
+                  if not self.assignment or self.mdp.building.move(here, move)[0] == here[0]]
         if epsilon > 0.0:
             if rng is None:
                 raise ValueError('epsilon-greedy selection needs an rng')
             if rng.random() < epsilon:
-                here = self.position
-                safe = [move for move in Move
+                safe = [move for move in inside
                         if self.mdp.building.move(here, move) not in self.hazards
                         or self.mdp.building.move(here, move) == here]
                 return safe[int(rng.integers(len(safe)))]
-        return Move(preferred_action(q_table[self.index]) + 1)
+        q_values = np.full(len(Move), -np.inf)
+        choices = [int(move) - 1 for move in inside]
+        q_values[choices] = np.asarray(q_table[self.index], dtype=np.float64)[choices]
+        return Move(preferred_action(q_values) + 1)

@@ -36,6 +36,20 @@ def test_observation_is_folded_into_the_state(mdp: MemberMDP) -> None:
     assert (agent.state.companion, agent.state.energy, agent.state.fault) == (2, 2, 1)
 
 
+def test_a_survivor_seen_again_achieves_no_second_goal(mdp: MemberMDP) -> None:
+    agent = MemberAgent(mdp, (1, 6))
+    for _ in range(3):  # the look, the frames of a Stay, a later visit: the same survivor
+        agent.observe(MemberObservation(block_status=1, survivor_seen=True))
+    assert agent.state.goals == (0, 1) and agent.survivors_seen == {(1, 6)}
+    agent.located((1, 5))
+    agent.located((1, 6))
+    agent.observe(MemberObservation(block_status=1, survivor_seen=True))
+    assert agent.state.goals == (0, 1)
+    agent.located((2, 7))
+    agent.observe(MemberObservation(block_status=1, survivor_seen=True))
+    assert agent.state.goals == (1, 1)  # another block: the other goal
+
+
 def test_partition_becomes_explored_when_every_block_is_known(mdp: MemberMDP) -> None:
     agent = MemberAgent(mdp, (1, 1))
     for move in (None, Move.RIGHT, Move.BACK, Move.LEFT, Move.BACK, Move.RIGHT, Move.BACK):
