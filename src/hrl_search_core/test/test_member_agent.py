@@ -98,6 +98,26 @@ def test_select_move_follows_q_table_and_assignment(mdp: MemberMDP) -> None:
     assert agent.select_move(OneRow()) is Move.STRAIGHT, 'in the assigned partition: Q again'
 
 
+def test_in_its_assigned_partition_a_member_does_not_drive_out(mdp: MemberMDP) -> None:
+    agent = MemberAgent(mdp, (1, 7))  # block 1.7: Right is the door to 2.7
+    agent.observe(MemberObservation(block_status=1))
+
+    class DoorFirst:
+
+        def __getitem__(self, index: int) -> np.ndarray:
+            return np.array([0.0, 9.0, 5.0, 0.0, 1.0])
+
+    door_first = DoorFirst()
+    assert agent.select_move(door_first) is Move.RIGHT  # no order: the table decides
+    agent.observe(MemberObservation(assignment=1))
+    assert agent.select_move(door_first) is Move.STRAIGHT
+    rng = np.random.default_rng(0)
+    moves = {agent.select_move(door_first, epsilon=1.0, rng=rng) for _ in range(200)}
+    assert Move.RIGHT not in moves and Move.STRAIGHT in moves
+    agent.observe(MemberObservation(assignment=2))
+    assert agent.select_move(door_first) is Move.RIGHT  # the route to its partition
+
+
 def test_exploration_needs_and_uses_the_rng(mdp: MemberMDP) -> None:
     agent = MemberAgent(mdp, (1, 1))
     q = np.zeros((mdp.n_states, 5))
