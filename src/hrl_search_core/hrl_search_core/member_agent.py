@@ -48,6 +48,12 @@ the route to an assigned partition avoids blocks known to burn where another rou
 and an exploring (epsilon) move never enters one. Why: in the headless missions of the
 paper building most robots were lost in a block a companion had just seen burning, or
 driving to an assignment through fire (``docs/results.md``).
+
+Goals and orders (every member): a survivor achieves one goal per block however often it
+is seen (:attr:`MemberAgent.survivors_seen`, as the leader's ``Team`` counts it), and a
+member in its assigned partition chooses among the moves that keep it there (reward
+(6)'s r2 pays for leaving a partition a companion shares; the leader's order overrules
+it, ``docs/team.md``).
 """
 
 from __future__ import annotations
