@@ -49,9 +49,9 @@ and an exploring (epsilon) move never enters one. Why: in the headless missions 
 paper building most robots were lost in a block a companion had just seen burning, or
 driving to an assignment through fire (``docs/results.md``).
 
-Goals and orders (every member): a survivor achieves one goal per block however often it
-is seen (:attr:`MemberAgent.survivors_seen`, as the leader's ``Team`` counts it), and a
-member in its assigned partition chooses among the moves that keep it there (reward
+Goals and orders: a survivor achieves one goal per block however often it is seen
+(:attr:`MemberAgent.survivors_seen`, as the leader's ``Team`` counts it), and a member
+in its assigned partition chooses among the moves that keep it there (reward
 (6)'s r2 pays for leaving a partition a companion shares; the leader's order overrules
 it, ``docs/team.md``).
 """
