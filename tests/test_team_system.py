@@ -161,7 +161,10 @@ def test_frames_are_classified_and_heartbeats_reach_the_leader(
     node, wait_for = probe
     started = start_team(processes, cache_dir, tmp_path, ['member_1'])
     assert wait_for(lambda: 'member_1' in node.working(), 90.0), processes.log(started['leader'])
-    assert wait_for(lambda: len(node.reports) >= 6, 60.0), processes.log(started['member_1'])
+    # Scored: reports that came after the probe's first ground truth (latched, which can
+    # reach the probe after the member's first frames).
+    assert wait_for(lambda: sum(t is not None for _, t in node.reports) >= 5, 60.0), \
+        processes.log(started['member_1'])
     scored = [(r, t) for r, t in node.reports if t is not None]
     correct = sum(r.status == truth_status(t, r.partition, r.block) for r, t in scored)
     assert len(scored) >= 5 and correct >= len(scored) - 1, [
