@@ -62,7 +62,7 @@ from collections import deque
 from dataclasses import dataclass
 from dataclasses import replace
 import math
-from typing import Protocol
+from typing import Iterator, Protocol
 
 from hrl_search_core.building import BlockId
 from hrl_search_core.mdp import tie_floor
@@ -236,6 +236,8 @@ class MemberAgent:
         """Blocks known to burn, seen by this robot or reported by a companion (kept for good)."""
         self.survivors_seen: set[BlockId] = set()
         """Blocks where this robot saw a survivor: each achieved one goal (goals by place)."""
+        self._detour: BlockId | None = None
+        """An unsearched block of the assigned partition the robot is going around fire to."""
         self.energy = math.nan
         """The charge steps decide on [0, 1], NaN before the first reading (:meth:`battery`)."""
 
@@ -468,6 +470,28 @@ class MemberAgent:
                              companion=companion, block_status=tuple(status), fault=fault)
         return self.index
 
+    def paths(self, avoid: set[BlockId] | frozenset[BlockId] = frozenset(),
+              within: bool = False) -> Iterator[tuple[BlockId, Move]]:
+        """
+        Yield the blocks reachable from the robot's, nearest first, with each one's first move.
+
+        :param avoid: blocks no path enters.
+        :param within: True: paths inside the robot's partition only.
+        :return: ``(block, first move of a shortest path to it)``, breadth first.
+        """
+        start = self.position
+        first: dict[BlockId, Move] = {start: Move.STAY}
+        queue = deque([start])
+        while queue:
+            here = queue.popleft()
+            for move in (Move.LEFT, Move.RIGHT, Move.STRAIGHT, Move.BACK):
+                nxt = self.mdp.building.move(here, move)
+                if nxt in first or nxt in avoid or (within and nxt[0] != start[0]):
+                    continue
+                first[nxt] = move if here == start else first[here]
+                yield nxt, first[nxt]
+                queue.append(nxt)
+
     def route_to(self, partition: int, avoid: set[BlockId] | frozenset[BlockId] = frozenset()
                  ) -> Move | None:
         """
@@ -478,22 +502,12 @@ class MemberAgent:
             them, else (no such path) the shortest path.
         :return: the move, or None when in the partition or when no path exists.
         """
-        start = self.position
-        if start[0] == partition:
+        if self.position[0] == partition:
             return None
         for keep_out in ((avoid, frozenset()) if avoid else (frozenset(),)):
-            first: dict[BlockId, Move] = {start: Move.STAY}
-            queue = deque([start])
-            while queue:
-                here = queue.popleft()
-                for move in (Move.LEFT, Move.RIGHT, Move.STRAIGHT, Move.BACK):
-                    nxt = self.mdp.building.move(here, move)
-                    if nxt in first or nxt in keep_out:
-                        continue
-                    first[nxt] = move if here == start else first[here]
-                    if nxt[0] == partition:
-                        return first[nxt]
-                    queue.append(nxt)
+            for block, move in self.paths(keep_out):
+                if block[0] == partition:
+                    return move
         return None
 
     def select_move(self, q_table: Table, epsilon: float = 0.0,
@@ -501,32 +515,100 @@ class MemberAgent:
         """
         Pick the next move: head for the assigned partition, else follow the Q-table.
 
+        The table (and an exploring draw) chooses among :meth:`allowed_moves`; with
+        ``shares_reports`` a member whose partition's unsearched blocks lie beyond known
+        fire goes around it (module docstring: fire in the way).
+
         :param q_table: Q, shape (S, 5) (or any array indexable by the state index).
-        :param epsilon: chance of a random action (exploration), uniform over the moves
-            that do not enter a block known to burn; needs ``rng``.
+        :param epsilon: chance of a random action (exploration), uniform over the allowed
+            moves that do not enter a block known to burn; needs ``rng``.
         :param rng: source of randomness for exploration.
         :return: the move (paper's action = ``int(move)``).
         :raises ValueError: if ``epsilon > 0`` and no ``rng`` is given.
         """
         if self.assignment:
-            toward = self.route_to(self.assignment, self.hazards)
+            toward = self._detour_move() if self.shares_reports else None
+            if toward is None:
+                toward = self.route_to(self.assignment, self.hazards)
             if toward is not None:
                 return toward
         here = self.position
-        # In its assigned partition a member searches it: a move through one of its doors
-        # is no choice (the MDP's r2 pays for leaving a partition a companion shares, and
-        # two members the leader put in one partition drove out and back at its door).
-        inside = [move for move in Move
-                  if not self.assignment or self.mdp.building.move(here, move)[0] == here[0]]
+        allowed = self.allowed_moves()
         if epsilon > 0.0:
             if rng is None:
                 raise ValueError('epsilon-greedy selection needs an rng')
             if rng.random() < epsilon:
-                safe = [move for move in inside
-                        if self.mdp.building.move(here, move) not in self.hazards
-                        or self.mdp.building.move(here, move) == here]
+                building = self.mdp.building
+                safe = [move for move in allowed if building.move(here, move) == here
+                        or building.move(here, move) not in self.hazards] or allowed
                 return safe[int(rng.integers(len(safe)))]
         q_values = np.full(len(Move), -np.inf)
-        choices = [int(move) - 1 for move in inside]
+        choices = [int(move) - 1 for move in allowed]
         q_values[choices] = np.asarray(q_table[self.index], dtype=np.float64)[choices]
         return Move(preferred_action(q_values) + 1)
+
+    def allowed_moves(self) -> list[Move]:
+        """
+        Return the moves the table may choose from here (module docstring: fire in the way).
+
+        In its assigned partition a member searches it: a move through one of its doors is
+        no choice (the MDP's r2 pays for leaving a partition a companion shares, and two
+        members the leader put in one partition drove out and back at its door). With
+        ``shares_reports``, known fire is kept out of too: a robot in a burning block may
+        leave it by any move into a block not known to burn, doors included; elsewhere no
+        move enters a block known to burn while an unsearched block of the partition can
+        be reached without fire (else the table may cross it).
+        """
+        building, here = self.mdp.building, self.position
+        dest = {move: building.move(here, move) for move in Move}
+        if self.shares_reports and here in self.hazards:
+            out = [move for move in Move if dest[move] != here
+                   and dest[move] not in self.hazards]
+            if out:
+                return out
+        allowed = [move for move in Move
+                   if not self.assignment or dest[move][0] == here[0]]
+        if not self.shares_reports:
+            return allowed
+        safe = [move for move in allowed
+                if dest[move] == here or dest[move] not in self.hazards]
+        if len(safe) < len(allowed) and self._nearest_unknown(within=False) is None:
+            return allowed
+        return safe
+
+    def _nearest_unknown(self, within: bool) -> BlockId | None:
+        """
+        Return the nearest unknown block of the robot's partition reachable without fire.
+
+        :param within: True: by a path inside the partition; False: through any partition.
+        :return: the block, or None if there is none.
+        """
+        partition, status = self.state.partition, self.state.block_status
+        return next((block for block, _ in self.paths(self.hazards, within)
+                     if block[0] == partition and status[block[1] - 1] == BlockStatus.UNKNOWN),
+                    None)
+
+    def _detour_move(self) -> Move | None:
+        """
+        Return the next move around known fire to an unsearched block, or None.
+
+        In its assigned partition, out of fire, a member with no unknown block of the
+        partition reachable inside it without fire, but one reachable through another
+        partition, takes that way (the door rule cannot, and the route to the partition
+        would bring it back to the nearest door); the detour ends at the block, at a new
+        order, or when the block is known to burn.
+        """
+        here, goal = self.position, self._detour
+        if goal is not None and (goal[0] != self.assignment or goal == here
+                                 or goal in self.hazards):
+            goal = None
+        if goal is None and here[0] == self.assignment and here not in self.hazards:
+            if self._nearest_unknown(within=True) is None:
+                goal = self._nearest_unknown(within=False)
+        self._detour = goal
+        if goal is None:
+            return None
+        move = next((move for block, move in self.paths(self.hazards) if block == goal), None)
+        if move is None:
+            self._detour = None
+        return move
