@@ -23,8 +23,8 @@ agent never moves itself: its block is the one the robot reports (dead reckoning
 own moves was right only in lockstep with our sim, and wrong for a member restarted
 while its robot is elsewhere).
 
-Over 400 lines: the state, the step and its timing are one robot's decisions, and the
-docstrings of their paper readings are most of it.
+Over 600 lines: the state, the step, its timing and its ways round fire are one robot's
+decisions, and the docstrings of their paper readings are most of it.
 
 Revisit (issue 10): the world changes while a robot searches (fire spreads), so what a
 robot knows of a block ages. A friendly block last seen more than ``knowledge_ttl_s``
@@ -43,11 +43,22 @@ partition and ages like the robot's own. The first frame in a new block is a *lo
 reported and learned from (the update of the move that got there), and answered with
 Stay; the move out is chosen at the next step (a Stay period later), when the
 companions' reports of the same instant have been heard (their frames of one stamp are
-stepped concurrently, each in its own process). Known fire is also kept out of the way:
-the route to an assigned partition avoids blocks known to burn where another route exists,
-and an exploring (epsilon) move never enters one. Why: in the headless missions of the
+stepped concurrently, each in its own process). Why: in the headless missions of the
 paper building most robots were lost in a block a companion had just seen burning, or
 driving to an assignment through fire (``docs/results.md``).
+
+Fire in the way (with shared reports; :meth:`MemberAgent.allowed_moves`): the route to an
+assigned partition avoids blocks known to burn where another route exists, and an
+exploring (epsilon) move never enters one. The table's own move does not either while an
+unsearched (unknown) block of the partition can be reached without fire; when none can,
+it may cross (the search needs those blocks, and the member MDP weighs the risk). A robot
+in a burning block leaves it for a block not known to burn, through a door out of its
+partition when no such block of the partition is next to it. And a member whose partition's unsearched blocks lie beyond
+fire, reachable only through another partition, goes round to the nearest of them (a
+*detour*, :attr:`MemberAgent.detour`). Why: in comb.yaml, whose room row a fire splits,
+about a third of the robots lost had entered a block they knew to burn, sent by the
+table to the unsearched rooms beyond it (``docs/results.md``); a rule that only kept them
+out left robots idle at the fire while the rooms beyond went unsearched.
 
 Goals and orders: a survivor achieves one goal per block however often it is seen
 (:attr:`MemberAgent.survivors_seen`, as the leader's ``Team`` counts it), and a member
@@ -236,8 +247,8 @@ class MemberAgent:
         """Blocks known to burn, seen by this robot or reported by a companion (kept for good)."""
         self.survivors_seen: set[BlockId] = set()
         """Blocks where this robot saw a survivor: each achieved one goal (goals by place)."""
-        self._detour: BlockId | None = None
-        """An unsearched block of the assigned partition the robot is going around fire to."""
+        self.detour: BlockId | None = None
+        """The unsearched block of its partition the robot is going round fire to, else None."""
         self.energy = math.nan
         """The charge steps decide on [0, 1], NaN before the first reading (:meth:`battery`)."""
 
@@ -554,20 +565,22 @@ class MemberAgent:
         In its assigned partition a member searches it: a move through one of its doors is
         no choice (the MDP's r2 pays for leaving a partition a companion shares, and two
         members the leader put in one partition drove out and back at its door). With
-        ``shares_reports``, known fire is kept out of too: a robot in a burning block may
-        leave it by any move into a block not known to burn, doors included; elsewhere no
+        ``shares_reports``, known fire is kept out of too: a robot in a burning block
+        leaves it for a block not known to burn, of its partition if it can, else through
+        a door; elsewhere no
         move enters a block known to burn while an unsearched block of the partition can
         be reached without fire (else the table may cross it).
         """
         building, here = self.mdp.building, self.position
         dest = {move: building.move(here, move) for move in Move}
+        allowed = [move for move in Move
+                   if not self.assignment or dest[move][0] == here[0]]
         if self.shares_reports and here in self.hazards:
             out = [move for move in Move if dest[move] != here
                    and dest[move] not in self.hazards]
+            kept = [move for move in out if move in allowed]
             if out:
-                return out
-        allowed = [move for move in Move
-                   if not self.assignment or dest[move][0] == here[0]]
+                return kept or out
         if not self.shares_reports:
             return allowed
         safe = [move for move in allowed
@@ -598,17 +611,17 @@ class MemberAgent:
         would bring it back to the nearest door); the detour ends at the block, at a new
         order, or when the block is known to burn.
         """
-        here, goal = self.position, self._detour
+        here, goal = self.position, self.detour
         if goal is not None and (goal[0] != self.assignment or goal == here
                                  or goal in self.hazards):
             goal = None
         if goal is None and here[0] == self.assignment and here not in self.hazards:
             if self._nearest_unknown(within=True) is None:
                 goal = self._nearest_unknown(within=False)
-        self._detour = goal
+        self.detour = goal
         if goal is None:
             return None
         move = next((move for block, move in self.paths(self.hazards) if block == goal), None)
         if move is None:
-            self._detour = None
+            self.detour = None
         return move

@@ -2,6 +2,7 @@
 
 from dataclasses import replace
 import math
+from pathlib import Path
 
 from hrl_search_core.building import load_building
 from hrl_search_core.member import MemberMDP
@@ -316,3 +317,76 @@ def test_exploration_never_enters_known_fire(mdp: MemberMDP) -> None:
     agent.heard((1, 3), BlockStatus.HAZARDOUS, 0.0)
     moves = {agent.select_move(np.zeros((1, 5)), 1.0, rng) for _ in range(200)}
     assert moves == set(Move) - {Move.BACK}, 'Back enters 1.3; a move into a wall stays'
+
+
+@pytest.fixture(scope='module')
+def comb() -> MemberMDP:
+    # Two rows of six blocks, a partition each, doors 1.1-2.1 and 1.6-2.6 (test building).
+    return MemberMDP(load_building(Path(__file__).parent / 'buildings' / 'comb.yaml'))
+
+
+class _Prefers:
+    """A Q-table whose every row prefers one move."""
+
+    def __init__(self, move: Move) -> None:
+        self.row = np.zeros(5)
+        self.row[int(move) - 1] = 1.0
+
+    def __getitem__(self, index: int) -> np.ndarray:
+        return self.row
+
+
+def _in_comb(comb: MemberMDP, block: tuple[int, int]) -> MemberAgent:
+    agent = MemberAgent(comb, block)
+    agent.order(block[0], standby=False)
+    agent.observe(MemberObservation(block_status=1))
+    return agent
+
+
+def test_a_member_keeps_out_of_known_fire_while_a_way_round_exists(comb: MemberMDP) -> None:
+    agent = _in_comb(comb, (2, 2))
+    into_fire = _Prefers(Move.RIGHT)
+    assert agent.select_move(into_fire) is Move.RIGHT, 'nothing known to burn yet'
+    agent.heard((2, 3), BlockStatus.HAZARDOUS, 0.0)
+    assert agent.allowed_moves() == [Move.LEFT, Move.STRAIGHT, Move.BACK, Move.STAY]
+    assert agent.select_move(into_fire) is Move.STAY, '2.1 is still unsearched on this side'
+    rng = np.random.default_rng(1)
+    assert Move.RIGHT not in {agent.select_move(into_fire, 1.0, rng) for _ in range(100)}
+
+
+def test_a_member_goes_round_fire_to_its_partitions_unsearched_blocks(
+        comb: MemberMDP) -> None:
+    agent = _in_comb(comb, (2, 2))
+    agent.heard((2, 3), BlockStatus.HAZARDOUS, 0.0)
+    agent.heard((2, 1), BlockStatus.FRIENDLY, 0.0)
+    into_fire = _Prefers(Move.RIGHT)
+    # 2.4-2.6 are beyond the fire; 2.6 is reached without it by 2.1, the corridor and 1.6.
+    route = [Move.LEFT, Move.STRAIGHT] + [Move.RIGHT] * 5 + [Move.BACK]
+    for move in route:
+        assert agent.select_move(into_fire) is move, agent.position
+        agent.located(comb.building.move(agent.position, move))
+    assert agent.position == (2, 6)
+    assert agent.select_move(_Prefers(Move.LEFT)) is Move.LEFT, 'arrived: the table decides'
+
+
+def test_with_no_way_round_a_member_may_cross_known_fire(comb: MemberMDP) -> None:
+    agent = _in_comb(comb, (2, 2))
+    agent.heard((2, 3), BlockStatus.HAZARDOUS, 0.0)
+    agent.heard((2, 1), BlockStatus.FRIENDLY, 0.0)
+    agent.heard((1, 6), BlockStatus.HAZARDOUS, 0.0)  # the corridor's far end burns too
+    assert agent.select_move(_Prefers(Move.RIGHT)) is Move.RIGHT
+    rng = np.random.default_rng(2)
+    assert Move.RIGHT not in {agent.select_move(_Prefers(Move.STAY), 1.0, rng)
+                              for _ in range(100)}, 'an exploring draw never enters fire'
+
+
+def test_a_member_in_fire_leaves_by_a_door_out_of_its_partition(comb: MemberMDP) -> None:
+    agent = _in_comb(comb, (2, 1))
+    agent.heard((2, 1), BlockStatus.HAZARDOUS, 0.0)
+    assert agent.allowed_moves() == [Move.RIGHT], 'out of the fire, in the partition'
+    agent.heard((2, 2), BlockStatus.HAZARDOUS, 0.0)
+    assert agent.allowed_moves() == [Move.STRAIGHT], 'the door is the only way out'
+    assert agent.select_move(_Prefers(Move.STAY)) is Move.STRAIGHT
+    paper = MemberAgent(comb, (2, 1), shares_reports=False)
+    paper.order(2, standby=False)
+    assert Move.STRAIGHT not in paper.allowed_moves(), "the paper's member keeps the door rule"
