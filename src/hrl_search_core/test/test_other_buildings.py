@@ -1,12 +1,13 @@
 """
-Buildings of shapes the embedded ones are not: an L, a ring of four partitions, a comb.
+Buildings of shapes the embedded ones are not: an L, a ring of four partitions, a comb, a hall.
 
 ``ell.yaml`` (no goals: the count only; a robot beside the fire; nobody starts in one
-partition), ``ring.yaml`` (four
-partitions, three robots with names of their own, goal priors on blocks and a partition) and
-``comb.yaml`` (four robots in two partitions, ``goals: 3``). Each loads, every block can be
-reached, no robot starts in fire (the file's truth or a drawn one), headless missions end
-and are paired by seed, and a malformed copy is refused with its line and reason.
+partition), ``ring.yaml`` (four partitions, three robots with names of their own, goal
+priors on blocks and a partition), ``comb.yaml`` (four robots in two partitions, ``goals:
+3``) and ``hall.yaml`` (two wings over a hall a fire cuts in two, four robots, ``goals:
+2``). Each loads, every block can be reached, no robot starts in fire (the file's truth or
+a drawn one), headless missions end and are paired by seed, and a malformed copy is
+refused with its line and reason.
 """
 
 from collections import deque
@@ -21,7 +22,7 @@ import numpy as np
 import pytest
 
 HERE = Path(__file__).parent / 'buildings'
-NAMES = ('ell', 'ring', 'comb')
+NAMES = ('ell', 'ring', 'comb', 'hall')
 SEEDS = range(4)
 ENDINGS = {'all survivors found', 'all robots lost', 'timeout'}
 CONFIG = MissionConfig(time_limit_s=400.0)
@@ -38,7 +39,8 @@ def building(request: pytest.FixtureRequest) -> Building:
 
 
 def test_the_shapes_are_what_their_files_say(building: Building) -> None:
-    shape = {'ell': (3, 4, 3, 2), 'ring': (4, 4, 3, 2), 'comb': (2, 6, 4, 3)}[building.name]
+    shape = {'ell': (3, 4, 3, 2), 'ring': (4, 4, 3, 2), 'comb': (2, 6, 4, 3),
+             'hall': (3, 6, 4, 2)}[building.name]
     assert (building.n_partitions, building.blocks_per_partition, len(building.robots),
             building.n_goals) == shape
     if building.name == 'ell':  # no goals: one uniform prior per survivor
