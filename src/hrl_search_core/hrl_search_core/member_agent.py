@@ -53,7 +53,8 @@ exploring (epsilon) move never enters one. The table's own move does not either 
 unsearched (unknown) block of the partition can be reached without fire; when none can,
 it may cross (the search needs those blocks, and the member MDP weighs the risk). A robot
 in a burning block leaves it for a block not known to burn, through a door out of its
-partition when no such block of the partition is next to it. And a member whose partition's unsearched blocks lie beyond
+partition when no such block of the partition is next to it and the partition can be
+reached again without fire. And a member whose partition's unsearched blocks lie beyond
 fire, reachable only through another partition, goes round to the nearest of them (a
 *detour*, :attr:`MemberAgent.detour`). Why: in comb.yaml, whose room row a fire splits,
 about a third of the robots lost had entered a block they knew to burn, sent by the
@@ -567,7 +568,7 @@ class MemberAgent:
         members the leader put in one partition drove out and back at its door). With
         ``shares_reports``, known fire is kept out of too: a robot in a burning block
         leaves it for a block not known to burn, of its partition if it can, else through
-        a door; elsewhere no
+        a door if the partition can be reached again without fire; elsewhere no
         move enters a block known to burn while an unsearched block of the partition can
         be reached without fire (else the table may cross it).
         """
@@ -579,8 +580,12 @@ class MemberAgent:
             out = [move for move in Move if dest[move] != here
                    and dest[move] not in self.hazards]
             kept = [move for move in out if move in allowed]
-            if out:
-                return kept or out
+            if kept:
+                return kept
+            # A door out only if the way back avoids fire (else the route to the
+            # assignment brings the robot straight back through it).
+            if out and any(block[0] == here[0] for block, _ in self.paths(self.hazards)):
+                return out
         if not self.shares_reports:
             return allowed
         safe = [move for move in allowed
