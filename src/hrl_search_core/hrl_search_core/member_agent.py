@@ -568,9 +568,9 @@ class MemberAgent:
         members the leader put in one partition drove out and back at its door). With
         ``shares_reports``, known fire is kept out of too: a robot in a burning block
         leaves it for a block not known to burn, of its partition if it can, else through
-        a door if the partition can be reached again without fire; elsewhere no
-        move enters a block known to burn while an unsearched block of the partition can
-        be reached without fire (else the table may cross it).
+        a door if the partition can be reached again without fire; elsewhere no move
+        enters a block known to burn while an unsearched block of the partition can be
+        reached without fire (else the table may cross it).
         """
         building, here = self.mdp.building, self.position
         dest = {move: building.move(here, move) for move in Move}
