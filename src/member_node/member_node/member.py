@@ -316,8 +316,13 @@ class MemberNode(Node):
         except ValueError as error:
             self._drop('a camera frame', error)
             return
+        detour = self._agent.detour
         outcome = self._agent.step(Frame(result.status, result.survivor_seen, result.confidence,
                                          result.quality), now_s)
+        if self._agent.detour not in (None, detour):
+            goal = self._agent.detour
+            self.get_logger().info(f'going round known fire to block {goal[0]}.{goal[1]}, '
+                                   f'unsearched, of partition {goal[0]}')
         if outcome.report:
             report = block_status_msg(self._name, outcome.block, result, stamp)
             report.sequence = self._report_sequence
