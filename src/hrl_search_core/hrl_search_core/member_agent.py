@@ -43,7 +43,8 @@ partition and ages like the robot's own. The first frame in a new block is a *lo
 reported and learned from (the update of the move that got there), and answered with
 Stay; the move out is chosen at the next step (a Stay period later), when the
 companions' reports of the same instant have been heard (their frames of one stamp are
-stepped concurrently, each in its own process). Why: in the headless missions of the
+stepped concurrently, each in its own process). A look that shows fire is answered with
+the move out at once (one world step less in the fire). Why: in the headless missions of the
 paper building most robots were lost in a block a companion had just seen burning, or
 driving to an assignment through fire (``docs/results.md``).
 
@@ -387,8 +388,10 @@ class MemberAgent:
         if self._previous is not None:
             self.learner.update(*self._previous, self.mdp.state_reward(self.state), state)
         self._previous = None
-        if self._look:  # reported; the companions hear it before anyone moves on
-            self._look = False
+        look, self._look = self._look, False
+        if look and frame.status != BlockStatus.HAZARDOUS:
+            # Reported; the companions hear it before anyone moves on. In fire, no wait:
+            # every world step there may destroy the robot.
             return StepOutcome(Move.STAY, True, block)
         if self.standby or self.health.faulty:
             return StepOutcome(Move.STAY, True, block)

@@ -253,6 +253,16 @@ def test_the_first_frame_in_a_new_block_is_a_look(mdp: MemberMDP) -> None:
     assert len(learner.updates) == 1, 'a look is no move: nothing more to learn'
 
 
+def test_a_robot_that_arrives_in_fire_does_not_stop_to_look(mdp: MemberMDP) -> None:
+    agent, learner = _agent(mdp, (1, 1), int(Move.BACK) - 1)
+    agent.order(1, standby=False)
+    agent.step(Frame(1, False, 0.9), 0.0)
+    agent.located((1, 3))
+    outcome = agent.step(Frame(2, False, 0.9), 8.0)
+    assert (outcome.move, outcome.report) == (Move.BACK, True), 'reported, and out at once'
+    assert (1, 3) in agent.hazards and len(learner.updates) == 1
+
+
 def test_a_companions_report_is_heard_before_moving_on(mdp: MemberMDP) -> None:
     # member_2's case of the paper building: at 1.4 it would go Left into 1.3, which
     # member_1 has just seen burning.
