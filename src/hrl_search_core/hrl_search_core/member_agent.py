@@ -44,7 +44,7 @@ reported and learned from (the update of the move that got there), and answered 
 Stay; the move out is chosen at the next step (a Stay period later), when the
 companions' reports of the same instant have been heard (their frames of one stamp are
 stepped concurrently, each in its own process). A look that shows fire is answered with
-the move out at once (one world step less in the fire). Why: in the headless missions of the
+the move out at once (up to one world step less in the fire). Why: in the headless missions of the
 paper building most robots were lost in a block a companion had just seen burning, or
 driving to an assignment through fire (``docs/results.md``).
 
