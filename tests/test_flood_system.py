@@ -10,7 +10,10 @@ never put member_1 on standby for a lost heartbeat.
 A leader stopped (SIGINT) while it reads a flood as fast as two processes can send ends
 cleanly, exit code 0 and no traceback, however often: a signal that raised in the middle of
 rclpy's take (which the heartbeat subscription calls up to a queue's depth per wake) came out
-as "RuntimeError: Unable to convert call argument" (6 of 15 stops, 2026-12-15).
+as "RuntimeError: Unable to convert call argument" (6 of 15 stops, 2026-12-15). Each leader
+gets flooders started after it: with one pair of flooders for all ten leaders, one leader in
+two CI runs heard nothing of them in 60 s (a new reader behind a writer that outlived the
+last one; the suspect is Fast DDS's shared memory, eProsima/Fast-DDS #5053, docs/reliability.md).
 """
 
 from __future__ import annotations
@@ -141,20 +144,24 @@ def test_a_heartbeat_flood_does_not_push_the_real_heartbeats_out(
 def test_a_leader_stopped_under_a_flood_ends_cleanly(
         processes: Processes, tmp_path: Path) -> None:
     processes.start('clock', [sys.executable, str(SUPPORT / 'clock.py'), '2.0'])
-    floods = [processes.start(f'flood_{kind}', [
-        sys.executable, str(SUPPORT / 'flood.py'), '/member_1/heartbeat', 'member_1', kind, '0'])
-        for kind in ('forged', 'malformed')]
     rng = random.Random(3)
     for stop in range(STOPS):
         leader = processes.start(f'leader_{stop}', [
             executable('leader_node', 'leader'), '--ros-args', '-p', 'use_sim_time:=true'])
+        # Flooders of their own for each leader: a writer that outlives a stopped reader may
+        # never deliver to the next one over shared memory (see the module's docstring).
+        floods = [processes.start(f'flood_{kind}_{stop}', [
+            sys.executable, str(SUPPORT / 'flood.py'), '/member_1/heartbeat', 'member_1', kind,
+            '0']) for kind in ('forged', 'malformed')]
         deadline = time.monotonic() + 60.0
         while 'dropped a malformed heartbeat' not in processes.log(leader):
-            assert time.monotonic() < deadline and leader.poll() is None, processes.log(leader)
+            assert time.monotonic() < deadline and leader.poll() is None, (
+                processes.log(leader), [processes.log(f) for f in floods])
             time.sleep(0.1)
         time.sleep(rng.uniform(0.5, 2.0))  # anywhere in the flood
         code = processes.stop(leader)
         log = processes.log(leader)
         assert code == 0 and 'Traceback' not in log, (stop, code, log[-3000:])
-    for flood in floods:
-        assert flood.poll() is None, processes.log(flood)
+        for flood in floods:
+            assert flood.poll() is None, processes.log(flood)
+            processes.stop(flood)

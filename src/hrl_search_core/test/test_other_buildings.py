@@ -1,11 +1,13 @@
 """
-Buildings of shapes the embedded ones are not: an L, a ring of four partitions, a comb, a hall.
+Buildings of shapes the embedded ones are not: an L, a ring of four partitions, a comb, a
+hall, a U.
 
 ``ell.yaml`` (no goals: the count only; a robot beside the fire; nobody starts in one
 partition), ``ring.yaml`` (four partitions, three robots with names of their own, goal
 priors on blocks and a partition), ``comb.yaml`` (four robots in two partitions, ``goals:
 3``) and ``hall.yaml`` (two wings over a hall a fire cuts in two, four robots, ``goals:
-2``). Each loads, every block can be reached, no robot starts in fire (the file's truth or
+2``) and ``yard.yaml`` (a U of three partitions, the wings joined only through the
+range between them, four robots, ``goals: 2``). Each loads, every block can be reached, no robot starts in fire (the file's truth or
 a drawn one), headless missions end and are paired by seed, and a malformed copy is
 refused with its line and reason.
 """
@@ -22,7 +24,7 @@ import numpy as np
 import pytest
 
 HERE = Path(__file__).parent / 'buildings'
-NAMES = ('ell', 'ring', 'comb', 'hall')
+NAMES = ('ell', 'ring', 'comb', 'hall', 'yard')
 SEEDS = range(4)
 ENDINGS = {'all survivors found', 'all robots lost', 'timeout'}
 CONFIG = MissionConfig(time_limit_s=400.0)
@@ -40,7 +42,7 @@ def building(request: pytest.FixtureRequest) -> Building:
 
 def test_the_shapes_are_what_their_files_say(building: Building) -> None:
     shape = {'ell': (3, 4, 3, 2), 'ring': (4, 4, 3, 2), 'comb': (2, 6, 4, 3),
-             'hall': (3, 6, 4, 2)}[building.name]
+             'hall': (3, 6, 4, 2), 'yard': (3, 6, 4, 2)}[building.name]
     assert (building.n_partitions, building.blocks_per_partition, len(building.robots),
             building.n_goals) == shape
     if building.name == 'ell':  # no goals: one uniform prior per survivor
