@@ -5,11 +5,11 @@ hall, a U.
 ``ell.yaml`` (no goals: the count only; a robot beside the fire; nobody starts in one
 partition), ``ring.yaml`` (four partitions, three robots with names of their own, goal
 priors on blocks and a partition), ``comb.yaml`` (four robots in two partitions, ``goals:
-3``) and ``hall.yaml`` (two wings over a hall a fire cuts in two, four robots, ``goals:
-2``) and ``yard.yaml`` (a U of three partitions, the wings joined only through the
-range between them, four robots, ``goals: 2``). Each loads, every block can be reached, no robot starts in fire (the file's truth or
-a drawn one), headless missions end and are paired by seed, and a malformed copy is
-refused with its line and reason.
+3``), ``hall.yaml`` (two wings over a hall a fire cuts in two, four robots, ``goals: 2``)
+and ``yard.yaml`` (a U of three partitions, the wings joined only through the range between
+them, four robots, ``goals: 2``). Each loads, every block can be reached, no robot starts
+in fire (the file's truth or a drawn one), headless missions end and are paired by seed,
+and a malformed copy is refused with its line and reason.
 """
 
 from collections import deque
