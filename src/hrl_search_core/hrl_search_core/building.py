@@ -55,9 +55,10 @@ class Building:
     """
     A checked building: the grid, doors, goal priors, initial fire, survivors and robots.
 
-    Blocks are numbered 1..``blocks_per_partition`` in every partition, and
-    partitions 1..``n_partitions``; ``cells`` maps each block to its grid
-    ``(row, column)``, row 0 at the top (Straight moves to a smaller row).
+    Blocks are numbered 1..n in each partition (n of its own, at most
+    ``blocks_per_partition``), and partitions 1..``n_partitions``; ``cells`` maps each
+    block to its grid ``(row, column)``, row 0 at the top (Straight moves to a smaller
+    row).
     """
 
     name: str
@@ -69,6 +70,7 @@ class Building:
     fire_spread_per_step: float
     n_partitions: int
     blocks_per_partition: int
+    """The largest partition's number of blocks (the paper's x, the length of Bc in eq. 4)."""
     goal_priors: tuple[tuple[float, ...], ...] = ()
     """
     What the team knows of the goals: per goal, P(its survivor is in block b), one
@@ -104,6 +106,14 @@ class Building:
     def blocks(self) -> list[BlockId]:
         """Every block, sorted by partition then block number."""
         return sorted(self.cells)
+
+    def partition_size(self, partition: int) -> int:
+        """Return the number of blocks of ``partition`` (1-based), at most x."""
+        return self._sizes[partition - 1]
+
+    @functools.cached_property
+    def _sizes(self) -> tuple[int, ...]:
+        return tuple(sum(p == j for p, _ in self.cells) for j in range(1, self.n_partitions + 1))
 
     @property
     def robot_names(self) -> list[str]:
@@ -372,19 +382,16 @@ class _Parser:
             raise self.fail(lines[(past, min(b for q, b in cells if q == past))],
                             f'partitions must be numbered 1..r without gaps, got {partitions}')
         counts = {p: sorted(b for q, b in cells if q == p) for p in partitions}
-        size = len(counts[1])
         for p, numbers in counts.items():
-            # the line of the partition's first block out of place, else of its last block
+            # the line of the partition's first block out of place
             if numbers != list(range(1, len(numbers) + 1)):
                 wrong = min(b for i, b in enumerate(numbers) if b != i + 1)
                 raise self.fail(lines[(p, wrong)], f'blocks of partition {p} must be numbered '
-                                f'1..x without gaps, got {numbers}')
-            if len(numbers) != size:
-                raise self.fail(lines[(p, numbers[-1])], f'partition {p} has {len(numbers)} '
-                                f'blocks and partition 1 has {size}; every partition needs the '
-                                'same number (the member MDP keeps one status per block, Bc in '
-                                'eq. 4)')
-        return cells, len(partitions), size
+                                f'1..n without gaps, got {numbers}')
+        # Partitions may differ in size: the member MDP's Bc has one digit per block of the
+        # largest, and a smaller partition's digits past its own blocks are padding
+        # (member.model.MemberModel).
+        return cells, len(partitions), max(len(numbers) for numbers in counts.values())
 
     def block(self, node: yaml.Node, cells: dict[BlockId, tuple[int, int]], what: str) -> BlockId:
         items = self.sequence(node, what)

@@ -331,7 +331,8 @@ class MemberAgent:
         s = self.state
         if block[0] != s.partition:
             known = tuple(BlockStatus.HAZARDOUS if (block[0], b) in self.hazards
-                          else BlockStatus.UNKNOWN for b in range(1, self.mdp.x + 1))
+                          else BlockStatus(v)
+                          for b, v in enumerate(self.mdp.entry_status(block[0]), 1))
             s = replace(s, partition_explored=0, block_status=known)
             self._seen_at.clear()
         self.state = replace(s, partition=block[0], block=block[1])

@@ -63,8 +63,7 @@ def test_door_joins_neighbours() -> None:
      'survivor \\[2, 2\\] is listed twice'),
     (MINIMAL + 'hazards:\n  - [1, 2]\n  - [1, 2]\n', 10, 'hazard \\[1, 2\\] is listed twice'),
     (MINIMAL.replace('.   .   2.2', 'x.1 .   2.2'), 4, "grid cell 'x.1'"),
-    # grid errors name the row: of the partition's last block, or of the block out of place
-    (MINIMAL.replace('.   .   2.2', '.   .   .'), 3, 'partition 2 has 1 blocks'),
+    # grid errors name the row of the block out of place
     (MINIMAL.replace('.   .   2.2', '.   .   2.3'), 4, 'blocks of partition 2 must be numbered'),
     (MINIMAL.replace('2.1\n', '3.1\n').replace('2.2', '3.2').replace('[2, 1]', '[3, 1]'), 3,
      'partitions must be numbered 1..r without gaps, got \\[1, 3\\]'),
@@ -75,6 +74,17 @@ def test_door_joins_neighbours() -> None:
 def test_malformed_files_name_line_and_reason(text: str, line: int, reason: str) -> None:
     with pytest.raises(BuildingError, match=f'^bad.yaml:{line}: .*{reason}'):
         parse_building(text, source='bad.yaml')
+
+
+def test_partitions_may_differ_in_size() -> None:
+    # x (Bc's length) is the largest partition's size; numbers still run 1..n in each.
+    uneven = parse_building(MINIMAL.replace('.   .   2.2', '.   .   .'))
+    assert (uneven.blocks_per_partition, uneven.partition_size(1), uneven.partition_size(2)) \
+        == (2, 2, 1)
+    assert uneven.move((2, 1), Move.BACK) == (2, 1)
+    wider = parse_building(MINIMAL.replace('.   .   2.2', '1.3 .   2.2'))
+    assert (wider.blocks_per_partition, wider.partition_size(1), wider.partition_size(2)) \
+        == (3, 3, 2)
 
 
 def test_missing_robots_key() -> None:

@@ -5,6 +5,7 @@ import math
 from pathlib import Path
 
 from hrl_search_core.building import load_building
+from hrl_search_core.building import parse_building
 from hrl_search_core.member import MemberMDP
 from hrl_search_core.member import MemberState
 from hrl_search_core.member_agent import Frame
@@ -400,3 +401,27 @@ def test_a_member_in_fire_leaves_by_a_door_out_of_its_partition(comb: MemberMDP)
     paper = MemberAgent(comb, (2, 1), shares_reports=False)
     paper.order(2, standby=False)
     assert Move.STRAIGHT not in paper.allowed_moves(), "the paper's member keeps the door rule"
+
+
+def test_a_smaller_partition_is_searched_with_its_padding_known() -> None:
+    # Partitions of three and two blocks: Bc keeps three digits, partition 2's third is
+    # padding, friendly from the entry and never aged, so two known blocks explore it.
+    small = MemberMDP(parse_building("""\
+name: unequal
+grid: |
+  1.1 1.2 1.3 2.1 2.2
+doors: [[[1, 3], [2, 1]]]
+goals: 1
+robots:
+  - {name: m, start: [1, 3]}
+"""))
+    agent = MemberAgent(small, (1, 3), knowledge_ttl_s=60.0, shares_reports=True)
+    agent.heard((2, 2), BlockStatus.HAZARDOUS, 0.0)
+    agent.located((2, 1))
+    assert agent.state.block_status == (0, 2, 1) and agent.state.partition_explored == 0
+    agent.observe(MemberObservation(block_status=1))
+    assert agent.state.block_status == (1, 2, 1) and agent.state.partition_explored == 1
+    agent.forget_stale(1000.0)  # nothing was seen at a known time: nothing ages
+    assert agent.state.block_status == (1, 2, 1)
+    agent.located((1, 3))
+    assert agent.state.block_status == (0, 0, 0), 'partition 1 has three blocks of its own'

@@ -29,6 +29,17 @@ robots:
   - {name: m, start: [1, 1]}
 """
 
+UNEQUAL = """\
+name: unequal
+grid: |
+  1.1 1.2 1.3 2.1 2.2
+doors: [[[1, 3], [2, 1]]]
+survivors: [[2, 2]]
+robots:
+  - {name: m, start: [1, 1]}
+"""
+"""Partitions of three and two blocks: Bc has three digits, partition 2's third is padding."""
+
 # Probabilities away from 0 and 1 so that every branch of Fig. 4 is exercised.
 MIXED = MemberParams(observe_probability=0.8, hazard_prior=0.3, goal_probability=0.7,
                      fault_probability_hazardous=0.4, fault_probability_friendly=0.05,
@@ -166,7 +177,8 @@ def test_energy_by_action(paper: MemberMDP) -> None:
     assert (nxt.energy, nxt.block) == (0, 3), 'level 0 is low, not empty: the robot moves'
 
 
-@pytest.mark.parametrize('text', [ONE_PARTITION, TWO_PARTITIONS], ids=['one', 'two'])
+@pytest.mark.parametrize('text', [ONE_PARTITION, TWO_PARTITIONS, UNEQUAL],
+                         ids=['one', 'two', 'unequal'])
 def test_transition_rows_sum_to_one_and_q_backup_matches_brute_force(text: str) -> None:
     mdp = MemberMDP(parse_building(text), MIXED)
     gamma = 0.9
@@ -188,9 +200,9 @@ def test_transition_rows_sum_to_one_and_q_backup_matches_brute_force(text: str) 
 
 
 @pytest.mark.parametrize('text, params', [
-    (ONE_PARTITION, MIXED), (TWO_PARTITIONS, MIXED),
+    (ONE_PARTITION, MIXED), (TWO_PARTITIONS, MIXED), (UNEQUAL, MIXED),
     (TWO_PARTITIONS, MemberParams(observe_probability=0.8, energy_cost=(1, 1, 1, 1, 1)))],
-    ids=['one', 'two', 'stay-costs-energy'])
+    ids=['one', 'two', 'unequal', 'stay-costs-energy'])
 def test_split_value_backup_is_the_jacobi_form_of_the_enumerated_transitions(
         text: str, params: MemberParams) -> None:
     mdp = MemberMDP(parse_building(text), params)
@@ -229,6 +241,26 @@ def test_sample_step_is_seeded_and_follows_the_distribution() -> None:
     for index, count in zip(seen.tolist(), counts.tolist()):
         assert count / n == pytest.approx(expected[index], abs=0.015)
         assert rewards[nxt == index][0] == mdp.state_reward(mdp.decode(index))
+
+
+def test_a_smaller_partition_is_entered_with_its_padding_known_and_unrewarded() -> None:
+    mdp = MemberMDP(parse_building(UNEQUAL), MIXED)
+    assert mdp.x == 3 and mdp.padding.tolist() == [0, 1]
+    assert mdp.entry_status(1) == (0, 0, 0) and mdp.entry_status(2) == (0, 0, 1)
+    assert mdp.initial_state((2, 1)).block_status == (0, 0, 1)
+    # Crossing the door from 1.3 starts partition 2 with 2.3 (padding) friendly.
+    at_door = MemberState(1, 1, (0,), 2, 0, 3, (1, 1, 1), 0)
+    entered = {n.block_status for n, _ in mdp.transition(at_door, RIGHT)}
+    assert entered == {(0, 0, 1), (1, 0, 1), (2, 0, 1)}
+    # r1 counts the partition's own blocks: nothing known in 2 is worth 0, as in 1.
+    fresh = [mdp.reward_terms(mdp.initial_state(start))[0] for start in ((1, 1), (2, 1))]
+    assert fresh == [0.0, 0.0]
+    # Every block of partition 2 known latches ps; no move reaches the padding block.
+    known = MemberState(0, 2, (0,), 2, 0, 1, (1, 0, 1), 0)
+    assert {n.partition_explored for n, _ in mdp.transition(known, RIGHT)
+            if n.block_status == (1, 1, 1)} == {1}
+    into_padding = (mdp.dest_partition == 1) & (mdp.dest_block == 2)
+    assert into_padding[1, 2].all() and into_padding.sum() == 5  # only from itself
 
 
 def test_value_iteration_on_a_small_building_converges() -> None:

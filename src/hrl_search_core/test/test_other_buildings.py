@@ -1,15 +1,16 @@
 """
 Buildings of shapes the embedded ones are not: an L, a ring of four partitions, a comb, a
-hall, a U.
+hall, a U, partitions of different sizes.
 
 ``ell.yaml`` (no goals: the count only; a robot beside the fire; nobody starts in one
 partition), ``ring.yaml`` (four partitions, three robots with names of their own, goal
 priors on blocks and a partition), ``comb.yaml`` (four robots in two partitions, ``goals:
-3``), ``hall.yaml`` (two wings over a hall a fire cuts in two, four robots, ``goals: 2``)
-and ``yard.yaml`` (a U of three partitions, the wings joined only through the range between
-them, four robots, ``goals: 2``). Each loads, every block can be reached, no robot starts
-in fire (the file's truth or a drawn one), headless missions end and are paired by seed,
-and a malformed copy is refused with its line and reason.
+3``), ``hall.yaml`` (two wings over a hall a fire cuts in two, four robots, ``goals: 2``),
+``yard.yaml`` (a U of three partitions, the wings joined only through the range between
+them, four robots, ``goals: 2``) and ``wards.yaml`` (partitions of 6, 4 and 3 blocks, four
+robots, ``goals: 2``). Each loads, every block can be reached, no robot starts in fire (the
+file's truth or a drawn one), headless missions end and are paired by seed, and a
+malformed copy is refused with its line and reason.
 """
 
 from collections import deque
@@ -24,7 +25,7 @@ import numpy as np
 import pytest
 
 HERE = Path(__file__).parent / 'buildings'
-NAMES = ('ell', 'ring', 'comb', 'hall', 'yard')
+NAMES = ('ell', 'ring', 'comb', 'hall', 'yard', 'wards')
 SEEDS = range(4)
 ENDINGS = {'all survivors found', 'all robots lost', 'timeout'}
 CONFIG = MissionConfig(time_limit_s=400.0)
@@ -42,7 +43,8 @@ def building(request: pytest.FixtureRequest) -> Building:
 
 def test_the_shapes_are_what_their_files_say(building: Building) -> None:
     shape = {'ell': (3, 4, 3, 2), 'ring': (4, 4, 3, 2), 'comb': (2, 6, 4, 3),
-             'hall': (3, 6, 4, 2), 'yard': (3, 6, 4, 2)}[building.name]
+             'hall': (3, 6, 4, 2), 'yard': (3, 6, 4, 2),
+             'wards': (3, 6, 4, 2)}[building.name]
     assert (building.n_partitions, building.blocks_per_partition, len(building.robots),
             building.n_goals) == shape
     if building.name == 'ell':  # no goals: one uniform prior per survivor
@@ -114,7 +116,8 @@ def test_the_live_team_policy_finds_all_in_the_ell(sensor: SensorModel) -> None:
 MALFORMED = [
     ('ell', '  - {name: member_2, start: [2, 1]}', '  - {name: member_2, start: [2, 2]}',
      'robot member_2 starts in block 2.2, which burns at the start'),
-    ('ell', '  2.1 2.2 .   .   .   .', '  2.1 2.2 2.5 .   .   .', 'partition 2 has 5 blocks'),
+    ('ell', '  2.1 2.2 .   .   .   .', '  2.1 2.2 2.6 .   .   .',
+     'blocks of partition 2 must be numbered 1..n without gaps, got \\[1, 2, 3, 4, 6\\]'),
     ('ring', '  - {name: scout_b, start: [2, 3]}', '  - {name: scout_b, start: [2, 9]}',
      'robot start \\[2, 9\\] is not a block'),
     ('ring', '  - {partitions: [4]}            # goal 2: somewhere in partition 4',

@@ -197,7 +197,8 @@ class MemberKernel:
                         target[...] = u[:, cp2, :, energy2, :, block2]
                     else:
                         # Crossing a door: ps and Bc restart (unknown) in the new partition.
-                        target[...] = u[0, cp2, :, energy2, :, block2, 0][None, :, :, None]
+                        entry = int(self.model.entry_codes[cp2])
+                        target[...] = u[0, cp2, :, energy2, :, block2, entry][None, :, :, None]
 
     def _fold_observation(self, u: NDArray[np.float64]) -> None:
         """Replace, in place, U at an unknown block entered by its expectation over the status."""

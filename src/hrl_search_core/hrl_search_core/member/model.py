@@ -291,6 +291,15 @@ class MemberModel:
         self.all_known: NDArray[np.bool_] = np.all(self.status_digits > 0, axis=1)
         self.explored_count = (self.status_digits >= p.explored_threshold).sum(axis=1)
         self.status_at = np.ascontiguousarray(self.status_digits.T)
+        # A partition smaller than x: its digits past its own blocks are padding, known
+        # friendly from the start (``entry_codes``) and counted by no r1 (``padding``);
+        # no move reaches them.
+        sizes = [building.partition_size(j) for j in range(1, self.r + 1)]
+        self.padding = np.array([self.x - n for n in sizes], dtype=np.int64)
+        """Padding digits per partition (0-based index); 0 for every partition of x blocks."""
+        self.entry_codes = np.array([int(sum(_FRIENDLY * self.pow3[n:])) for n in sizes],
+                                    dtype=np.int64)
+        """Bc on entering each partition: its blocks unknown, its padding friendly."""
         self.fault_by_status = np.array([p.fault_probability_unknown,
                                          p.fault_probability_friendly,
                                          p.fault_probability_hazardous])
@@ -301,7 +310,9 @@ class MemberModel:
         for cp in range(self.r):
             for block in range(self.x):
                 for a, move in enumerate(Move):
-                    dest = building.move((cp + 1, block + 1), move)
+                    here = (cp + 1, block + 1)
+                    # A padding block is never reached; its moves stay.
+                    dest = building.move(here, move) if here in building.cells else here
                     self.dest_partition[cp, block, a] = dest[0] - 1
                     self.dest_block[cp, block, a] = dest[1] - 1
         self.energy_cost = np.array(p.energy_cost, dtype=np.int64)
@@ -406,7 +417,11 @@ class MemberModel:
         if start is None:
             start = self.building.robots[0].start
         return MemberState(0, start[0], (0,) * self.q, self.levels - 1, companion, start[1],
-                           (_UNKNOWN,) * self.x, 0)
+                           self.entry_status(start[0]), 0)
+
+    def entry_status(self, partition: int) -> tuple[int, ...]:
+        """Return Bc on entering ``partition`` (1-based): its blocks unknown, padding friendly."""
+        return tuple(int(d) for d in self.status_digits[self.entry_codes[partition - 1]])
 
     # Rewards -----------------------------------------------------------------
 
@@ -418,7 +433,8 @@ class MemberModel:
         """
         p = self.params
         status = state.block_status
-        r1 = sum(b >= p.explored_threshold for b in status) + p.beta_1 * state.partition_explored
+        r1 = (sum(b >= p.explored_threshold for b in status)
+              - int(self.padding[state.partition - 1]) + p.beta_1 * state.partition_explored)
         r2 = float(state.partition != state.companion)
         r3 = float(state.energy)
         r4 = float(status[state.block - 1] != _HAZARDOUS)
@@ -437,7 +453,8 @@ class MemberModel:
                          fault: NDArray[np.int64]) -> NDArray[np.float64]:
         """Return R(s) of eq. (6) from digit arrays (any broadcastable shapes)."""
         p = self.params
-        return (p.alpha_1 * (self.explored_count[status_code] + p.beta_1 * ps)
+        return (p.alpha_1 * (self.explored_count[status_code] - self.padding[cp]
+                             + p.beta_1 * ps)
                 + p.alpha_2 * (cp + 1 != cs)
                 + p.alpha_3 * energy
                 + p.alpha_4 * (self.status_at[block, status_code] != _HAZARDOUS)
@@ -471,12 +488,14 @@ class MemberModel:
         :return: ``[(next state, probability), ...]``, distinct states, probabilities summing to 1.
         """
         p = self.params
-        cp, block = self.building.move((state.partition, state.block), Move(action + 1))
+        here = (state.partition - 1, state.block - 1)
+        cp = int(self.dest_partition[here][action]) + 1
+        block = int(self.dest_block[here][action]) + 1
         energy = max(state.energy - p.energy_cost[action], 0)
         status = list(state.block_status)
         ps = state.partition_explored
         if cp != state.partition:
-            status = [_UNKNOWN] * self.x
+            status = list(self.entry_status(cp))
             ps = 0
         reveal: list[tuple[int, float]] = [(status[block - 1], 1.0)]
         if status[block - 1] == _UNKNOWN:

@@ -58,7 +58,7 @@ class MemberSampler:
         block2 = self.model.dest_block[cp, block, actions]
         energy2 = np.maximum(energy - self.model.energy_cost[actions], 0)
         crossed = cp2 != cp
-        code = np.where(crossed, 0, code)
+        code = np.where(crossed, self.model.entry_codes[cp2], code)
         ps = np.where(crossed, 0, ps)
         draws = rng.random((states.shape[0], 3 + self.model.q))
         status = self.model.status_at[block2, code].astype(np.int64)
