@@ -1,6 +1,5 @@
 """
-Buildings of shapes the embedded ones are not: an L, a ring of four partitions, a comb, a
-hall, a U, partitions of different sizes.
+Buildings of shapes the embedded ones are not: an L, a ring, a comb, a hall, a U, wards.
 
 ``ell.yaml`` (no goals: the count only; a robot beside the fire; nobody starts in one
 partition), ``ring.yaml`` (four partitions, three robots with names of their own, goal
