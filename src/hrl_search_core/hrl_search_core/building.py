@@ -274,6 +274,7 @@ class _Parser:
     def __init__(self, text: str, source: str) -> None:
         self._text = text
         self._source = source
+        self._block_lines: dict[BlockId, int] = {}
 
     def fail(self, line: int, reason: str) -> BuildingError:
         return BuildingError(f'{self._source}:{line}: {reason}')
@@ -317,10 +318,28 @@ class _Parser:
         spread = DEFAULT_FIRE_SPREAD_PER_STEP
         if 'fire_spread_per_step' in fields:
             spread = self.probability(fields['fire_spread_per_step'], 'fire_spread_per_step')
-        return Building(name=name, cells=cells, doors=doors, hazards=hazards,
-                        survivors=survivors, robots=robots, fire_spread_per_step=spread,
-                        n_partitions=n_partitions, blocks_per_partition=per_partition,
-                        goal_priors=goal_priors)
+        building = Building(name=name, cells=cells, doors=doors, hazards=hazards,
+                            survivors=survivors, robots=robots, fire_spread_per_step=spread,
+                            n_partitions=n_partitions, blocks_per_partition=per_partition,
+                            goal_priors=goal_priors)
+        self.reachable(building)
+        return building
+
+    def reachable(self, building: Building) -> None:
+        """Refuse a block no robot can reach (a search could never finish), naming its row."""
+        robot = building.robots[0]
+        seen, todo = {robot.start}, [robot.start]
+        while todo:
+            for block in building.neighbours(todo.pop()):
+                if block not in seen:
+                    seen.add(block)
+                    todo.append(block)
+        missing = next((block for block in building.blocks if block not in seen), None)
+        if missing is not None:
+            raise self.fail(self._block_lines[missing],
+                            f'block {missing[0]}.{missing[1]} cannot be reached from '
+                            f'{robot.start[0]}.{robot.start[1]}, where {robot.name} starts: '
+                            'no move or door leads there')
 
     def scalar(self, node: yaml.Node, what: str) -> str:
         if not isinstance(node, yaml.ScalarNode) or node.value == '':
@@ -375,6 +394,7 @@ class _Parser:
                 lines[block] = first_line + row
         if not cells:
             raise self.fail(self.line(node), 'grid has no blocks')
+        self._block_lines = lines
         partitions = sorted({p for p, _ in cells})
         if partitions != list(range(1, len(partitions) + 1)):
             # the line of the first block of the first partition past a gap

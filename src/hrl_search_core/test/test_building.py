@@ -68,6 +68,8 @@ def test_door_joins_neighbours() -> None:
     (MINIMAL.replace('2.1\n', '3.1\n').replace('2.2', '3.2').replace('[2, 1]', '[3, 1]'), 3,
      'partitions must be numbered 1..r without gaps, got \\[1, 3\\]'),
     (MINIMAL.replace('name: tiny', 'name: tiny\ncolour: red'), 2, "unknown key 'colour'"),
+    (MINIMAL.replace('[[[1, 2], [2, 1]]]', '[]'), 3,
+     'block 2.1 cannot be reached from 1.1, where member_1 starts'),
     (MINIMAL.replace('[[[1, 2], [2, 1]]]', '[[[1, 1], [2, 2]]]'), 5, 'not side by side'),
     ('name: x\ngrid: [\n', 3, 'not valid YAML'),
 ])
