@@ -326,20 +326,20 @@ class _Parser:
         return building
 
     def reachable(self, building: Building) -> None:
-        """Refuse a block no robot can reach (a search could never finish), naming its row."""
-        robot = building.robots[0]
-        seen, todo = {robot.start}, [robot.start]
-        while todo:
-            for block in building.neighbours(todo.pop()):
-                if block not in seen:
-                    seen.add(block)
-                    todo.append(block)
-        missing = next((block for block in building.blocks if block not in seen), None)
-        if missing is not None:
-            raise self.fail(self._block_lines[missing],
-                            f'block {missing[0]}.{missing[1]} cannot be reached from '
-                            f'{robot.start[0]}.{robot.start[1]}, where {robot.name} starts: '
-                            'no move or door leads there')
+        """Refuse a block a robot cannot reach (a search could never finish), naming its row."""
+        for robot in building.robots:  # from each start: a move need not have a move back
+            seen, todo = {robot.start}, [robot.start]
+            while todo:
+                for block in building.neighbours(todo.pop()):
+                    if block not in seen:
+                        seen.add(block)
+                        todo.append(block)
+            missing = next((block for block in building.blocks if block not in seen), None)
+            if missing is not None:
+                raise self.fail(self._block_lines[missing],
+                                f'block {missing[0]}.{missing[1]} cannot be reached from '
+                                f'{robot.start[0]}.{robot.start[1]}, where {robot.name} starts: '
+                                'no move or door leads there')
 
     def scalar(self, node: yaml.Node, what: str) -> str:
         if not isinstance(node, yaml.ScalarNode) or node.value == '':
