@@ -227,6 +227,7 @@ def test_destruction_is_its_own_signal_not_battery_present(
 
 
 FOUR_ROOMS = ROOT / 'src' / 'hrl_search_core' / 'test' / 'buildings' / 'four_rooms.yaml'
+BIG_ROOMS = FOUR_ROOMS.with_name('big_rooms.yaml')
 
 
 @pytest.mark.parametrize('command, named', [
@@ -241,6 +242,9 @@ FOUR_ROOMS = ROOT / 'src' / 'hrl_search_core' / 'test' / 'buildings' / 'four_roo
     (['hrl_search_sim', 'sim', '-p', 'building_file:=/no/such.yaml'], 'building_file'),
     # a team whose exact leader MDP is too large: refused before anything is allocated
     (['leader_node', 'leader', '-p', f'building_file:={FOUR_ROOMS}'], 'policy:=none'),
+    # rooms too large for the member MDP: the same, before solving
+    (['member_node', 'member', '-r', '__ns:=/member_1', '-p', f'building_file:={BIG_ROOMS}'],
+     'split the partitions'),
     (['leader_node', 'leader', '--params-file', '/no/such/params.yaml'], 'params.yaml'),
     (['leader_node', 'leader', '-p', 'heartbeat_timeout:=two'], 'heartbeat_timeout'),
     # a world-readable key file (any such file: the mode is checked before the content)

@@ -49,6 +49,10 @@ index among the tied actions, so it does not depend on the order of a solver's s
 """
 
 
+class ModelTooLarge(ValueError):
+    """A model's tables would be too large to allocate; one line: what, how big, what to do."""
+
+
 def tie_floor(best: NDArray[np.float64]) -> NDArray[np.float64]:
     """
     Return the least Q that ties with ``best`` (see :data:`TIE_RTOL`).

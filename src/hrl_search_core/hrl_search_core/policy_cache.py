@@ -106,8 +106,11 @@ def member_values(mdp: MemberMDP, gamma: float = DEFAULT_GAMMA, tol: float = 1e-
     :param tol: value-iteration tolerance.
     :param cache_dir: cache folder; None solves without caching.
     :return: (V, shape (S,); True if it was solved now).
+    :raises MemberModelTooLarge: above ``MAX_MEMBER_STATES``, before solving or loading.
     :raises RuntimeError: if value iteration does not converge.
     """
+    mdp.check_size()
+
     def solve() -> NDArray[np.float64]:
         solution = value_iteration(mdp, gamma, tol, 100_000, with_q=False)
         if not solution.converged:

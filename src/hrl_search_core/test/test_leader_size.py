@@ -1,4 +1,4 @@
-"""A team too large for the exact leader MDP is refused in one line, before allocating."""
+"""A team too large for the exact leader MDP, or rooms too large for the member's, are refused."""
 
 from collections.abc import Callable
 from pathlib import Path
@@ -9,6 +9,9 @@ from hrl_search_core.building import Building, load_building
 from hrl_search_core.leader import (
     check_leader_size, LeaderMDP, LeaderModelTooLarge, MAX_LEADER_STATES)
 from hrl_search_core.leader_extension import team_leader_mdp
+from hrl_search_core.member import MAX_MEMBER_STATES, MemberModelTooLarge
+from hrl_search_core.mission.runner import MissionConfig, run_mission
+from hrl_search_core.mission.sensor_model import SensorModel
 from hrl_search_core.mission.team_policies import prepare, Tables
 import pytest
 
@@ -44,3 +47,26 @@ def test_policies_without_a_leader_model_still_run_there() -> None:
     for name in ('random', 'mdp', 'proposed'):
         with pytest.raises(LeaderModelTooLarge, match='four-rooms'):
             prepare(name, tables)
+
+
+BIG_ROOMS = load_building(Path(__file__).parent / 'buildings' / 'big_rooms.yaml')
+
+
+def test_partitions_too_large_for_the_member_model_are_refused_before_solving() -> None:
+    building = BIG_ROOMS
+    tables = Tables(building, None)  # the model is built; nothing state-sized yet
+    tracemalloc.start()
+    start = time.perf_counter()
+    with pytest.raises(MemberModelTooLarge) as refused:
+        prepare('proposed', tables)
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    assert time.perf_counter() - start < 5.0 and peak < 50_000_000  # not 4 GB of Q
+    line = str(refused.value)
+    assert '\n' not in line
+    for part in ("building 'big-rooms'", '102,036,672 states', f'{MAX_MEMBER_STATES:,}',
+                 'split the partitions'):
+        assert part in line
+    greedy = prepare('greedy', tables)  # a baseline's members need no table
+    sensor = SensorModel.load()
+    assert run_mission(building, 0, greedy, sensor, MissionConfig(time_limit_s=60.0)).seed == 0

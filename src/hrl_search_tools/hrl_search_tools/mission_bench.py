@@ -25,7 +25,7 @@ import sys
 import time
 
 from hrl_search_core.building import Building, load_building
-from hrl_search_core.leader import LeaderModelTooLarge
+from hrl_search_core.mdp import ModelTooLarge
 from hrl_search_core.mission.runner import (
     bin_us, LATENCY_BINS, MissionConfig, MissionResult, run_mission)
 from hrl_search_core.mission.sensor_model import SensorModel
@@ -135,7 +135,7 @@ def run(building: Building, names: list[str], seeds: range, config: MissionConfi
         start = time.perf_counter()
         try:
             _PREPARED[name] = prepare(name, tables)
-        except LeaderModelTooLarge as error:
+        except ModelTooLarge as error:
             refused[name] = {'missions': 0, 'refused': str(error)}
             print(f'{name}: refused: {error}', file=sys.stderr, flush=True)
             continue

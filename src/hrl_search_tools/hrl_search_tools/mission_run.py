@@ -49,8 +49,8 @@ import time
 from ament_index_python.packages import get_package_prefix, get_package_share_directory
 from hrl_search_core.building import Building, BuildingError, default_building_path
 from hrl_search_core.building import load_building
-from hrl_search_core.leader import LeaderModelTooLarge
 from hrl_search_core.leader_extension import team_leader_mdp
+from hrl_search_core.mdp import ModelTooLarge
 from hrl_search_core.member import MemberMDP
 from hrl_search_core.policy_cache import default_cache_dir, leader_policy, member_values
 from hrl_search_core.team import order_source
@@ -274,10 +274,12 @@ def prepare_policies(building: Building, cache_dir: Path, interrupts: Interrupts
     Solve the member and leader models once (cached) before the nodes load them.
 
     :return: False if interrupted.
-    :raises LeaderModelTooLarge: before any solving, for a team too large for the leader.
+    :raises ModelTooLarge: before any solving, for a team too large for the leader or
+        partitions too large for the member.
     """
     leader = team_leader_mdp(building)  # refuses a too-large team before the member solve
     member = MemberMDP(building)
+    member.check_size()
     work = threading.Thread(target=member_values, args=(member,),
                             kwargs={'cache_dir': cache_dir})
     if not announce_solve(f'one-time solve of the member MDP ({member.n_states:,} states)',
@@ -516,7 +518,7 @@ def main(args: list[str] | None, interrupts: Interrupts) -> int:
     try:
         summary, report = run(options, interrupts)
     except (BuildingError, FileNotFoundError, KeyError, LaunchFileError,
-            LeaderModelTooLarge) as error:
+            ModelTooLarge) as error:
         print(f'demo: {error}', file=sys.stderr)
         return 2
     print(report)

@@ -1,4 +1,4 @@
-"""A team too large for the leader MDP: the bench reports the refused policies, the demo exits."""
+"""A team too large for a model: the bench reports the refused policies, the demo exits."""
 
 import json
 from pathlib import Path
@@ -9,28 +9,35 @@ from hrl_search_tools import mission_bench, mission_run
 from hrl_search_tools.mission import Interrupts
 import pytest
 
-FOUR_ROOMS = (Path(__file__).parents[2] / 'hrl_search_core' / 'test' / 'buildings'
-              / 'four_rooms.yaml')
+BUILDINGS = Path(__file__).parents[2] / 'hrl_search_core' / 'test' / 'buildings'
+TOO_LARGE = [  # (file, its name, what the refusal says to do)
+    ('four_rooms.yaml', 'four-rooms', 'policy:=none'),  # the leader's model
+    ('big_rooms.yaml', 'big-rooms', 'split the partitions'),  # the member's model
+]
 
 
-def test_a_policy_too_large_for_the_building_is_reported_not_run() -> None:
-    building = load_building(FOUR_ROOMS)
+@pytest.mark.parametrize('file, name, way_out', TOO_LARGE)
+def test_a_policy_too_large_for_the_building_is_reported_not_run(
+        file: str, name: str, way_out: str) -> None:
+    building = load_building(BUILDINGS / file)
     figures = mission_bench.run(building, ['greedy', 'mdp'], range(2),
                                 MissionConfig(time_limit_s=60.0), 1, None)
     assert list(figures) == ['greedy', 'mdp']
     assert figures['greedy']['missions'] == 2
     assert figures['mdp']['missions'] == 0
     refused = figures['mdp']['refused']
-    assert isinstance(refused, str) and 'four-rooms' in refused and 'policy:=none' in refused
+    assert isinstance(refused, str) and name in refused and way_out in refused
     assert 'mdp' in mission_bench.table(figures) and 'refused' in mission_bench.table(figures)
     json.dumps(figures)  # the JSON line can hold it
 
 
+@pytest.mark.parametrize('file, name, way_out', TOO_LARGE)
 def test_the_demo_refuses_the_building_in_one_line_before_solving(
-        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    code = mission_run.main(['--building', str(FOUR_ROOMS), '--cache-dir', str(tmp_path),
+        tmp_path: Path, capsys: pytest.CaptureFixture[str], file: str, name: str,
+        way_out: str) -> None:
+    code = mission_run.main(['--building', str(BUILDINGS / file), '--cache-dir', str(tmp_path),
                              '--run-dir', str(tmp_path / 'run')], Interrupts())
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2
-    assert err[-1].startswith("demo: building 'four-rooms'") and 'policy:=none' in err[-1]
+    assert err[-1].startswith(f"demo: building '{name}'") and way_out in err[-1]
     assert not list(tmp_path.glob('*.npy')), 'nothing solved'

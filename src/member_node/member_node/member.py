@@ -18,7 +18,7 @@ from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import PoseStamped
 from hrl_search_core.inbox import Inbox
 from hrl_search_core.learners import EpsilonSchedule, LearnerConfig, RULES
-from hrl_search_core.member import MemberMDP
+from hrl_search_core.member import MemberMDP, MemberModelTooLarge
 from hrl_search_core.member_agent import (
     DEFAULT_KNOWLEDGE_TTL_S, DEFAULT_MOVE_TIMEOUT_S, DEFAULT_STAY_PERIOD_S, Frame, MemberAgent)
 from hrl_search_core.member_health import HealthConfig, HealthMonitor
@@ -178,6 +178,10 @@ class MemberNode(Node):
             self._building, self._name,
             'parameter robot_name' if robot_name else f'namespace {self.get_namespace()}').start
         self._mdp = MemberMDP(self._building)
+        try:
+            self._mdp.check_size()
+        except MemberModelTooLarge as error:  # checked before anything is allocated
+            raise StartupError(str(error)) from None
         cache = Path(cache_dir) if cache_dir else default_cache_dir()
         self._qtable_path = (Path(qtable_dir) if qtable_dir else
                              cache / 'qtables' / self._building.name) / f'{self._name}.npz'

@@ -19,7 +19,7 @@ import math
 from typing import NamedTuple, Self, TYPE_CHECKING
 
 from hrl_search_core.building import likely_partition
-from hrl_search_core.mdp import ravel, unravel
+from hrl_search_core.mdp import ModelTooLarge, ravel, unravel
 from hrl_search_core.vocabulary import BlockStatus
 import numpy as np
 from numpy.typing import NDArray
@@ -44,7 +44,7 @@ goals (``four_rooms.yaml``) is 84.9 M states, a 14 GB table and hours of solving
 """
 
 
-class LeaderModelTooLarge(ValueError):
+class LeaderModelTooLarge(ModelTooLarge):
     """The exact leader MDP of a team would exceed :data:`MAX_LEADER_STATES`; one line why."""
 
 

@@ -9,6 +9,8 @@ The member agent's MDP (section 3.2) as a package.
 """
 
 from hrl_search_core.member.mdp import MemberMDP
-from hrl_search_core.member.model import MemberParams, MemberState
+from hrl_search_core.member.model import (
+    MAX_MEMBER_STATES, MemberModelTooLarge, MemberParams, MemberState)
 
-__all__ = ['MemberMDP', 'MemberParams', 'MemberState']
+__all__ = ['MAX_MEMBER_STATES', 'MemberMDP', 'MemberModelTooLarge', 'MemberParams',
+           'MemberState']

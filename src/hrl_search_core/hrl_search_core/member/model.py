@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import math
 
 from hrl_search_core.building import Building
-from hrl_search_core.mdp import ravel, unravel
+from hrl_search_core.mdp import ModelTooLarge, ravel, unravel
 from hrl_search_core.vocabulary import BlockStatus, Move
 import numpy as np
 from numpy.typing import NDArray
@@ -42,6 +42,15 @@ from numpy.typing import NDArray
 _UNKNOWN, _FRIENDLY, _HAZARDOUS = (s.value for s in BlockStatus)
 
 N_ACTIONS = len(Move)
+
+MAX_MEMBER_STATES = 60_000_000
+"""Above this a member model is refused before anything state-sized is allocated: its Q is
+2.4 GB and solving it needs about three more state-sized arrays (three partitions of 8
+blocks and two goals are 30 million states; of 9 blocks, 102 million)."""
+
+
+class MemberModelTooLarge(ModelTooLarge):
+    """A member model would exceed :data:`MAX_MEMBER_STATES`; one line why."""
 
 
 @dataclass(frozen=True)
@@ -338,6 +347,23 @@ class MemberModel:
     def n_states(self) -> int:
         """Return the number of states S (4,408,992 for the paper's building)."""
         return self._n_states
+
+    def check_size(self) -> None:
+        """
+        Refuse a model above :data:`MAX_MEMBER_STATES`, before its tables are allocated.
+
+        Building the model allocates nothing state-sized (a baseline's members, which need
+        no table, still run); solving it or reading its Q does.
+
+        :raises MemberModelTooLarge: naming the building, the count, the limit and the way out.
+        """
+        if self._n_states > MAX_MEMBER_STATES:
+            raise MemberModelTooLarge(
+                f'building {self.building.name!r}: the member MDP has {self._n_states:,} '
+                f'states ({self.r} partitions of up to {self.x} blocks: 3^{self.x} block '
+                f'statuses), above the limit of {MAX_MEMBER_STATES:,} (its Q-table would '
+                f'need {self._n_states * N_ACTIONS * 8 / 1e9:.1f} GB); split the partitions '
+                'of more blocks into smaller ones')
 
     @property
     def n_actions(self) -> int:

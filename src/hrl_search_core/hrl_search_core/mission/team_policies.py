@@ -313,7 +313,11 @@ class Tables:
         return self._leader
 
     def member(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        """Return the member MDP's (Q, V) at the live discount."""
+        """
+        Return the member MDP's (Q, V) at the live discount.
+
+        :raises MemberModelTooLarge: for partitions too large for the member model.
+        """
         if self._member is None:
             values, _ = member_values(self.member_mdp, DEFAULT_GAMMA, cache_dir=self.cache_dir)
             self._member = (np.ascontiguousarray(self.member_mdp.q_backup(values, DEFAULT_GAMMA)),
@@ -334,6 +338,8 @@ def prepare(name: str, tables: Tables, knowledge_ttl_s: float = DEFAULT_KNOWLEDG
     :raises ValueError: for an unknown name.
     :raises LeaderModelTooLarge: for a policy with a leader model (every one but
         ``greedy``) on a building whose exact leader MDP is too large.
+    :raises MemberModelTooLarge: for a policy with member tables (``mdp``,
+        ``q_learning``, ``proposed``) on a building whose partitions are too large.
     """
     if name not in POLICIES:
         raise ValueError(f'team policy must be one of {POLICIES}, got {name!r}')
