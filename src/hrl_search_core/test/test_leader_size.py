@@ -16,19 +16,27 @@ from hrl_search_core.mission.team_policies import prepare, Tables
 import pytest
 
 FOUR_ROOMS = load_building(Path(__file__).parent / 'buildings' / 'four_rooms.yaml')
+BIG_ROOMS = load_building(Path(__file__).parent / 'buildings' / 'big_rooms.yaml')
+
+
+def refusal(call: Callable[[], object], error: type[Exception], max_s: float,
+            max_bytes: int) -> str:
+    """Return the one-line message ``call`` refuses with, checking it allocated little."""
+    tracemalloc.start()
+    start = time.perf_counter()
+    with pytest.raises(error) as refused:
+        call()
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    assert time.perf_counter() - start < max_s and peak < max_bytes
+    line = str(refused.value)
+    assert '\n' not in line
+    return line
 
 
 @pytest.mark.parametrize('make', [LeaderMDP.for_building, team_leader_mdp])
 def test_four_rooms_is_refused_before_allocating(make: Callable[[Building], object]) -> None:
-    tracemalloc.start()
-    start = time.perf_counter()
-    with pytest.raises(LeaderModelTooLarge) as refused:
-        make(FOUR_ROOMS)
-    _, peak = tracemalloc.get_traced_memory()
-    tracemalloc.stop()
-    assert time.perf_counter() - start < 1.0 and peak < 10_000_000  # not 14 GB of Q
-    line = str(refused.value)
-    assert '\n' not in line
+    line = refusal(lambda: make(FOUR_ROOMS), LeaderModelTooLarge, 1.0, 10_000_000)  # not 14 GB
     for part in ("building 'four-rooms'", '84,934,656 states', f'{MAX_LEADER_STATES:,}',
                  'policy:=none', 'fewer robots'):
         assert part in line
@@ -49,24 +57,13 @@ def test_policies_without_a_leader_model_still_run_there() -> None:
             prepare(name, tables)
 
 
-BIG_ROOMS = load_building(Path(__file__).parent / 'buildings' / 'big_rooms.yaml')
-
-
 def test_partitions_too_large_for_the_member_model_are_refused_before_solving() -> None:
-    building = BIG_ROOMS
-    tables = Tables(building, None)  # the model is built; nothing state-sized yet
-    tracemalloc.start()
-    start = time.perf_counter()
-    with pytest.raises(MemberModelTooLarge) as refused:
-        prepare('proposed', tables)
-    _, peak = tracemalloc.get_traced_memory()
-    tracemalloc.stop()
-    assert time.perf_counter() - start < 5.0 and peak < 50_000_000  # not 4 GB of Q
-    line = str(refused.value)
-    assert '\n' not in line
+    tables = Tables(BIG_ROOMS, None)  # the model is built; nothing state-sized yet
+    line = refusal(lambda: prepare('proposed', tables), MemberModelTooLarge, 5.0,
+                   50_000_000)  # not 4 GB of Q
     for part in ("building 'big-rooms'", '102,036,672 states', f'{MAX_MEMBER_STATES:,}',
                  'split the partitions'):
         assert part in line
     greedy = prepare('greedy', tables)  # a baseline's members need no table
     sensor = SensorModel.load()
-    assert run_mission(building, 0, greedy, sensor, MissionConfig(time_limit_s=60.0)).seed == 0
+    assert run_mission(BIG_ROOMS, 0, greedy, sensor, MissionConfig(time_limit_s=60.0)).seed == 0
