@@ -226,8 +226,8 @@ def test_destruction_is_its_own_signal_not_battery_present(
     assert processes.stop(member, timeout_s=60.0) == 0, processes.log(member)
 
 
-FOUR_ROOMS = ROOT / 'src' / 'hrl_search_core' / 'test' / 'buildings' / 'four_rooms.yaml'
-BIG_ROOMS = FOUR_ROOMS.with_name('big_rooms.yaml')
+CROWD = ROOT / 'src' / 'hrl_search_core' / 'test' / 'buildings' / 'crowd.yaml'
+BIG_ROOMS = CROWD.with_name('big_rooms.yaml')
 
 
 @pytest.mark.parametrize('command, named', [
@@ -240,8 +240,8 @@ BIG_ROOMS = FOUR_ROOMS.with_name('big_rooms.yaml')
     (['member_node', 'member', '-r', '__ns:=/member_1', '-p', 'learning_rule:=eq9'],
      'learning_rule'),
     (['hrl_search_sim', 'sim', '-p', 'building_file:=/no/such.yaml'], 'building_file'),
-    # a team whose exact leader MDP is too large: refused before anything is allocated
-    (['leader_node', 'leader', '-p', f'building_file:={FOUR_ROOMS}'], 'policy:=none'),
+    # a team too large for the leader MDP even lumped: refused before anything is allocated
+    (['leader_node', 'leader', '-p', f'building_file:={CROWD}'], 'policy:=none'),
     # rooms too large for the member MDP: the same, before solving
     (['member_node', 'member', '-r', '__ns:=/member_1', '-p', f'building_file:={BIG_ROOMS}'],
      'split the partitions'),

@@ -67,9 +67,12 @@ import dataclasses
 from dataclasses import dataclass
 import functools
 import math
+from typing import Callable
 
 from hrl_search_core.building import Building
 from hrl_search_core.leader import ActionKind, LeaderMDP, LeaderParams, LeaderState
+from hrl_search_core.leader.lumped import LumpedLeaderMDP
+from hrl_search_core.leader.model import Digits, full_states, LeaderModel, MAX_LEADER_STATES
 from hrl_search_core.vocabulary import BlockStatus
 import numpy as np
 from numpy.typing import NDArray
@@ -105,13 +108,15 @@ class TeamLeaderParams(LeaderParams):
                                  f'to 1, got {row!r}')
 
 
-class TeamLeaderMDP(LeaderMDP):
+class TeamLeaderModel(LeaderModel):
     """
-    The leader MDP of section 3.1 with the goal-cover term in its reward (module docstring).
+    The leader model of section 3.1 with the goal-cover term in its reward (module docstring).
 
-    Everything else (states, actions, Fig. 2's factors, the solvers and learners) is the
-    paper's model; :attr:`params` is a :class:`TeamLeaderParams`, so the policy cache's key
-    (which includes the parameters) tells this model's tables from the paper's.
+    Everything else (states, actions, Fig. 2's factors) is the paper's model; :attr:`params`
+    is a :class:`TeamLeaderParams`, so the policy cache's key (which includes the
+    parameters) tells this model's tables from the paper's. Its tables are
+    :class:`TeamLeaderMDP`'s (every state) or, for a team too large for those,
+    :class:`~hrl_search_core.leader.lumped.LumpedLeaderMDP`'s (robots alike).
     """
 
     params: TeamLeaderParams
@@ -122,13 +127,13 @@ class TeamLeaderMDP(LeaderMDP):
         Build the model; ``params`` defaults to ``TeamLeaderParams()``.
 
         :raises TypeError: if ``params`` is a plain :class:`LeaderParams`.
-        :raises ValueError: as :class:`LeaderMDP`, or if ``goal_partition_priors`` is not
+        :raises ValueError: as :class:`LeaderModel`, or if ``goal_partition_priors`` is not
             one row of r entries per goal.
         """
         params = params if params is not None else TeamLeaderParams()
         if not isinstance(params, TeamLeaderParams):
-            raise TypeError('TeamLeaderMDP needs TeamLeaderParams (the paper model is '
-                            'LeaderMDP)')
+            raise TypeError('TeamLeaderModel needs TeamLeaderParams (the paper model is '
+                            'LeaderModel)')
         priors = params.goal_partition_priors
         if priors and (len(priors) != n_goals or any(len(m) != n_partitions for m in priors)):
             raise ValueError(f'goal_partition_priors needs {n_goals} rows of {n_partitions} '
@@ -158,45 +163,42 @@ class TeamLeaderMDP(LeaderMDP):
         prm = self.params
         return mass * prm.p_goal_likely + (1.0 - mass) * prm.p_goal_elsewhere
 
-    def uncovered_goals(self, a: NDArray[np.int64], sb: NDArray[np.int64],
-                        c: NDArray[np.int64], g: NDArray[np.int64],
+    def uncovered_goals(self, a: Digits, sb: Digits, c: Digits, g: Digits,
                         mass: NDArray[np.float64] | None = None) -> NDArray[np.float64]:
         """
         Return n(s): the expected number of open goals in a partition with no active searcher.
 
-        :param a: A digits, shape (p, ...).
-        :param sb: Sb digits, shape (p, ...).
-        :param c: C digits, 0-based partitions, shape (p, ...).
-        :param g: G digits, shape (q, ...).
+        :param a: A digits, p broadcastable arrays (or an array of shape (p, ...)).
+        :param sb: Sb digits, likewise.
+        :param c: C digits, 0-based partitions, likewise.
+        :param g: G digits, q arrays.
         :param mass: m[k, j], shape (q, r); None: the prior's (:attr:`goal_mass`).
-        :return: shape (...), ``sum_k (1 - g_k) sum_j m_kj [partition j unsearched]``.
+        :return: the broadcast shape, ``sum_k (1 - g_k) sum_j m_kj [partition j unsearched]``.
         """
-        searching = a * sb
-        total = np.zeros(np.broadcast_shapes(a.shape[1:], g.shape[1:]))
+        searching = [a_i * sb_i for a_i, sb_i in zip(a, sb)]
+        total: NDArray[np.float64] = np.zeros(())
         mass = self.goal_mass if mass is None else mass
         for j in range(self.n_partitions):
-            empty = 1 - (searching * (c == j)).max(axis=0)
+            empty = 1 - functools.reduce(np.maximum, [s_i * (c_i == j)
+                                                      for s_i, c_i in zip(searching, c)])
             for k in range(self.n_goals):
                 if mass[k, j] > 0.0:
                     total = total + mass[k, j] * (1 - g[k]) * empty
         return total
 
-    def _reward_table(self) -> NDArray[np.float64]:
-        """R'(s): the paper's eq. (3) table minus the goal-cover penalty."""
-        table = super()._reward_table()
+    def rewards_at(self, a: Digits, sb: Digits, c: Digits, b: Digits,
+                   g: Digits) -> NDArray[np.float64]:
+        """R'(s): the paper's eq. (3) minus the goal-cover penalty, from the digit groups."""
+        total = super().rewards_at(a, sb, c, b, g)
         weight = self.params.lambda_goal_cover
         if weight == 0.0 or self.n_goals == 0:
-            return table
-        p, r, q = self.n_agents, self.n_partitions, self.n_goals
-        ctx = np.indices((2,) * p + (2,) * p + (r,) * p + (2,) * q)
-        n = self.uncovered_goals(ctx[:p], ctx[p:2 * p], ctx[2 * p:3 * p], ctx[3 * p:])
-        penalty = self.placed(weight * (np.exp(n) - 1.0),
-                              self.a_axes + self.sb_axes + self.c_axes + self.g_axes)
-        return (table.reshape(self.shape) - penalty).reshape(-1)
+            return total
+        return np.asarray(total - weight * (np.exp(self.uncovered_goals(a, sb, c, g)) - 1.0))
 
     def belief_q(self, state: LeaderState, mass: NDArray[np.float64],
                  next_values: NDArray[np.float64],
-                 next_stderr: NDArray[np.float64] | None = None
+                 next_stderr: NDArray[np.float64] | None = None,
+                 table_rows: Callable[[NDArray[np.int64]], NDArray[np.int64]] | None = None
                  ) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
         """
         Return Q_m(s, .): one backup under goal masses ``mass`` (module docstring, "Belief").
@@ -215,6 +217,8 @@ class TeamLeaderMDP(LeaderMDP):
         :param next_values: W(s') = R(s') + gamma V(s'), shape (S,), for a table's V; or
             shape (S, K), K tables' at once (a row per state: one read per successor).
         :param next_stderr: standard errors of ``next_values``, shape (S,), or None.
+        :param table_rows: maps state indices (of :attr:`shape`) to the rows of
+            ``next_values`` (a lumped table's, robots alike); None: the same numbers.
         :return: (Q_m(s, a) per action, shape (A,) or (A, K); the standard errors of the
             first from ``next_stderr`` (``sqrt(sum T^2 se^2)``, independent entries), or
             None).
@@ -264,6 +268,8 @@ class TeamLeaderMDP(LeaderMDP):
                 * p_g[:, np.newaxis, np.newaxis, :])
         index = ((strides @ post)[:, np.newaxis, np.newaxis, np.newaxis]
                  + b_shift[:, np.newaxis, np.newaxis] + a_shift[:, np.newaxis] + g_shift)
+        if table_rows is not None:
+            index = table_rows(index)
         ahead = next_values[index]
         q_row = np.einsum('abcd,abcd...->a...', prob, ahead)
         if prm.lambda_goal_cover > 0.0 and self.n_goals:
@@ -326,18 +332,24 @@ def _outcomes(now: tuple[int, ...], changing: tuple[int, ...], radix: int,
     return digits, shift
 
 
+class TeamLeaderMDP(TeamLeaderModel, LeaderMDP):
+    """The live team's leader model with the full encoding's backups and sampler (every state)."""
+
+
 def team_leader_mdp(building: Building, params: TeamLeaderParams | None = None
-                    ) -> TeamLeaderMDP:
+                    ) -> TeamLeaderMDP | LumpedLeaderMDP:
     """
-    Return the live team's leader model of a building (what the leader node and demo load).
+    Return the live team's leader MDP of a building (what the leader node and demo load).
 
     Each goal's mass per partition comes from the building's goal priors
-    (``goal_partition_priors``), unless ``params`` gives them.
+    (``goal_partition_priors``), unless ``params`` gives them. The full encoding while it
+    fits ``MAX_LEADER_STATES``, else the lumped one, robots alike
+    (:mod:`hrl_search_core.leader.lumped`): the same model, exactly, in fewer states.
 
     :param building: a checked building; only what the team may know is read.
     :param params: defaults to ``TeamLeaderParams()``.
-    :raises LeaderModelTooLarge: for a team above ``MAX_LEADER_STATES``, naming the
-        building, before anything is allocated.
+    :raises LeaderModelTooLarge: for a team above ``MAX_LEADER_STATES`` even lumped,
+        naming the building, before anything is allocated.
     """
     base = params or TeamLeaderParams()
     if not base.goal_partition_priors:
@@ -345,6 +357,10 @@ def team_leader_mdp(building: Building, params: TeamLeaderParams | None = None
             tuple(round(building.partition_prior(k, j), 12)
                   for j in range(1, building.n_partitions + 1))
             for k in range(building.n_goals)))
-    mdp = TeamLeaderMDP.for_building(building, base)
-    assert isinstance(mdp, TeamLeaderMDP)
-    return mdp
+    p, r, q = len(building.robots), building.n_partitions, building.n_goals
+    if full_states(p, r, q) <= MAX_LEADER_STATES:
+        mdp = TeamLeaderMDP.for_building(building, base)
+        assert isinstance(mdp, TeamLeaderMDP)
+        return mdp
+    model = TeamLeaderModel.for_building(building, base)
+    return LumpedLeaderMDP(model, f'building {building.name!r}')

@@ -15,7 +15,7 @@ priors, but the leader also learns where the open goals are not
 (:class:`~hrl_search_core.goal_belief.GoalBelief`: a partition searched without a find
 gives its mass to the others). Once the belief's partition masses differ from the
 prior's, the row the decision reads is one backup of the table's values under the
-belief's masses (:meth:`~hrl_search_core.leader_extension.TeamLeaderMDP.belief_q`): the
+belief's masses (:meth:`~hrl_search_core.leader_extension.TeamLeaderModel.belief_q`): the
 model with the goals where they may still be, for this step, and the table's value
 beyond it (a one-step lookahead on the belief; the standard errors of a learned table's
 values carry through it). Where the masses are the prior's the table's own row is
@@ -53,8 +53,8 @@ import copy
 import math
 from typing import TYPE_CHECKING
 
-from hrl_search_core.leader import ActionKind, LeaderMDP, LeaderState
-from hrl_search_core.leader_extension import TeamLeaderMDP
+from hrl_search_core.leader import ActionKind, LeaderState, LeaderTables, LumpedLeaderMDP
+from hrl_search_core.leader_extension import TeamLeaderMDP, TeamLeaderModel
 from hrl_search_core.mdp import greedy_actions, TIE_RTOL
 from hrl_search_core.solvers import DEFAULT_GAMMA
 from hrl_search_core.team import Order, Team
@@ -76,7 +76,8 @@ class LeaderPolicy:
     """
     A greedy policy over a leader Q-table.
 
-    :param mdp: the leader MDP of the building (p robots, r partitions, q goals).
+    :param mdp: the leader MDP of the building (p robots, r partitions, q goals), full or
+        lumped (robots alike; its rows are read in the team's agent numbering).
     :param q: Q, shape (S, A), e.g. from :func:`hrl_search_core.policy_cache.leader_q`.
     :param dwell_s: sim time a robot keeps a policy order before the policy may change it [s].
     :param switch_rtol: an order must beat NOOP by more than ``switch_rtol * max(1, |Q|)``
@@ -88,14 +89,14 @@ class LeaderPolicy:
         None: NOOP stands so.
     :param belief: the leader's belief over where the open goals are, planned on once it
         departs from the prior (module docstring; ``mdp`` must be a
-        :class:`~hrl_search_core.leader_extension.TeamLeaderMDP`); None: the table alone.
+        :class:`~hrl_search_core.leader_extension.TeamLeaderModel`'s); None: the table alone.
     :param gamma: the discount the tables were solved or trained with (for ``belief``).
     :raises ValueError: if ``q`` or ``q_stderr`` does not fit the model, or ``dwell_s`` or
         ``switch_rtol`` is negative.
     :raises TypeError: for a belief over a model without goal masses.
     """
 
-    def __init__(self, mdp: LeaderMDP, q: NDArray[np.float64], dwell_s: float = 10.0,
+    def __init__(self, mdp: LeaderTables, q: NDArray[np.float64], dwell_s: float = 10.0,
                  switch_rtol: float = TIE_RTOL,
                  q_stderr: NDArray[np.float64] | None = None,
                  reference: NDArray[np.float64] | None = None,
@@ -109,8 +110,8 @@ class LeaderPolicy:
             raise ValueError(f'dwell_s must be >= 0, got {dwell_s}')
         if not switch_rtol >= 0.0:
             raise ValueError(f'switch_rtol must be >= 0, got {switch_rtol}')
-        if belief is not None and not isinstance(mdp, TeamLeaderMDP):
-            raise TypeError('planning on a goal belief needs the TeamLeaderMDP (goal masses)')
+        if belief is not None and not _plans_on_beliefs(mdp):
+            raise TypeError('planning on a goal belief needs the TeamLeaderModel (goal masses)')
         self.mdp = mdp
         self.q = q
         self.dwell_s = dwell_s
@@ -234,18 +235,18 @@ class LeaderPolicy:
 
         :return: (Q, standard errors or None, reference or None, True if on the belief).
         """
-        s = self.mdp.encode(state)
-        q_row = self.q[s]
-        q_stderr = None if self.q_stderr is None else self.q_stderr[s]
-        reference = None if self.reference is None else self.reference[s]
+        row = self.mdp.table_row
+        q_row = row(self.q, state)
+        q_stderr = None if self.q_stderr is None else row(self.q_stderr, state)
+        reference = None if self.reference is None else row(self.reference, state)
         if self.belief is None:
             return q_row, q_stderr, reference, False
-        assert isinstance(self.mdp, TeamLeaderMDP)
         mass = self.belief.partition_masses(team)
         assert self._values is not None
         next_values, next_stderr, prior_mass = self._values
         if np.abs(mass - prior_mass).max(initial=0.0) <= BELIEF_ATOL:
             return q_row, q_stderr, reference, False
+        assert isinstance(self.mdp, TeamLeaderMDP | LumpedLeaderMDP)
         planned, q_stderr = self.mdp.belief_q(state, mass, next_values, next_stderr)
         return planned[:, 0], q_stderr, None if reference is None else planned[:, 1], True
 
@@ -258,7 +259,6 @@ class LeaderPolicy:
         successor. Shape (S, 1), or (S, 2) with the reference's second; the standard
         errors (of the table's), shape (S,), or None; the model's prior goal masses.
         """
-        assert isinstance(self.mdp, TeamLeaderMDP)
         q = np.asarray(self.q)
         best = q.argmax(axis=1)
         rows = np.arange(len(best))
@@ -267,7 +267,7 @@ class LeaderPolicy:
                                     else [self.reference.max(axis=1)])
         return (np.ascontiguousarray((rewards + self.gamma * np.stack(tables)).T),
                 None if self.q_stderr is None else self.gamma * self.q_stderr[rows, best],
-                self.mdp.goal_mass)
+                self._goal_mass())
 
     def _tested_choice(self, q: NDArray[np.float64], se: NDArray[np.float64],
                        reference: NDArray[np.float64] | None,
@@ -280,3 +280,13 @@ class LeaderPolicy:
         if not np.isfinite(values).any():
             return base
         return int(greedy_actions(values[np.newaxis, :])[0])
+
+    def _goal_mass(self) -> NDArray[np.float64]:
+        """Return the live team's model's prior goal masses (the belief's starting point)."""
+        assert isinstance(self.mdp, TeamLeaderMDP | LumpedLeaderMDP)
+        return self.mdp.goal_mass
+
+
+def _plans_on_beliefs(mdp: LeaderTables) -> bool:
+    """Return True for the live team's model, which has goal masses (and ``belief_q``)."""
+    return isinstance(mdp.model if isinstance(mdp, LumpedLeaderMDP) else mdp, TeamLeaderModel)

@@ -18,7 +18,7 @@ import tempfile
 
 from hrl_search_core.building import Building
 from hrl_search_core.goal_belief import GoalBelief
-from hrl_search_core.leader import LeaderMDP
+from hrl_search_core.leader import LeaderTables, LumpedLeaderMDP
 from hrl_search_core.leader_policy import LeaderPolicy
 from hrl_search_core.learners import EpsilonSchedule, LearnerConfig, train_batch
 from hrl_search_core.member import MemberMDP
@@ -122,7 +122,7 @@ def member_values(mdp: MemberMDP, gamma: float = DEFAULT_GAMMA, tol: float = 1e-
     return cached_array(path, solve, (mdp.n_states,))
 
 
-def leader_q(mdp: LeaderMDP, kind: str, gamma: float = DEFAULT_GAMMA, seed: int = 0,
+def leader_q(mdp: LeaderTables, kind: str, gamma: float = DEFAULT_GAMMA, seed: int = 0,
              cache_dir: Path | None = None) -> tuple[NDArray[np.float64], bool]:
     """
     Return the leader's Q-table of the given kind, cached by model, kind and settings.
@@ -153,7 +153,7 @@ def leader_q(mdp: LeaderMDP, kind: str, gamma: float = DEFAULT_GAMMA, seed: int 
                         (mdp.n_states, mdp.n_actions))
 
 
-def leader_policy(mdp: LeaderMDP, kind: str, dwell_s: float, gamma: float = DEFAULT_GAMMA,
+def leader_policy(mdp: LeaderTables, kind: str, dwell_s: float, gamma: float = DEFAULT_GAMMA,
                   cache_dir: Path | None = None, belief: GoalBelief | None = None
                   ) -> tuple[LeaderPolicy, bool]:
     """
@@ -180,7 +180,7 @@ def leader_policy(mdp: LeaderMDP, kind: str, dwell_s: float, gamma: float = DEFA
                         belief=belief, gamma=gamma), computed
 
 
-def leader_q_stderr(mdp: LeaderMDP, gamma: float = DEFAULT_GAMMA, seed: int = 0,
+def leader_q_stderr(mdp: LeaderTables, gamma: float = DEFAULT_GAMMA, seed: int = 0,
                     cache_dir: Path | None = None) -> NDArray[np.float64]:
     """
     Return the standard errors of the trained leader table of :func:`leader_q`, cached.
@@ -200,15 +200,21 @@ def leader_q_stderr(mdp: LeaderMDP, gamma: float = DEFAULT_GAMMA, seed: int = 0,
                         (mdp.n_states, mdp.n_actions))[0]
 
 
-def _leader_path(mdp: LeaderMDP, kind: str, gamma: float, seed: int,
+def lumped_key(mdp: LeaderTables) -> tuple[str, ...]:
+    """Return what a lumped model's cache keys add (nothing for the full encoding's)."""
+    return ('robots alike',) if isinstance(mdp, LumpedLeaderMDP) else ()
+
+
+def _leader_path(mdp: LeaderTables, kind: str, gamma: float, seed: int,
                  cache_dir: Path | None) -> Path | None:
     table = kind.removesuffix('-stderr')
     key = _key(mdp.n_agents, mdp.n_partitions, mdp.n_goals, mdp.params, table, gamma, seed,
-               LEADER_TRAINING_STEPS, LEADER_TRAINING_ENVS, LEADER_LEARNING_RATE)
+               LEADER_TRAINING_STEPS, LEADER_TRAINING_ENVS, LEADER_LEARNING_RATE,
+               *lumped_key(mdp))
     return None if cache_dir is None else Path(cache_dir) / f'leader-{kind}-{key}.npy'
 
 
-def _train_leader(mdp: LeaderMDP, gamma: float, seed: int, cache_dir: Path | None
+def _train_leader(mdp: LeaderTables, gamma: float, seed: int, cache_dir: Path | None
                   ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Train the eq. (8) leader table; store it and its standard errors; return both."""
     solution = value_iteration(mdp, gamma, 1e-6)

@@ -1,13 +1,14 @@
-"""A team too large for the exact leader MDP, or rooms too large for the member's, are refused."""
+"""A team too large for the leader MDP even lumped, or rooms too large for the member model."""
 
 from collections.abc import Callable
 from pathlib import Path
 import time
 import tracemalloc
 
-from hrl_search_core.building import Building, load_building
+from hrl_search_core.building import load_building
 from hrl_search_core.leader import (
-    check_leader_size, LeaderMDP, LeaderModelTooLarge, MAX_LEADER_STATES)
+    check_leader_size, LeaderMDP, LeaderModelTooLarge, LumpedLeaderMDP, MAX_LEADER_STATES)
+from hrl_search_core.leader.lumped import lumped_states
 from hrl_search_core.leader_extension import team_leader_mdp
 from hrl_search_core.member import MAX_MEMBER_STATES, MemberModelTooLarge
 from hrl_search_core.mission.runner import MissionConfig, run_mission
@@ -16,6 +17,7 @@ from hrl_search_core.mission.team_policies import prepare, Tables
 import pytest
 
 FOUR_ROOMS = load_building(Path(__file__).parent / 'buildings' / 'four_rooms.yaml')
+CROWD = load_building(Path(__file__).parent / 'buildings' / 'crowd.yaml')
 BIG_ROOMS = load_building(Path(__file__).parent / 'buildings' / 'big_rooms.yaml')
 
 
@@ -34,26 +36,44 @@ def refusal(call: Callable[[], object], error: type[Exception], max_s: float,
     return line
 
 
-@pytest.mark.parametrize('make', [LeaderMDP.for_building, team_leader_mdp])
-def test_four_rooms_is_refused_before_allocating(make: Callable[[Building], object]) -> None:
-    line = refusal(lambda: make(FOUR_ROOMS), LeaderModelTooLarge, 1.0, 10_000_000)  # not 14 GB
+def test_four_rooms_is_refused_by_the_full_encoding_before_allocating() -> None:
+    line = refusal(lambda: LeaderMDP.for_building(FOUR_ROOMS), LeaderModelTooLarge, 1.0,
+                   10_000_000)  # not 14 GB
     for part in ("building 'four-rooms'", '84,934,656 states', f'{MAX_LEADER_STATES:,}',
                  'policy:=none', 'fewer robots'):
+        assert part in line
+
+
+def test_the_team_plans_on_four_rooms_with_robots_alike() -> None:
+    tracemalloc.start()
+    mdp = team_leader_mdp(FOUR_ROOMS)
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    assert isinstance(mdp, LumpedLeaderMDP)
+    assert mdp.n_states == lumped_states(4, 4, 4) == 5_023_296  # C(19, 4) 3^4 2^4
+    assert peak < 100_000_000  # tables per multiset only: its Q-table would be 845 MB
+
+
+def test_a_crowd_too_large_even_lumped_is_refused_before_allocating() -> None:
+    line = refusal(lambda: team_leader_mdp(CROWD), LeaderModelTooLarge, 1.0, 10_000_000)
+    for part in ("building 'crowd'", '21,743,271,936 states', '70,326,144 with robots alike',
+                 f'{MAX_LEADER_STATES:,}', 'policy:=none', 'fewer robots'):
         assert part in line
 
 
 def test_the_limit_keeps_every_building_the_project_solves() -> None:
     assert check_leader_size(3, 2, 2) == 18_432  # paper.yaml
     assert check_leader_size(4, 3, 3) == 4_478_976 <= MAX_LEADER_STATES  # large.yaml
+    assert lumped_states(4, 4, 2) == 1_255_824  # 4 robots in 4 partitions, lumped
     with pytest.raises(LeaderModelTooLarge, match='^team: '):
         LeaderMDP(4, 4, 4)
 
 
 def test_policies_without_a_leader_model_still_run_there() -> None:
-    tables = Tables(FOUR_ROOMS, None)
+    tables = Tables(CROWD, None)
     assert prepare('greedy', tables).name == 'greedy'
     for name in ('random', 'mdp', 'proposed'):
-        with pytest.raises(LeaderModelTooLarge, match='four-rooms'):
+        with pytest.raises(LeaderModelTooLarge, match='crowd'):
             prepare(name, tables)
 
 

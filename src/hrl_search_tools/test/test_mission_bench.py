@@ -11,7 +11,7 @@ import pytest
 
 BUILDINGS = Path(__file__).parents[2] / 'hrl_search_core' / 'test' / 'buildings'
 TOO_LARGE = [  # (file, its name, what the refusal says to do)
-    ('four_rooms.yaml', 'four-rooms', 'policy:=none'),  # the leader's model
+    ('crowd.yaml', 'crowd', 'policy:=none'),  # the leader's model, even robots alike
     ('big_rooms.yaml', 'big-rooms', 'split the partitions'),  # the member's model
 ]
 

@@ -10,11 +10,16 @@ backs up (:class:`~hrl_search_core.leader.kernel.LeaderKernel`) and samples
 
 from __future__ import annotations
 
+from typing import Any, Self, TYPE_CHECKING
+
 from hrl_search_core.leader.kernel import LeaderKernel
-from hrl_search_core.leader.model import LeaderModel, LeaderParams
+from hrl_search_core.leader.model import check_leader_size, LeaderModel, LeaderParams, LeaderState
 from hrl_search_core.leader.sampler import LeaderSampler
 import numpy as np
 from numpy.typing import NDArray
+
+if TYPE_CHECKING:
+    from hrl_search_core.building import Building
 
 
 class LeaderMDP(LeaderModel):
@@ -30,12 +35,25 @@ class LeaderMDP(LeaderModel):
         :param n_goals: q >= 0.
         :param params: weights and probabilities; defaults to ``LeaderParams()``.
         :raises ValueError: as :class:`LeaderModel`.
+        :raises LeaderModelTooLarge: above ``MAX_LEADER_STATES``, before allocating.
         """
+        check_leader_size(n_agents, n_partitions, n_goals)
         super().__init__(n_agents, n_partitions, n_goals, params)
         self.kernel = LeaderKernel(self)
         """The backups (:mod:`hrl_search_core.leader.kernel`)."""
         self.sampler = LeaderSampler(self)
         """The batch sampler (:mod:`hrl_search_core.leader.sampler`)."""
+
+    @classmethod
+    def for_building(cls, building: Building, params: LeaderParams | None = None) -> Self:
+        """
+        Build the model of a building (:meth:`LeaderModel.for_building`) with its tables.
+
+        :raises LeaderModelTooLarge: naming the building, before allocating anything.
+        """
+        check_leader_size(len(building.robots), building.n_partitions, building.n_goals,
+                          f'building {building.name!r}')
+        return super().for_building(building, params)
 
     @property
     def n_factor_entries(self) -> int:
@@ -73,6 +91,10 @@ class LeaderMDP(LeaderModel):
     def n_transitions(self) -> int:
         """Count the (s, a, s') with T > 0; see :meth:`LeaderKernel.n_transitions`."""
         return self.kernel.n_transitions()
+
+    def table_row(self, table: Any, state: LeaderState) -> NDArray[np.float64]:
+        """Return a table's row for a team state (shape (A,); ``LumpedLeaderMDP`` alike)."""
+        return np.asarray(table[self.encode(state)])
 
     def sample_step(self, states: NDArray[np.int64], actions: NDArray[np.int64],
                     rng: np.random.Generator) -> tuple[NDArray[np.int64], NDArray[np.float64]]:

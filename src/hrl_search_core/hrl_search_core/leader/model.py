@@ -14,9 +14,10 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 import enum
+import functools
 import itertools
 import math
-from typing import NamedTuple, Self, TYPE_CHECKING
+from typing import NamedTuple, Self, Sequence, TYPE_CHECKING
 
 from hrl_search_core.building import likely_partition
 from hrl_search_core.mdp import ModelTooLarge, ravel, unravel
@@ -26,6 +27,9 @@ from numpy.typing import NDArray
 
 if TYPE_CHECKING:
     from hrl_search_core.building import Building
+
+Digits = Sequence[NDArray[np.int64]] | NDArray[np.int64]
+"""Digits of a group (agents, partitions or goals): one broadcastable array per member."""
 
 # The partition status digits b_j of vocabulary.BlockStatus as plain ints (the paper's
 # "hostile" is HAZARDOUS): numpy takes an IntEnum as a strong int64.
@@ -48,6 +52,12 @@ class LeaderModelTooLarge(ModelTooLarge):
     """The exact leader MDP of a team would exceed :data:`MAX_LEADER_STATES`; one line why."""
 
 
+def full_states(n_agents: int, n_partitions: int, n_goals: int) -> int:
+    """Return S = 2^p 3^r r^p 2^q 2^p, the states of the leader MDP's full encoding."""
+    p, r, q = n_agents, n_partitions, n_goals
+    return 2 ** p * 3 ** r * r ** p * 2 ** q * 2 ** p
+
+
 def check_leader_size(n_agents: int, n_partitions: int, n_goals: int, where: str = '') -> int:
     """
     Return S = 2^p 3^r r^p 2^q 2^p, or refuse a model above :data:`MAX_LEADER_STATES`.
@@ -59,7 +69,7 @@ def check_leader_size(n_agents: int, n_partitions: int, n_goals: int, where: str
     :raises LeaderModelTooLarge: naming ``where``, the count, the limit and the way out.
     """
     p, r, q = n_agents, n_partitions, n_goals
-    n_states = 2 ** p * 3 ** r * r ** p * 2 ** q * 2 ** p
+    n_states = full_states(p, r, q)
     if n_states > MAX_LEADER_STATES:
         raise LeaderModelTooLarge(
             f'{where or "team"}: the exact leader MDP of {p} robots, {r} partitions and '
@@ -293,13 +303,15 @@ class LeaderModel:
         :param params: weights and probabilities; defaults to ``LeaderParams()``.
         :raises ValueError: if a size is out of range or ``params.goal_partitions`` does
             not name one partition 1..r per goal.
-        :raises LeaderModelTooLarge: above :data:`MAX_LEADER_STATES`, before allocating.
+
+        Nothing state-sized is allocated here: R(s) is tabulated on first use
+        (:meth:`state_rewards`), so a team too large for the table can still be lumped
+        (:mod:`.lumped`).
         """
         if n_agents < 1 or n_partitions < 1 or n_goals < 0:
             raise ValueError(
                 f'need n_agents >= 1, n_partitions >= 1, n_goals >= 0; got {n_agents}, '
                 f'{n_partitions}, {n_goals}')
-        check_leader_size(n_agents, n_partitions, n_goals)
         self.params = params if params is not None else LeaderParams()
         p, r, q = n_agents, n_partitions, n_goals
         if self.params.goal_partitions:
@@ -337,7 +349,6 @@ class LeaderModel:
         self._p_fail_by_status = np.array(
             [prm.p_fail_unknown, prm.p_fail_friendly, prm.p_fail_hostile])
         self._p_goal = self._goal_table()
-        self._rewards = self._reward_table()
         self.assign_actions = np.arange(p * r, dtype=np.int64).reshape(p, r)
         """Index of mu_{i,j} (agent i to partition j), 0-based [i, j] (:meth:`decode_action`)."""
         self.standby_actions = np.arange(p * r, p * r + p, dtype=np.int64)
@@ -355,10 +366,7 @@ class LeaderModel:
         :param building: a checked building.
         :param params: weights and probabilities; ``goal_partitions`` is filled in.
         :return: the model.
-        :raises LeaderModelTooLarge: naming the building, before allocating anything.
         """
-        check_leader_size(len(building.robots), building.n_partitions, building.n_goals,
-                          f'building {building.name!r}')
         base = params if params is not None else LeaderParams()
         if not base.goal_partitions:
             base = dataclasses.replace(base, goal_partitions=tuple(
@@ -530,38 +538,53 @@ class LeaderModel:
             table[k, j] = prm.p_goal_likely
         return table
 
-    def _reward_table(self) -> NDArray[np.float64]:
-        """R(s) of eq. (3), built from per-group tables broadcast over the mixed radix."""
-        p, r, q = self.n_agents, self.n_partitions, self.n_goals
+    def rewards_at(self, a: Digits, sb: Digits, c: Digits, b: Digits,
+                   g: Digits) -> NDArray[np.float64]:
+        """
+        Return R(s) of eq. (3) from the digit groups of states (the one definition of R).
+
+        Each group is a sequence of broadcastable integer arrays, one per agent, partition
+        or goal (rows of a digit array, or sparse grids), so a term is computed on the
+        digits it reads and broadcast only where terms meet.
+
+        :param a: A, p arrays.
+        :param sb: Sb, p arrays.
+        :param c: C, 0-based, p arrays.
+        :param b: B, r arrays.
+        :param g: G, q arrays.
+        :return: the broadcast shape of the digits.
+        """
         prm = self.params
-        place = self.placed
-        a_axes, b_axes, c_axes = self.a_axes, self.b_axes, self.c_axes
-        g_axes, sb_axes = self.g_axes, self.sb_axes
-        g = np.indices((2,) * q).sum(axis=0) if q else np.zeros(())
-        a = np.indices((2,) * p).sum(axis=0)
-        a_sb = np.indices((2,) * p + (2,) * p)
-        on_standby = (a_sb[:p] * (1 - a_sb[p:])).sum(axis=0)
-        c = np.indices((r,) * p)
-        cb = np.stack([(c == j).sum(axis=0) for j in range(r)])
-        alpha = (cb <= 2).sum(axis=0)
-        b_c = np.indices((3,) * r + (r,) * p)
-        cb_bc = np.stack([(b_c[r:] == j).sum(axis=0) for j in range(r)])
-        beta = ((cb_bc > 1) & (b_c[:r] == _HOSTILE)).sum(axis=0)
-        unknown = (np.indices((3,) * r) == _UNKNOWN).sum(axis=0)
-        total = np.zeros(self.shape)
-        total += place(prm.lambda_goals * np.exp(g), g_axes) if q else prm.lambda_goals
-        total += place(prm.lambda_working * np.exp(a), a_axes)
-        total -= place(prm.lambda_standby * np.exp(on_standby), a_axes + sb_axes)
-        total += place(prm.lambda_spread * np.exp(alpha), c_axes)
-        total -= place(prm.lambda_hostile * np.exp(beta), b_axes + c_axes)
-        total -= place(prm.lambda_unexplored * np.exp(unknown), b_axes)
-        return total.reshape(-1)
+        cb = [sum(c_i == j for c_i in c) for j in range(self.n_partitions)]
+        total = prm.lambda_goals * np.exp(sum(g, np.int64(0)))
+        total = total + prm.lambda_working * np.exp(sum(a))
+        total = total - prm.lambda_standby * np.exp(sum(a_i * (1 - sb_i)
+                                                        for a_i, sb_i in zip(a, sb)))
+        total = total + prm.lambda_spread * np.exp(sum(n <= 2 for n in cb))
+        total = total - prm.lambda_hostile * np.exp(sum((n > 1) & (b_j == _HOSTILE)
+                                                        for n, b_j in zip(cb, b)))
+        return np.asarray(total - prm.lambda_unexplored * np.exp(sum(b_j == _UNKNOWN
+                                                                     for b_j in b)))
+
+    def digit_groups(self, digits: Digits) -> tuple[Digits, Digits, Digits, Digits, Digits]:
+        """Split digits in encoding order into the (A, Sb, C, B, G) of :meth:`rewards_at`."""
+        return tuple([digits[x] for x in axes] for axes in (  # type: ignore[return-value]
+            self.a_axes, self.sb_axes, self.c_axes, self.b_axes, self.g_axes))
+
+    @functools.cached_property
+    def _rewards(self) -> NDArray[np.float64]:
+        """R(s) of every state: :meth:`rewards_at` on the sparse grid of the mixed radix."""
+        grid = np.indices(self.shape, sparse=True)
+        table = np.ascontiguousarray(np.broadcast_to(
+            self.rewards_at(*self.digit_groups(grid)), self.shape)).reshape(-1)
+        table.flags.writeable = False
+        return table
 
     def state_rewards(self) -> NDArray[np.float64]:
         """
-        Return R(s) of eq. (3) for every state (built with the model).
+        Return R(s) of eq. (3) for every state (tabulated on first use).
 
-        :return: shape (S,); not to be written to.
+        :return: shape (S,); read-only.
         """
         return self._rewards
 
@@ -572,7 +595,7 @@ class LeaderModel:
         :param state: the state.
         :return: the reward.
         """
-        return float(self._rewards[self.encode(state)])
+        return float(self.rewards_at(*self.digit_groups(np.array(self.state_digits(state)))))
 
     def placed(self, table: NDArray[np.float64], axes: list[int]) -> NDArray[np.float64]:
         """Reshape a table whose axes are the digits ``axes`` to broadcast over the radix."""

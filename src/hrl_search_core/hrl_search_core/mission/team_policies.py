@@ -52,7 +52,7 @@ from typing import Protocol
 
 from hrl_search_core.building import BlockId, Building, Robot
 from hrl_search_core.goal_belief import GoalBelief
-from hrl_search_core.leader import LeaderMDP
+from hrl_search_core.leader import LeaderTables
 from hrl_search_core.leader_extension import team_leader_mdp
 from hrl_search_core.leader_policy import LeaderPolicy
 from hrl_search_core.learners import (
@@ -64,7 +64,7 @@ from hrl_search_core.member_health import HealthConfig, HealthMonitor
 from hrl_search_core.mission.sensor_model import SensorModel
 from hrl_search_core.policy_cache import (
     CACHE_REVISION, cached_array, LEADER_LEARNING_RATE, leader_policy,
-    LEADER_TRAINING_ENVS, LEADER_TRAINING_STEPS, member_values)
+    LEADER_TRAINING_ENVS, LEADER_TRAINING_STEPS, lumped_key, member_values)
 from hrl_search_core.solvers import DEFAULT_GAMMA, value_iteration
 from hrl_search_core.team import Order, Team, TeamConfig
 from hrl_search_core.vocabulary import BlockStatus, Move, Reason, RobotMode
@@ -267,7 +267,7 @@ class _RandomRows:
         return self._rng.random(self.shape[1])
 
 
-def _eq7_leader_q(mdp: LeaderMDP, cache_dir: Path | None) -> NDArray[np.float64]:
+def _eq7_leader_q(mdp: LeaderTables, cache_dir: Path | None) -> NDArray[np.float64]:
     """Return the leader Q trained with eq. (7) like the live eq. (8) leader, cached."""
     def compute() -> NDArray[np.float64]:
         solution = value_iteration(mdp, DEFAULT_GAMMA, 1e-6)
@@ -282,7 +282,7 @@ def _eq7_leader_q(mdp: LeaderMDP, cache_dir: Path | None) -> NDArray[np.float64]
     key = hashlib.sha256(repr((
         CACHE_REVISION, 'eq7', mdp.n_agents, mdp.n_partitions, mdp.n_goals, mdp.params,
         DEFAULT_GAMMA, LEADER_TRAINING_STEPS, LEADER_TRAINING_ENVS,
-        LEADER_LEARNING_RATE)).encode()).hexdigest()[:16]
+        LEADER_LEARNING_RATE, *lumped_key(mdp))).encode()).hexdigest()[:16]
     path = None if cache_dir is None else cache_dir / f'leader-eq7-{key}.npy'
     return cached_array(path, compute, (mdp.n_states, mdp.n_actions))[0]
 
@@ -298,10 +298,10 @@ class Tables:
         """Build the member model; solve nothing yet (the leader model on first use)."""
         self.member_mdp = MemberMDP(self.building)
         self._member: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None
-        self._leader: LeaderMDP | None = None
+        self._leader: LeaderTables | None = None
 
     @property
-    def leader_mdp(self) -> LeaderMDP:
+    def leader_mdp(self) -> LeaderTables:
         """
         Return the live team's leader model (the paper's plus goal cover), as the leader node's.
 
