@@ -108,6 +108,11 @@ class TeamLeaderParams(LeaderParams):
                                  f'to 1, got {row!r}')
 
 
+SuccessorRows = Callable[[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64],
+                          NDArray[np.int64]], NDArray[np.int64]]
+"""(post-action digits, A' outcomes, B' outcomes, G' outcomes) -> table rows (belief_q)."""
+
+
 class TeamLeaderModel(LeaderModel):
     """
     The leader model of section 3.1 with the goal-cover term in its reward (module docstring).
@@ -198,7 +203,7 @@ class TeamLeaderModel(LeaderModel):
     def belief_q(self, state: LeaderState, mass: NDArray[np.float64],
                  next_values: NDArray[np.float64],
                  next_stderr: NDArray[np.float64] | None = None,
-                 table_rows: Callable[[NDArray[np.int64]], NDArray[np.int64]] | None = None
+                 table_rows: SuccessorRows | None = None
                  ) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
         """
         Return Q_m(s, .): one backup under goal masses ``mass`` (module docstring, "Belief").
@@ -217,8 +222,10 @@ class TeamLeaderModel(LeaderModel):
         :param next_values: W(s') = R(s') + gamma V(s'), shape (S,), for a table's V; or
             shape (S, K), K tables' at once (a row per state: one read per successor).
         :param next_stderr: standard errors of ``next_values``, shape (S,), or None.
-        :param table_rows: maps state indices (of :attr:`shape`) to the rows of
-            ``next_values`` (a lumped table's, robots alike); None: the same numbers.
+        :param table_rows: the rows of ``next_values`` the successors are, from the
+            post-action digits (n_digits, A) and the outcomes of A', B', G' (digits,
+            outcomes), shape (A, B' outcomes, A' outcomes, G' outcomes): a lumped
+            table's (robots alike); None: their state indices (of :attr:`shape`).
         :return: (Q_m(s, a) per action, shape (A,) or (A, K); the standard errors of the
             first from ``next_stderr`` (``sqrt(sum T^2 se^2)``, independent entries), or
             None).
@@ -266,10 +273,11 @@ class TeamLeaderModel(LeaderModel):
                        1.0 - achieved[..., np.newaxis]).prod(axis=0)
         prob = (p_a[..., np.newaxis] * p_b[:, :, np.newaxis, np.newaxis]
                 * p_g[:, np.newaxis, np.newaxis, :])
-        index = ((strides @ post)[:, np.newaxis, np.newaxis, np.newaxis]
-                 + b_shift[:, np.newaxis, np.newaxis] + a_shift[:, np.newaxis] + g_shift)
-        if table_rows is not None:
-            index = table_rows(index)
+        if table_rows is None:
+            index = ((strides @ post)[:, np.newaxis, np.newaxis, np.newaxis]
+                     + b_shift[:, np.newaxis, np.newaxis] + a_shift[:, np.newaxis] + g_shift)
+        else:
+            index = table_rows(post, a_next, b_next, g_next)
         ahead = next_values[index]
         q_row = np.einsum('abcd,abcd...->a...', prob, ahead)
         if prm.lambda_goal_cover > 0.0 and self.n_goals:

@@ -2,10 +2,16 @@
 
 import itertools
 
+from hrl_search_core.building import Building, load_building
+from hrl_search_core.goal_belief import GoalBelief
 from hrl_search_core.leader import LeaderMDP, LeaderParams, LeaderState, LumpedLeaderMDP
 from hrl_search_core.leader.lumped import AgentOrbits, lumped_states
-from hrl_search_core.leader_extension import TeamLeaderMDP, TeamLeaderParams
+from hrl_search_core.leader_extension import team_leader_mdp, TeamLeaderMDP, TeamLeaderParams
+from hrl_search_core.leader_policy import LeaderPolicy
+from hrl_search_core.mission.sensor_model import SensorModel
 from hrl_search_core.solvers import value_iteration
+from hrl_search_core.team import Team
+from hrl_search_core.vocabulary import BlockStatus, Health
 import numpy as np
 import pytest
 
@@ -110,3 +116,60 @@ def test_planning_on_a_belief_reads_the_lumped_rows_alike() -> None:
         state = full.decode(int(s))
         planned, _ = full.belief_q(state, mass, w_full)
         assert np.abs(lumped.belief_q(state, mass, w_lumped)[0] - planned).max() < 1e-7
+
+
+def _heard(building: Building) -> Team:
+    team = Team(building)
+    for robot in building.robots:
+        team.heartbeat(robot.name, 0.0, Health.OK, 1.0, robot.start)
+    return team
+
+
+def _lost_one(building: Building) -> Team:
+    team = _heard(building)
+    team.check_timeouts(5.0)  # every robot silent, then two heard again
+    for robot in building.robots[1:]:
+        team.heartbeat(robot.name, 5.0, Health.OK, 1.0, robot.start)
+    return team
+
+
+def _fire_and_a_find(building: Building) -> Team:
+    team = _heard(building)
+    team.block_report((1, 3), BlockStatus.HAZARDOUS, 0.9, False)
+    team.block_report((2, 1), BlockStatus.FRIENDLY, 0.9, True)
+    return team
+
+
+def _partition_one_searched_empty(building: Building) -> Team:
+    team = _heard(building)
+    for block in building.blocks:
+        if block[0] == 1:
+            team.block_report(block, BlockStatus.FRIENDLY, 0.9, False)
+    return team
+
+
+def _crowded_in_partition_one(building: Building) -> Team:
+    team = _heard(building)
+    for robot in building.robots:
+        team.assign(robot.name, 1)
+    return team
+
+
+def test_a_leader_on_the_lumped_table_gives_the_full_tables_orders() -> None:
+    building = load_building()  # the paper's: 3 robots, 2 partitions, 2 goals
+    full = team_leader_mdp(building)
+    lumped = LumpedLeaderMDP(full)
+    tables = [value_iteration(mdp, GAMMA, 1e-9).q for mdp in (full, lumped)]
+    miss = SensorModel.load().survivor_miss_rate()
+    given = 0
+    for situation in (_heard, _lost_one, _fire_and_a_find, _partition_one_searched_empty,
+                      _crowded_in_partition_one):
+        for planned in (False, True):
+            decisions = []
+            for mdp, q in zip((full, lumped), tables):
+                belief = GoalBelief(building, miss) if planned else None
+                policy = LeaderPolicy(mdp, q, belief=belief, gamma=GAMMA)
+                decisions.append(policy.decide(situation(building), 20.0))
+            assert decisions[0] == decisions[1], (situation.__name__, planned)
+            given += len(decisions[0][1])
+    assert given > 0  # some situation asks for an order

@@ -49,6 +49,7 @@ import time
 from ament_index_python.packages import get_package_prefix, get_package_share_directory
 from hrl_search_core.building import Building, BuildingError, default_building_path
 from hrl_search_core.building import load_building
+from hrl_search_core.leader import LumpedLeaderMDP
 from hrl_search_core.leader_extension import team_leader_mdp
 from hrl_search_core.mdp import ModelTooLarge
 from hrl_search_core.member import MemberMDP
@@ -288,8 +289,9 @@ def prepare_policies(building: Building, cache_dir: Path, interrupts: Interrupts
     # What the leader node loads: the trained table, its errors and the reference table.
     work = threading.Thread(target=leader_policy, args=(leader, 'q_learning', 0.0),
                             kwargs={'cache_dir': cache_dir})
+    alike = ', robots alike' if isinstance(leader, LumpedLeaderMDP) else ''
     return announce_solve(f'one-time eq. (8) training of the leader policy '
-                          f'({leader.n_states:,} states)', 10.0, work, interrupts)
+                          f'({leader.n_states:,} states{alike})', 10.0, work, interrupts)
 
 
 class StatusDisplay:

@@ -12,7 +12,7 @@ from diagnostic_msgs.msg import DiagnosticStatus
 from hrl_search_core.building import Building
 from hrl_search_core.goal_belief import GoalBelief
 from hrl_search_core.inbox import Inbox
-from hrl_search_core.leader import LeaderModelTooLarge
+from hrl_search_core.leader import LeaderModelTooLarge, LumpedLeaderMDP
 from hrl_search_core.leader_extension import team_leader_mdp
 from hrl_search_core.leader_policy import LeaderPolicy
 from hrl_search_core.map_frame import BLOCK_SIZE_M
@@ -140,7 +140,8 @@ class LeaderNode(Node):
                 cache_dir=Path(cache_dir) if cache_dir else default_cache_dir(),
                 belief=GoalBelief(self._building, SensorModel.load().survivor_miss_rate(
                     self._team.config.min_confidence)))
-            described = (f'{policy_kind} policy over {mdp.n_states:,} states'
+            alike = ' (robots alike)' if isinstance(mdp, LumpedLeaderMDP) else ''
+            described = (f'{policy_kind} policy over {mdp.n_states:,} states{alike}'
                          f'{" (computed now, cached)" if computed else " (from cache)"}')
         self._last_action = 0
         self._clock_start_s: float | None = None

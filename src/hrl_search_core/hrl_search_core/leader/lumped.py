@@ -252,6 +252,25 @@ class LumpedLeaderMDP:
             index = index * 2 + digit
         return np.asarray(index, dtype=np.int64)
 
+    def successor_rows(self, post: NDArray[np.int64], a_next: NDArray[np.int64],
+                       b_next: NDArray[np.int64], g_next: NDArray[np.int64]
+                       ) -> NDArray[np.int64]:
+        """
+        Return the lumped rows of one state's successors (``belief_q``'s ``table_rows``).
+
+        :param post: the post-action digits of the model's encoding, shape (n_digits, A).
+        :param a_next: A' per outcome, shape (p, Na); ``b_next`` (r, Nb), ``g_next`` (q, Ng).
+        :return: shape (A, Nb, Na, Ng).
+        """
+        model = self.model
+        m = self._multiset(post[model.c_axes][:, :, None], post[model.sb_axes][:, :, None],
+                           a_next[:, None, :])
+        none = np.zeros((0, 1), dtype=np.int64)
+        b = self._index(np.zeros(b_next.shape[1], dtype=np.int64), b_next, none)
+        g = self._index(np.zeros(g_next.shape[1], dtype=np.int64), none, g_next)
+        return ((m[:, None, :, None] * self._n_b + b[None, :, None, None]) * self._n_g
+                + g[None, None, None, :])
+
     def rows_of(self, full_indices: NDArray[np.int64]) -> NDArray[np.int64]:
         """
         Return the lumped state of each state index of the model's own encoding.
@@ -438,7 +457,7 @@ class LumpedLeaderMDP:
         """
         planned: tuple[NDArray[np.float64], NDArray[np.float64] | None] = (
             self.model.belief_q(  # type: ignore[attr-defined]
-                state, mass, next_values, next_stderr, table_rows=self.rows_of))
+                state, mass, next_values, next_stderr, table_rows=self.successor_rows))
         return planned
 
     @property

@@ -44,7 +44,8 @@ building (p = 4, r = 3, q = 3: 4.5 M states, 17 actions) needs 0.6 GB for Q and 
 minutes to solve and train on the project's 2-core machines. 10 M states is about
 1.5 GB of Q at 20 actions: still a start-up of tens of minutes, and several tables
 (``mdp``, eq. 7, eq. 8) fit beside one another. Four robots in four partitions with four
-goals (``four_rooms.yaml``) is 84.9 M states, a 14 GB table and hours of solving.
+goals (``four_rooms.yaml``) is 84.9 M states, a 14 GB table and hours of solving; with
+robots alike (:mod:`.lumped`) it is 5.0 M. The same limit holds for the lumped count.
 """
 
 
