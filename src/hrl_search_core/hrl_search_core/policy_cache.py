@@ -15,6 +15,7 @@ import hashlib
 import os
 from pathlib import Path
 import tempfile
+import weakref
 
 from hrl_search_core.building import Building
 from hrl_search_core.goal_belief import GoalBelief
@@ -22,7 +23,7 @@ from hrl_search_core.leader import LeaderTables, LumpedLeaderMDP
 from hrl_search_core.leader_policy import LeaderPolicy
 from hrl_search_core.learners import EpsilonSchedule, LearnerConfig, train_batch
 from hrl_search_core.member import MemberMDP
-from hrl_search_core.solvers import DEFAULT_GAMMA, value_iteration
+from hrl_search_core.solvers import DEFAULT_GAMMA, Solution, value_iteration
 import numpy as np
 from numpy.typing import NDArray
 
@@ -145,7 +146,7 @@ def leader_q(mdp: LeaderTables, kind: str, gamma: float = DEFAULT_GAMMA, seed: i
     path = _leader_path(mdp, kind, gamma, seed, cache_dir)
     if kind == 'mdp':
         def solve() -> NDArray[np.float64]:
-            solution = value_iteration(mdp, gamma, 1e-6)
+            solution = leader_solution(mdp, gamma)
             assert solution.q is not None
             return np.ascontiguousarray(solution.q)
         return cached_array(path, solve, (mdp.n_states, mdp.n_actions))
@@ -200,6 +201,24 @@ def leader_q_stderr(mdp: LeaderTables, gamma: float = DEFAULT_GAMMA, seed: int =
                         (mdp.n_states, mdp.n_actions))[0]
 
 
+_SOLVED: weakref.WeakKeyDictionary[LeaderTables, dict[float, Solution]] = (
+    weakref.WeakKeyDictionary())
+
+
+def leader_solution(mdp: LeaderTables, gamma: float = DEFAULT_GAMMA) -> Solution:
+    """
+    Return the value-iteration solution of a leader model (tol 1e-6), solved once a process.
+
+    The ``mdp`` table, the eq. (8) training and the eq. (7) training all start from it;
+    on a fresh cache each solved it again (four_rooms: 284 s each). Kept while the model
+    lives; the solution is not to be written to.
+    """
+    solved = _SOLVED.setdefault(mdp, {})
+    if gamma not in solved:
+        solved[gamma] = value_iteration(mdp, gamma, 1e-6)
+    return solved[gamma]
+
+
 def lumped_key(mdp: LeaderTables) -> tuple[str, ...]:
     """Return what a lumped model's cache keys add (nothing for the full encoding's)."""
     return ('robots alike',) if isinstance(mdp, LumpedLeaderMDP) else ()
@@ -217,7 +236,7 @@ def _leader_path(mdp: LeaderTables, kind: str, gamma: float, seed: int,
 def _train_leader(mdp: LeaderTables, gamma: float, seed: int, cache_dir: Path | None
                   ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Train the eq. (8) leader table; store it and its standard errors; return both."""
-    solution = value_iteration(mdp, gamma, 1e-6)
+    solution = leader_solution(mdp, gamma)
     assert solution.q is not None
     config = LearnerConfig(alpha=LEADER_LEARNING_RATE, gamma=gamma, rule='eq8',
                            epsilon=EpsilonSchedule(start=0.2, end=0.05,

@@ -9,6 +9,7 @@ from hrl_search_core.leader.lumped import AgentOrbits, lumped_states
 from hrl_search_core.leader_extension import team_leader_mdp, TeamLeaderMDP, TeamLeaderParams
 from hrl_search_core.leader_policy import LeaderPolicy
 from hrl_search_core.mission.sensor_model import SensorModel
+from hrl_search_core.policy_cache import leader_q, leader_solution
 from hrl_search_core.solvers import value_iteration
 from hrl_search_core.team import Team
 from hrl_search_core.vocabulary import BlockStatus, Health
@@ -173,3 +174,11 @@ def test_a_leader_on_the_lumped_table_gives_the_full_tables_orders() -> None:
             assert decisions[0] == decisions[1], (situation.__name__, planned)
             given += len(decisions[0][1])
     assert given > 0  # some situation asks for an order
+
+
+def test_the_leaders_tables_share_one_solve_a_process() -> None:
+    lumped = LumpedLeaderMDP(TeamLeaderMDP(2, 2, 1))
+    solution = leader_solution(lumped)
+    assert leader_solution(lumped) is solution  # the mdp table and both trainings
+    assert np.array_equal(leader_q(lumped, 'mdp')[0], solution.q)
+    assert leader_solution(LumpedLeaderMDP(TeamLeaderMDP(2, 2, 1))) is not solution

@@ -63,9 +63,9 @@ from hrl_search_core.member_agent import (
 from hrl_search_core.member_health import HealthConfig, HealthMonitor
 from hrl_search_core.mission.sensor_model import SensorModel
 from hrl_search_core.policy_cache import (
-    CACHE_REVISION, cached_array, LEADER_LEARNING_RATE, leader_policy,
+    CACHE_REVISION, cached_array, LEADER_LEARNING_RATE, leader_policy, leader_solution,
     LEADER_TRAINING_ENVS, LEADER_TRAINING_STEPS, lumped_key, member_values)
-from hrl_search_core.solvers import DEFAULT_GAMMA, value_iteration
+from hrl_search_core.solvers import DEFAULT_GAMMA
 from hrl_search_core.team import Order, Team, TeamConfig
 from hrl_search_core.vocabulary import BlockStatus, Move, Reason, RobotMode
 import numpy as np
@@ -270,7 +270,7 @@ class _RandomRows:
 def _eq7_leader_q(mdp: LeaderTables, cache_dir: Path | None) -> NDArray[np.float64]:
     """Return the leader Q trained with eq. (7) like the live eq. (8) leader, cached."""
     def compute() -> NDArray[np.float64]:
-        solution = value_iteration(mdp, DEFAULT_GAMMA, 1e-6)
+        solution = leader_solution(mdp, DEFAULT_GAMMA)
         assert solution.q is not None
         config = LearnerConfig(alpha=LEADER_LEARNING_RATE, gamma=DEFAULT_GAMMA, rule='eq7',
                                epsilon=EpsilonSchedule(start=0.2, end=0.05,
