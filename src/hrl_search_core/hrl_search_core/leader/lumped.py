@@ -166,14 +166,20 @@ class LumpedLeaderMDP:
         flip = np.where(a[..., None] == 1,
                         model.fail_prob(b_next[c], sb[..., None]), model.params.p_recover)
         patterns = np.indices((2,) * p).reshape(p, -1).T
-        self._outcomes = np.stack([self._multiset(c, sb, a ^ pattern[:, None])
-                                   for pattern in patterns], axis=1)
-        """Multiset after each pattern of flips, shape (multisets, 2^p)."""
-        self._outcome_p = np.ones((n_m, len(patterns), 3 ** r))
-        """P(that pattern | next B), shape (multisets, 2^p, 3^r)."""
+        reached = np.stack([self._multiset(c, sb, a ^ pattern[:, None])
+                            for pattern in patterns], axis=1)
+        outcome_p = np.ones((n_m, len(patterns), 3 ** r))
         for k, pattern in enumerate(patterns):
             for agent, flips in enumerate(pattern):
-                self._outcome_p[:, k] *= flip[agent] if flips else 1.0 - flip[agent]
+                outcome_p[:, k] *= flip[agent] if flips else 1.0 - flip[agent]
+        self._flips: list[tuple[NDArray[np.int64], NDArray[np.float64], NDArray[np.int64]]] = []
+        """Per pattern of flips: the multisets it can happen to (a failed robot cannot fail,
+        and recovers only with ``p_recover``), P(it | next B) there, shape (rows, 3^r, 1),
+        and the multiset it leads to."""
+        for k in range(len(patterns)):
+            rows = np.flatnonzero(outcome_p[:, k].any(axis=1))
+            self._flips.append((rows, outcome_p[rows, k, :, None].copy(),
+                                reached[rows, k].copy()))
         self._rewards: NDArray[np.float64] | None = None
 
     # What the rest of the core reads, as the full model's
@@ -363,22 +369,24 @@ class LumpedLeaderMDP:
         n_m, n_b, n_g = self.orbits.count, self._n_b, self._n_g
         w = np.asarray(next_values, dtype=np.float64).reshape(n_m, n_b, n_g)
         u = np.zeros_like(w)
-        for k in range(self._outcomes.shape[1]):
-            u += self._outcome_p[:, k, :, None] * w[self._outcomes[:, k]]
+        for rows, prob, reached in self._flips:
+            u[rows] += prob * w[reached]
         u = u.reshape(self.shape)
         r = self.n_partitions
-        for k, chance in enumerate(self._goal):
-            axis = 1 + r + k
-            open_, done = np.take(u, 0, axis=axis), np.take(u, 1, axis=axis)
-            pi = chance.reshape((n_m,) + (1,) * (open_.ndim - 1))
-            u = np.stack([open_ + pi * (done - open_), done], axis=axis)
+
+        def digit(axis: int, value: int) -> NDArray[np.float64]:
+            view: NDArray[np.float64] = u[(slice(None),) * axis + (value,)]
+            return view
+
+        for k, chance in enumerate(self._goal):  # in place: each row reads the rows kept
+            open_, done = digit(1 + r + k, 0), digit(1 + r + k, 1)
+            open_ += chance.reshape((n_m,) + (1,) * (open_.ndim - 1)) * (done - open_)
         p_friendly = self.model.params.p_friendly
         for j, found in enumerate(self._discover):
-            axis = 1 + j
-            unknown, friendly, hostile = (np.take(u, v, axis=axis) for v in range(3))
+            unknown, friendly, hostile = (digit(1 + j, v) for v in range(3))
             d = found.reshape((n_m,) + (1,) * (unknown.ndim - 1))
-            revealed = d * (p_friendly * friendly + (1.0 - p_friendly) * hostile)
-            u = np.stack([(1.0 - d) * unknown + revealed, friendly, hostile], axis=axis)
+            unknown *= 1.0 - d
+            unknown += d * (p_friendly * friendly + (1.0 - p_friendly) * hostile)
         return u.reshape(-1)
 
     def _post_values(self, values: NDArray[np.float64], gamma: float) -> NDArray[np.float64]:
@@ -399,9 +407,10 @@ class LumpedLeaderMDP:
         """Return ``max_a Q(s, a)`` per state, without Q (written into ``out`` if given)."""
         post = self._post_values(values, gamma)
         best = (np.empty(self.n_states) if out is None else out).reshape(post.shape)
-        np.copyto(best, post[self._post[:, 0]])
+        np.take(post, self._post[:, 0], axis=0, out=best)
+        column = np.empty_like(post)
         for action in range(1, self.n_actions):
-            np.maximum(best, post[self._post[:, action]], out=best)
+            np.maximum(best, np.take(post, self._post[:, action], axis=0, out=column), out=best)
         return best.reshape(-1)
 
     def greedy_backup(self, values: NDArray[np.float64], gamma: float
