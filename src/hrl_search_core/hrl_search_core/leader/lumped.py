@@ -178,8 +178,7 @@ class LumpedLeaderMDP:
         and the multiset it leads to."""
         for k in range(len(patterns)):
             rows = np.flatnonzero(outcome_p[:, k].any(axis=1))
-            self._flips.append((rows, outcome_p[rows, k, :, None].copy(),
-                                reached[rows, k].copy()))
+            self._flips.append((rows, outcome_p[rows, k, :, None], reached[rows, k]))
         self._rewards: NDArray[np.float64] | None = None
 
     # What the rest of the core reads, as the full model's
