@@ -53,7 +53,8 @@ import copy
 import math
 from typing import TYPE_CHECKING
 
-from hrl_search_core.leader import ActionKind, LeaderState, LeaderTables, LumpedLeaderMDP
+from hrl_search_core.leader import ActionKind, LeaderState, LumpedLeaderMDP
+from hrl_search_core.leader.model import LeaderModel
 from hrl_search_core.leader_extension import TeamLeaderMDP, TeamLeaderModel
 from hrl_search_core.mdp import greedy_actions, TIE_RTOL
 from hrl_search_core.solvers import DEFAULT_GAMMA
@@ -77,7 +78,8 @@ class LeaderPolicy:
     A greedy policy over a leader Q-table.
 
     :param mdp: the leader MDP of the building (p robots, r partitions, q goals), full or
-        lumped (robots alike; its rows are read in the team's agent numbering).
+        lumped (robots alike; its rows are read in the team's agent numbering); a model
+        without tables serves a table that ignores the state (``random``).
     :param q: Q, shape (S, A), e.g. from :func:`hrl_search_core.policy_cache.leader_q`.
     :param dwell_s: sim time a robot keeps a policy order before the policy may change it [s].
     :param switch_rtol: an order must beat NOOP by more than ``switch_rtol * max(1, |Q|)``
@@ -96,7 +98,8 @@ class LeaderPolicy:
     :raises TypeError: for a belief over a model without goal masses.
     """
 
-    def __init__(self, mdp: LeaderTables, q: NDArray[np.float64], dwell_s: float = 10.0,
+    def __init__(self, mdp: LeaderModel | LumpedLeaderMDP, q: NDArray[np.float64],
+                 dwell_s: float = 10.0,
                  switch_rtol: float = TIE_RTOL,
                  q_stderr: NDArray[np.float64] | None = None,
                  reference: NDArray[np.float64] | None = None,
@@ -287,6 +290,6 @@ class LeaderPolicy:
         return self.mdp.goal_mass
 
 
-def _plans_on_beliefs(mdp: LeaderTables) -> bool:
+def _plans_on_beliefs(mdp: LeaderModel | LumpedLeaderMDP) -> bool:
     """Return True for the live team's model, which has goal masses (and ``belief_q``)."""
     return isinstance(mdp.model if isinstance(mdp, LumpedLeaderMDP) else mdp, TeamLeaderModel)

@@ -69,10 +69,14 @@ def test_the_limit_keeps_every_building_the_project_solves() -> None:
         LeaderMDP(4, 4, 4)
 
 
-def test_policies_without_a_leader_model_still_run_there() -> None:
+def test_policies_without_leader_tables_still_run_there() -> None:
     tables = Tables(CROWD, None)
-    assert prepare('greedy', tables).name == 'greedy'
-    for name in ('random', 'mdp', 'proposed'):
+    sensor = SensorModel.load()
+    for name in ('greedy', 'random'):  # random rows need the actions, not the tables
+        result = run_mission(CROWD, 0, prepare(name, tables), sensor,
+                             MissionConfig(time_limit_s=60.0))
+        assert result.seed == 0 and result.policy == name
+    for name in ('mdp', 'q_learning', 'proposed'):
         with pytest.raises(LeaderModelTooLarge, match='crowd'):
             prepare(name, tables)
 

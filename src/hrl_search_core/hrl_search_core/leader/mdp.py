@@ -10,10 +10,10 @@ backs up (:class:`~hrl_search_core.leader.kernel.LeaderKernel`) and samples
 
 from __future__ import annotations
 
-from typing import Any, Self, TYPE_CHECKING
+from typing import Self, TYPE_CHECKING
 
 from hrl_search_core.leader.kernel import LeaderKernel
-from hrl_search_core.leader.model import check_leader_size, LeaderModel, LeaderParams, LeaderState
+from hrl_search_core.leader.model import check_leader_size, LeaderModel, LeaderParams
 from hrl_search_core.leader.sampler import LeaderSampler
 import numpy as np
 from numpy.typing import NDArray
@@ -91,10 +91,6 @@ class LeaderMDP(LeaderModel):
     def n_transitions(self) -> int:
         """Count the (s, a, s') with T > 0; see :meth:`LeaderKernel.n_transitions`."""
         return self.kernel.n_transitions()
-
-    def table_row(self, table: Any, state: LeaderState) -> NDArray[np.float64]:
-        """Return a table's row for a team state (shape (A,); ``LumpedLeaderMDP`` alike)."""
-        return np.asarray(table[self.encode(state)])
 
     def sample_step(self, states: NDArray[np.int64], actions: NDArray[np.int64],
                     rng: np.random.Generator) -> tuple[NDArray[np.int64], NDArray[np.float64]]:

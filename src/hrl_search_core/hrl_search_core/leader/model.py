@@ -17,7 +17,7 @@ import enum
 import functools
 import itertools
 import math
-from typing import NamedTuple, Self, Sequence, TYPE_CHECKING
+from typing import Any, NamedTuple, Self, Sequence, TYPE_CHECKING
 
 from hrl_search_core.building import likely_partition
 from hrl_search_core.mdp import ModelTooLarge, ravel, unravel
@@ -478,6 +478,10 @@ class LeaderModel:
             if not 0 <= value < radix:
                 raise ValueError(f'state {state} has a value out of range')
         return digits
+
+    def table_row(self, table: Any, state: LeaderState) -> NDArray[np.float64]:
+        """Return a table's row for a team state, shape (A,) (``LumpedLeaderMDP`` alike)."""
+        return np.asarray(table[self.encode(state)])
 
     def decode(self, index: int) -> LeaderState:
         """

@@ -53,6 +53,7 @@ from typing import Protocol
 from hrl_search_core.building import BlockId, Building, Robot
 from hrl_search_core.goal_belief import GoalBelief
 from hrl_search_core.leader import LeaderTables
+from hrl_search_core.leader.model import LeaderModel
 from hrl_search_core.leader_extension import team_leader_mdp
 from hrl_search_core.leader_policy import LeaderPolicy
 from hrl_search_core.learners import (
@@ -336,8 +337,8 @@ def prepare(name: str, tables: Tables, knowledge_ttl_s: float = DEFAULT_KNOWLEDG
     :param stay_period_s: how long a member's Stay lasts [s, sim time] (member.yaml
         ``stay_period``).
     :raises ValueError: for an unknown name.
-    :raises LeaderModelTooLarge: for a policy with a leader model (every one but
-        ``greedy``) on a building whose exact leader MDP is too large.
+    :raises LeaderModelTooLarge: for a policy with leader tables (``mdp``, ``q_learning``,
+        ``proposed``) on a team too large for the leader MDP even lumped.
     :raises MemberModelTooLarge: for a policy with member tables (``mdp``,
         ``q_learning``, ``proposed``) on a building whose partitions are too large.
     """
@@ -364,12 +365,14 @@ def prepare(name: str, tables: Tables, knowledge_ttl_s: float = DEFAULT_KNOWLEDG
             return agent(kind, none, robot, rng)
 
         if name == 'random':
-            leader_mdp = tables.leader_mdp
-            shape = (leader_mdp.n_states, leader_mdp.n_actions)
+            # Random rows need only the actions and the state's encoding, no tables: a
+            # model of any size (nothing state-sized is allocated).
+            numbering = LeaderModel.for_building(building)
+            shape = (numbering.n_states, numbering.n_actions)
 
             def make_leader(rng: np.random.Generator) -> Leader:
                 rows = _RandomRows(shape, rng)
-                return LeaderPolicy(leader_mdp, rows, DWELL_S)  # type: ignore[arg-type]
+                return LeaderPolicy(numbering, rows, DWELL_S)  # type: ignore[arg-type]
         else:
             def make_leader(rng: np.random.Generator) -> Leader:
                 return GreedyLeader(building)
