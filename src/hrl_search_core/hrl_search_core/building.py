@@ -18,7 +18,8 @@ Over 400 lines: most of it is the parser, whose every check names its line.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections import deque
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 import functools
 from importlib import resources
@@ -184,6 +185,61 @@ class Building:
         reached = {self.move(position, action) for action in Move if action is not Move.STAY}
         reached.discard(position)
         return sorted(reached)
+
+
+def shortest_paths(building: Building, start: BlockId,
+                   avoid: set[BlockId] | frozenset[BlockId] = frozenset(),
+                   within: bool = False) -> Iterator[tuple[BlockId, Move, BlockId]]:
+    """
+    Yield the blocks reachable from ``start``, nearest first (breadth first, Fig. 3's moves).
+
+    Moves are tried Left, Right, Straight, Back, so of several shortest paths the one a
+    member takes comes first.
+
+    :param start: the block the paths leave from (not yielded).
+    :param avoid: blocks no path enters.
+    :param within: True: paths inside ``start``'s partition only.
+    :return: ``(block, first move of a shortest path to it, the block before it on that
+        path)``.
+    """
+    first: dict[BlockId, Move] = {start: Move.STAY}
+    queue = deque([start])
+    while queue:
+        here = queue.popleft()
+        for move in (Move.LEFT, Move.RIGHT, Move.STRAIGHT, Move.BACK):
+            nxt = building.move(here, move)
+            if nxt in first or nxt in avoid or (within and nxt[0] != start[0]):
+                continue
+            first[nxt] = move if here == start else first[here]
+            yield nxt, first[nxt], here
+            queue.append(nxt)
+
+
+def route_into(building: Building, start: BlockId, partition: int,
+               avoid: set[BlockId] | frozenset[BlockId] = frozenset()
+               ) -> tuple[Move, tuple[BlockId, ...]] | None:
+    """
+    Return the route a member takes from ``start`` into ``partition``.
+
+    The shortest path to the nearest block of the partition through none of ``avoid``
+    (known fire), else (no such path) the shortest path.
+
+    :param partition: the target partition, 1-based.
+    :return: (its first move; its blocks after ``start``, ending in the partition's first
+        block), or None when ``start`` is in the partition or no path leads there.
+    """
+    if start[0] == partition:
+        return None
+    for keep_out in ((avoid, frozenset()) if avoid else (frozenset(),)):
+        before: dict[BlockId, BlockId] = {}
+        for block, move, previous in shortest_paths(building, start, keep_out):
+            before[block] = previous
+            if block[0] == partition:
+                path = [block]
+                while before[path[-1]] != start:
+                    path.append(before[path[-1]])
+                return move, tuple(reversed(path))
+    return None
 
 
 def goal_found_at(building: Building, block: BlockId,

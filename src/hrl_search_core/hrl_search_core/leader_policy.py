@@ -50,6 +50,7 @@ NOOP exceeds ``SIGNIFICANCE_Z`` standard errors of that difference.
 from __future__ import annotations
 
 import copy
+import dataclasses
 import math
 from typing import TYPE_CHECKING
 
@@ -65,7 +66,11 @@ from numpy.typing import NDArray
 
 if TYPE_CHECKING:
     from hrl_search_core.goal_belief import GoalBelief
+    from hrl_search_core.transit import TransitRisk
 
+Rows = tuple[NDArray[np.float64] | None, NDArray[np.float64] | None,
+             NDArray[np.float64] | None]
+"""A decision's rows: Q, its standard errors (or None), the reference (or None)."""
 SIGNIFICANCE_Z = 1.96
 """Standard errors an order's learned advantage over NOOP must exceed (two-sided 95%, the
 benchmark's intervals)."""
@@ -93,6 +98,9 @@ class LeaderPolicy:
         departs from the prior (module docstring; ``mdp`` must be a
         :class:`~hrl_search_core.leader_extension.TeamLeaderModel`'s); None: the table alone.
     :param gamma: the discount the tables were solved or trained with (for ``belief``).
+    :param transit: the chance of losing a robot on its way into each partition, which
+        the orders that move one are valued with (:mod:`hrl_search_core.transit`); None:
+        the model's own value (an assigned robot is in its partition at the next step).
     :raises ValueError: if ``q`` or ``q_stderr`` does not fit the model, or ``dwell_s`` or
         ``switch_rtol`` is negative.
     :raises TypeError: for a belief over a model without goal masses.
@@ -103,7 +111,8 @@ class LeaderPolicy:
                  switch_rtol: float = TIE_RTOL,
                  q_stderr: NDArray[np.float64] | None = None,
                  reference: NDArray[np.float64] | None = None,
-                 belief: GoalBelief | None = None, gamma: float = DEFAULT_GAMMA) -> None:
+                 belief: GoalBelief | None = None, gamma: float = DEFAULT_GAMMA,
+                 transit: TransitRisk | None = None) -> None:
         """Keep the model and its table."""
         for name, table in (('Q', q), ('q_stderr', q_stderr), ('reference', reference)):
             if table is not None and table.shape != (mdp.n_states, mdp.n_actions):
@@ -123,6 +132,9 @@ class LeaderPolicy:
         self.reference = reference
         self.belief = belief
         self.gamma = gamma
+        self.transit = transit
+        self._starts = None if transit is None else [
+            robot.start for robot in transit.building.robots]
         self._values = None if belief is None else self._table_values()
         self._ordered_at: dict[str, tuple[float, tuple[int, ...], tuple[int, ...]]] = {}
         """Robot -> (sim time, A, G) of its last policy order."""
@@ -234,24 +246,67 @@ class LeaderPolicy:
         Return the rows a decision in ``state`` reads: Q, its standard errors, the reference.
 
         The table's rows, or, once the belief's masses depart from the prior's, their
-        backups under the belief (module docstring).
+        backups under the belief (module docstring); with ``transit``, each order that
+        sends a robot into another partition valued with the chance of losing it on the
+        way (:mod:`hrl_search_core.transit`).
 
         :return: (Q, standard errors or None, reference or None, True if on the belief).
         """
         row = self.mdp.table_row
-        q_row = row(self.q, state)
-        q_stderr = None if self.q_stderr is None else row(self.q_stderr, state)
-        reference = None if self.reference is None else row(self.reference, state)
-        if self.belief is None:
-            return q_row, q_stderr, reference, False
-        mass = self.belief.partition_masses(team)
-        assert self._values is not None
-        next_values, next_stderr, prior_mass = self._values
-        if np.abs(mass - prior_mass).max(initial=0.0) <= BELIEF_ATOL:
-            return q_row, q_stderr, reference, False
-        assert isinstance(self.mdp, TeamLeaderMDP | LumpedLeaderMDP)
-        planned, q_stderr = self.mdp.belief_q(state, mass, next_values, next_stderr)
-        return planned[:, 0], q_stderr, None if reference is None else planned[:, 1], True
+        at_state: Rows = tuple(None if table is None else row(table, state)  # type: ignore
+                               for table in (self.q, self.q_stderr, self.reference))
+        rows, on_belief = at_state, False
+        if self.belief is not None:
+            mass = self.belief.partition_masses(team)
+            assert self._values is not None
+            next_values, next_stderr, prior_mass = self._values
+            if np.abs(mass - prior_mass).max(initial=0.0) > BELIEF_ATOL:
+                assert isinstance(self.mdp, TeamLeaderMDP | LumpedLeaderMDP)
+                planned, planned_stderr = self.mdp.belief_q(state, mass, next_values,
+                                                            next_stderr)
+                rows = (planned[:, 0], planned_stderr,
+                        None if self.reference is None else planned[:, 1])
+                on_belief = True
+        if self.transit is not None:
+            rows = self._on_the_way(team, state, rows, at_state)
+        q_row, q_stderr, reference = rows
+        assert q_row is not None
+        return q_row, q_stderr, reference, on_belief
+
+    def _on_the_way(self, team: Team, state: LeaderState, rows: Rows, at_state: Rows) -> Rows:
+        """
+        Return ``rows`` with each order that moves a robot valued with its travel risk.
+
+        ``Q_T = Q - tau (Q_table(s) - Q_table(s with a_i = 0))`` on each of robot i's
+        assignments (:mod:`hrl_search_core.transit`; on the table's own row, the mixture
+        ``(1 - tau) Q(s) + tau Q(s with a_i = 0)``), and likewise for the reference;
+        standard errors combine as independent, ``sqrt(((1 - tau) se)^2 + (tau se_lost)^2)``.
+        """
+        assert self.transit is not None and self._starts is not None
+        q_row, q_stderr, reference = (None if r is None else np.array(r, dtype=np.float64)
+                                      for r in rows)
+        q_now, _, reference_now = at_state
+        assert q_row is not None and q_now is not None
+        for i, robot in enumerate(team.robots.values()):
+            if robot.failed:
+                continue
+            start = robot.block if robot.block is not None else self._starts[i]
+            tau = self.transit.risks(start, team.block_status)
+            if not tau.any():
+                continue
+            lost = dataclasses.replace(
+                state, working=state.working[:i] + (0,) + state.working[i + 1:])
+            orders = self.mdp.assign_actions[i]
+            q_row[orders] -= tau * (q_now[orders] - self.mdp.table_row(self.q, lost)[orders])
+            if reference is not None and reference_now is not None:
+                assert self.reference is not None
+                reference[orders] -= tau * (reference_now[orders]
+                                            - self.mdp.table_row(self.reference, lost)[orders])
+            if q_stderr is not None:
+                assert self.q_stderr is not None
+                se_lost = self.mdp.table_row(self.q_stderr, lost)[orders]
+                q_stderr[orders] = np.hypot((1.0 - tau) * q_stderr[orders], tau * se_lost)
+        return q_row, q_stderr, reference
 
     def _table_values(self) -> tuple[NDArray[np.float64], NDArray[np.float64] | None,
                                      NDArray[np.float64]]:

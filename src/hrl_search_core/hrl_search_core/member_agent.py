@@ -71,13 +71,12 @@ it, ``docs/team.md``).
 
 from __future__ import annotations
 
-from collections import deque
 from dataclasses import dataclass
 from dataclasses import replace
 import math
 from typing import Iterator, Protocol
 
-from hrl_search_core.building import BlockId
+from hrl_search_core.building import BlockId, route_into, shortest_paths
 from hrl_search_core.mdp import tie_floor
 from hrl_search_core.member import MemberMDP
 from hrl_search_core.member import MemberState
@@ -394,7 +393,8 @@ class MemberAgent:
             # Reported; the companions hear it before anyone moves on. In fire, no wait:
             # every world step there may destroy the robot.
             return StepOutcome(Move.STAY, True, block)
-        if self.standby or self.health.faulty:
+        if self.health.faulty or (self.standby and not (self.shares_reports
+                                                        and block in self.hazards)):
             return StepOutcome(Move.STAY, True, block)
         move = self.choose_move()
         dest = self.mdp.building.move(block, move)
@@ -495,18 +495,8 @@ class MemberAgent:
         :param within: True: paths inside the robot's partition only.
         :return: ``(block, first move of a shortest path to it)``, breadth first.
         """
-        start = self.position
-        first: dict[BlockId, Move] = {start: Move.STAY}
-        queue = deque([start])
-        while queue:
-            here = queue.popleft()
-            for move in (Move.LEFT, Move.RIGHT, Move.STRAIGHT, Move.BACK):
-                nxt = self.mdp.building.move(here, move)
-                if nxt in first or nxt in avoid or (within and nxt[0] != start[0]):
-                    continue
-                first[nxt] = move if here == start else first[here]
-                yield nxt, first[nxt]
-                queue.append(nxt)
+        for block, move, _ in shortest_paths(self.mdp.building, self.position, avoid, within):
+            yield block, move
 
     def route_to(self, partition: int, avoid: set[BlockId] | frozenset[BlockId] = frozenset()
                  ) -> Move | None:
@@ -515,16 +505,11 @@ class MemberAgent:
 
         :param partition: target partition, 1-based.
         :param avoid: blocks to keep out of (known fire): the shortest path through none of
-            them, else (no such path) the shortest path.
+            them, else (no such path) the shortest path (:func:`~hrl_search_core.building.route_into`).
         :return: the move, or None when in the partition or when no path exists.
         """
-        if self.position[0] == partition:
-            return None
-        for keep_out in ((avoid, frozenset()) if avoid else (frozenset(),)):
-            for block, move in self.paths(keep_out):
-                if block[0] == partition:
-                    return move
-        return None
+        route = route_into(self.mdp.building, self.position, partition, avoid)
+        return None if route is None else route[0]
 
     def select_move(self, q_table: Table, epsilon: float = 0.0,
                     rng: np.random.Generator | None = None) -> Move:

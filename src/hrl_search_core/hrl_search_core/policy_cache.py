@@ -24,6 +24,7 @@ from hrl_search_core.leader_policy import LeaderPolicy
 from hrl_search_core.learners import EpsilonSchedule, LearnerConfig, train_batch
 from hrl_search_core.member import MemberMDP
 from hrl_search_core.solvers import DEFAULT_GAMMA, Solution, value_iteration
+from hrl_search_core.transit import TransitRisk
 import numpy as np
 from numpy.typing import NDArray
 
@@ -155,8 +156,8 @@ def leader_q(mdp: LeaderTables, kind: str, gamma: float = DEFAULT_GAMMA, seed: i
 
 
 def leader_policy(mdp: LeaderTables, kind: str, dwell_s: float, gamma: float = DEFAULT_GAMMA,
-                  cache_dir: Path | None = None, belief: GoalBelief | None = None
-                  ) -> tuple[LeaderPolicy, bool]:
+                  cache_dir: Path | None = None, belief: GoalBelief | None = None,
+                  transit: TransitRisk | None = None) -> tuple[LeaderPolicy, bool]:
     """
     Return the live leader's policy of the given kind, from cached tables.
 
@@ -170,15 +171,17 @@ def leader_policy(mdp: LeaderTables, kind: str, dwell_s: float, gamma: float = D
     :param gamma: discount factor.
     :param cache_dir: cache folder; None computes without caching.
     :param belief: the goal belief the policy plans on (``LeaderPolicy``), or None.
+    :param transit: the travel risk its orders are valued with (``LeaderPolicy``), or None.
     :return: (the policy, True if its table was computed now).
     :raises ValueError: for an unknown kind.
     """
     q, computed = leader_q(mdp, kind, gamma, cache_dir=cache_dir)
     if kind == 'mdp':
-        return LeaderPolicy(mdp, q, dwell_s, belief=belief, gamma=gamma), computed
+        return LeaderPolicy(mdp, q, dwell_s, belief=belief, gamma=gamma,
+                            transit=transit), computed
     return LeaderPolicy(mdp, q, dwell_s, q_stderr=leader_q_stderr(mdp, gamma, cache_dir=cache_dir),
                         reference=leader_q(mdp, 'mdp', gamma, cache_dir=cache_dir)[0],
-                        belief=belief, gamma=gamma), computed
+                        belief=belief, gamma=gamma, transit=transit), computed
 
 
 def leader_q_stderr(mdp: LeaderTables, gamma: float = DEFAULT_GAMMA, seed: int = 0,

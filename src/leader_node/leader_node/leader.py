@@ -19,6 +19,7 @@ from hrl_search_core.map_frame import BLOCK_SIZE_M
 from hrl_search_core.mission.sensor_model import SensorModel
 from hrl_search_core.policy_cache import default_cache_dir, LEADER_POLICIES, leader_policy
 from hrl_search_core.team import Order, order_source, Team, TeamConfig
+from hrl_search_core.transit import TransitRisk
 from hrl_search_msgs.msg import Assignment, BlockStatus, Heartbeat, TeamState
 from hrl_search_ros.after_pending import AfterPending
 from hrl_search_ros.auth import ReplayGuard
@@ -139,7 +140,8 @@ class LeaderNode(Node):
                 mdp, policy_kind, dwell,
                 cache_dir=Path(cache_dir) if cache_dir else default_cache_dir(),
                 belief=GoalBelief(self._building, SensorModel.load().survivor_miss_rate(
-                    self._team.config.min_confidence)))
+                    self._team.config.min_confidence)),
+                transit=TransitRisk(self._building, mdp.params))
             alike = ' (robots alike)' if isinstance(mdp, LumpedLeaderMDP) else ''
             described = (f'{policy_kind} policy over {mdp.n_states:,} states{alike}'
                          f'{" (computed now, cached)" if computed else " (from cache)"}')

@@ -68,6 +68,7 @@ from hrl_search_core.policy_cache import (
     LEADER_TRAINING_ENVS, LEADER_TRAINING_STEPS, lumped_key, member_values)
 from hrl_search_core.solvers import DEFAULT_GAMMA
 from hrl_search_core.team import Order, Team, TeamConfig
+from hrl_search_core.transit import TransitRisk
 from hrl_search_core.vocabulary import BlockStatus, Move, Reason, RobotMode
 import numpy as np
 from numpy.typing import NDArray
@@ -381,8 +382,10 @@ def prepare(name: str, tables: Tables, knowledge_ttl_s: float = DEFAULT_KNOWLEDG
         q, values = tables.member()
         belief = GoalBelief(building, SensorModel.load().survivor_miss_rate(
             TeamConfig().min_confidence))
+        transit = TransitRisk(building, leader_mdp.params)
         if name == 'mdp':
-            live = leader_policy(leader_mdp, 'mdp', DWELL_S, cache_dir=cache, belief=belief)[0]
+            live = leader_policy(leader_mdp, 'mdp', DWELL_S, cache_dir=cache, belief=belief,
+                                 transit=transit)[0]
             frozen = FrozenLearner(q)
 
             def make_member(robot: Robot, rng: np.random.Generator) -> MemberAgent:
@@ -390,10 +393,10 @@ def prepare(name: str, tables: Tables, knowledge_ttl_s: float = DEFAULT_KNOWLEDG
         else:
             rule = 'eq7' if name == 'q_learning' else 'eq8'
             live = (LeaderPolicy(leader_mdp, _eq7_leader_q(leader_mdp, cache), DWELL_S,
-                                 belief=belief)
+                                 belief=belief, transit=transit)
                     if rule == 'eq7'
                     else leader_policy(leader_mdp, 'q_learning', DWELL_S, cache_dir=cache,
-                                       belief=belief)[0])
+                                       belief=belief, transit=transit)[0])
             config = LearnerConfig(alpha=MEMBER_ALPHA, gamma=DEFAULT_GAMMA, rule=rule,
                                    epsilon=EpsilonSchedule(start=0.0, decay_steps=0,
                                                            end=MEMBER_EPSILON))
