@@ -175,6 +175,13 @@ class Building:
                     if r == new_row and block[0] == position[0]]
         return min(same_row)[2] if same_row else position
 
+    @functools.cached_property
+    def _moves(self) -> dict[BlockId, tuple[tuple[Move, BlockId], ...]]:
+        """Each block's moves Left, Right, Straight, Back and where they lead."""
+        return {block: tuple((move, self.move(block, move))
+                             for move in (Move.LEFT, Move.RIGHT, Move.STRAIGHT, Move.BACK))
+                for block in self.cells}
+
     def neighbours(self, position: BlockId) -> list[BlockId]:
         """
         Return the blocks a fire (or a robot) can reach from ``position`` in one move.
@@ -206,8 +213,7 @@ def shortest_paths(building: Building, start: BlockId,
     queue = deque([start])
     while queue:
         here = queue.popleft()
-        for move in (Move.LEFT, Move.RIGHT, Move.STRAIGHT, Move.BACK):
-            nxt = building.move(here, move)
+        for move, nxt in building._moves[here]:
             if nxt in first or nxt in avoid or (within and nxt[0] != start[0]):
                 continue
             first[nxt] = move if here == start else first[here]
@@ -228,18 +234,40 @@ def route_into(building: Building, start: BlockId, partition: int,
     :return: (its first move; its blocks after ``start``, ending in the partition's first
         block), or None when ``start`` is in the partition or no path leads there.
     """
-    if start[0] == partition:
-        return None
-    for keep_out in ((avoid, frozenset()) if avoid else (frozenset(),)):
-        before: dict[BlockId, BlockId] = {}
-        for block, move, previous in shortest_paths(building, start, keep_out):
-            before[block] = previous
-            if block[0] == partition:
-                path = [block]
-                while before[path[-1]] != start:
-                    path.append(before[path[-1]])
-                return move, tuple(reversed(path))
+    if start[0] != partition:
+        for keep_out in ((avoid, frozenset()) if avoid else (frozenset(),)):
+            for entered, move, path in _entries(building, start, keep_out):
+                if entered == partition:
+                    return move, path
     return None
+
+
+def routes_into(building: Building, start: BlockId,
+                avoid: set[BlockId] | frozenset[BlockId] = frozenset()
+                ) -> dict[int, tuple[Move, tuple[BlockId, ...]]]:
+    """Return :func:`route_into` for every other partition a path reaches, in one search."""
+    routes: dict[int, tuple[Move, tuple[BlockId, ...]]] = {}
+    for keep_out in ((avoid, frozenset()) if avoid else (frozenset(),)):
+        for entered, move, path in _entries(building, start, keep_out):
+            routes.setdefault(entered, (move, path))
+        if len(routes) == building.n_partitions - 1:
+            break
+    return routes
+
+
+def _entries(building: Building, start: BlockId, avoid: set[BlockId] | frozenset[BlockId]
+             ) -> Iterator[tuple[int, Move, tuple[BlockId, ...]]]:
+    """Yield (partition, first move, path) for each other partition, nearest first."""
+    before: dict[BlockId, BlockId] = {}
+    entered = {start[0]}
+    for block, move, previous in shortest_paths(building, start, avoid):
+        before[block] = previous
+        if block[0] not in entered:
+            entered.add(block[0])
+            path = [block]
+            while before[path[-1]] != start:
+                path.append(before[path[-1]])
+            yield block[0], move, tuple(reversed(path))
 
 
 def goal_found_at(building: Building, block: BlockId,

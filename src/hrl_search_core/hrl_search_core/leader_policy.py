@@ -252,9 +252,7 @@ class LeaderPolicy:
 
         :return: (Q, standard errors or None, reference or None, True if on the belief).
         """
-        row = self.mdp.table_row
-        at_state: Rows = tuple(None if table is None else row(table, state)  # type: ignore
-                               for table in (self.q, self.q_stderr, self.reference))
+        at_state = self._table_rows(state)
         rows, on_belief = at_state, False
         if self.belief is not None:
             mass = self.belief.partition_masses(team)
@@ -285,8 +283,7 @@ class LeaderPolicy:
         assert self.transit is not None and self._starts is not None
         q_row, q_stderr, reference = (None if r is None else np.array(r, dtype=np.float64)
                                       for r in rows)
-        q_now, _, reference_now = at_state
-        assert q_row is not None and q_now is not None
+        assert q_row is not None
         for i, robot in enumerate(team.robots.values()):
             if robot.failed:
                 continue
@@ -294,19 +291,22 @@ class LeaderPolicy:
             tau = self.transit.risks(start, team.block_status)
             if not tau.any():
                 continue
-            lost = dataclasses.replace(
-                state, working=state.working[:i] + (0,) + state.working[i + 1:])
+            lost = self._table_rows(dataclasses.replace(
+                state, working=state.working[:i] + (0,) + state.working[i + 1:]))
             orders = self.mdp.assign_actions[i]
-            q_row[orders] -= tau * (q_now[orders] - self.mdp.table_row(self.q, lost)[orders])
-            if reference is not None and reference_now is not None:
-                assert self.reference is not None
-                reference[orders] -= tau * (reference_now[orders]
-                                            - self.mdp.table_row(self.reference, lost)[orders])
-            if q_stderr is not None:
-                assert self.q_stderr is not None
-                se_lost = self.mdp.table_row(self.q_stderr, lost)[orders]
-                q_stderr[orders] = np.hypot((1.0 - tau) * q_stderr[orders], tau * se_lost)
+            for row, now, gone in zip((q_row, reference), at_state[::2], lost[::2]):
+                if row is not None and now is not None and gone is not None:
+                    row[orders] -= tau * (now[orders] - gone[orders])
+            if q_stderr is not None and lost[1] is not None:
+                q_stderr[orders] = np.hypot((1.0 - tau) * q_stderr[orders],
+                                            tau * lost[1][orders])
         return q_row, q_stderr, reference
+
+    def _table_rows(self, state: LeaderState) -> Rows:
+        """Return the rows of Q, its standard errors and the reference at ``state``."""
+        tables = (self.q, self.q_stderr, self.reference)
+        read = iter(self.mdp.table_rows([t for t in tables if t is not None], state))
+        return tuple(None if t is None else next(read) for t in tables)  # type: ignore
 
     def _table_values(self) -> tuple[NDArray[np.float64], NDArray[np.float64] | None,
                                      NDArray[np.float64]]:

@@ -32,8 +32,9 @@ Q(s with a_i = 0, a))``, the belief's plan less what the table says the loss wou
 from __future__ import annotations
 
 from collections.abc import Mapping
+import math
 
-from hrl_search_core.building import BlockId, Building, route_into
+from hrl_search_core.building import BlockId, Building, routes_into
 from hrl_search_core.leader import LeaderParams
 from hrl_search_core.vocabulary import BlockStatus
 import numpy as np
@@ -55,12 +56,11 @@ class TransitRisk:
     def __init__(self, building: Building, params: LeaderParams) -> None:
         """Keep the building and the per-block failure chance of each status."""
         self.building = building
-        self.p_fail = np.array([params.p_fail_unknown, params.p_fail_friendly,
-                                LeaderParams().p_fail_hostile])
+        self.p_fail = (params.p_fail_unknown, params.p_fail_friendly,
+                       LeaderParams().p_fail_hostile)
         """Failure chance of one block on the way, by :class:`BlockStatus` value."""
-        self._blocks = building.blocks
-        self._index = {block: i for i, block in enumerate(self._blocks)}
-        self._risks: dict[tuple[BlockId, tuple[int, ...]], NDArray[np.float64]] = {}
+        self._cache: dict[tuple[BlockId, frozenset[BlockId]],
+                          tuple[tuple[int, tuple[BlockId, ...]], ...]] = {}
 
     def risks(self, start: BlockId, status: Mapping[BlockId, BlockStatus]
               ) -> NDArray[np.float64]:
@@ -68,26 +68,28 @@ class TransitRisk:
         Return tau_j of a robot in ``start`` for each partition j (index 0 = partition 1).
 
         0 for ``start``'s own partition and for a partition no route reaches (an order
-        there is no travel the model could value). Cached per start and block statuses.
+        there is no travel the model could value).
 
         :param start: the robot's block.
         :param status: the leader's status of every block of the building.
-        :return: shape (r,), read-only.
+        :return: shape (r,).
         """
-        known = tuple(int(status[block]) for block in self._blocks)
-        key = (start, known)
-        cached = self._risks.get(key)
-        if cached is not None:
-            return cached
         fire = frozenset(block for block, s in status.items() if s is BlockStatus.HAZARDOUS)
         tau = np.zeros(self.building.n_partitions)
-        for j in range(1, self.building.n_partitions + 1):
-            route = route_into(self.building, start, j, fire)
-            if route is not None:
-                on_way = [known[self._index[block]] for block in route[1][:-1]]
-                tau[j - 1] = 1.0 - float(np.prod(1.0 - self.p_fail[on_way]))
-        tau.flags.writeable = False
-        if len(self._risks) >= _CACHE_LIMIT:
-            self._risks.clear()
-        self._risks[key] = tau
+        for partition, on_way in self._routes(start, fire):
+            tau[partition - 1] = 1.0 - math.prod(1.0 - self.p_fail[status[block]]
+                                                 for block in on_way)
         return tau
+
+    def _routes(self, start: BlockId, fire: frozenset[BlockId]
+                ) -> tuple[tuple[int, tuple[BlockId, ...]], ...]:
+        """Return (partition, the blocks on the way there) of each route (cached: the search)."""
+        key = (start, fire)
+        routes = self._cache.get(key)
+        if routes is None:
+            routes = tuple((partition, path[:-1]) for partition, (_, path)
+                           in routes_into(self.building, start, fire).items())
+            if len(self._cache) >= _CACHE_LIMIT:
+                self._cache.clear()
+            self._cache[key] = routes
+        return routes

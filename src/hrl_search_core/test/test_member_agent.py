@@ -254,6 +254,21 @@ def test_the_first_frame_in_a_new_block_is_a_look(mdp: MemberMDP) -> None:
     assert len(learner.updates) == 1, 'a look is no move: nothing more to learn'
 
 
+def test_a_robot_on_standby_leaves_a_block_it_knows_to_burn(mdp: MemberMDP) -> None:
+    agent, _ = _agent(mdp, (1, 3), int(Move.STAY) - 1)  # a table that would stay
+    agent.order(1, standby=True)
+    out = agent.step(Frame(2, False, 0.9), 0.0)
+    assert out.move is not Move.STAY and agent.target not in (None, (1, 3))
+    assert agent.target not in agent.hazards
+    calm, _ = _agent(mdp, (1, 3), int(Move.RIGHT) - 1)
+    calm.order(1, standby=True)
+    assert calm.step(Frame(1, False, 0.9), 0.0).move is Move.STAY, 'out of fire it stays'
+    faulty, _ = _agent(mdp, (1, 3), int(Move.RIGHT) - 1)
+    for t in range(5):
+        faulty.step(Frame(1, False, 0.9, quality=0.0), 0.5 * t)
+    assert faulty.step(Frame(2, False, 0.9), 3.0).move is Move.STAY, 'a faulty robot stays'
+
+
 def test_a_robot_that_arrives_in_fire_does_not_stop_to_look(mdp: MemberMDP) -> None:
     agent, learner = _agent(mdp, (1, 1), int(Move.BACK) - 1)
     agent.order(1, standby=False)

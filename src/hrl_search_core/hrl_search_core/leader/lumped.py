@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import itertools
 from math import comb
-from typing import Any, TYPE_CHECKING
+from typing import Any, Sequence, TYPE_CHECKING
 
 from hrl_search_core.leader.model import (
     ActionKind, LeaderModelTooLarge, LeaderState, MAX_LEADER_STATES)
@@ -327,11 +327,16 @@ class LumpedLeaderMDP:
         :param state: the team's state.
         :return: shape (A,).
         """
+        return self.table_rows((table,), state)[0]
+
+    def table_rows(self, tables: Sequence[Any], state: LeaderState
+                   ) -> list[NDArray[np.float64]]:
+        """Return :meth:`table_row` of several tables, the state placed once."""
         index, place = self._canonical(state)
         p, r = self.n_agents, self.n_partitions
         columns = np.concatenate([(place[:, None] * r + np.arange(r)).reshape(-1),
                                   p * r + place, [self.noop]])
-        return np.asarray(table[index])[columns]
+        return [np.asarray(table[index])[columns] for table in tables]
 
     # Rewards and backups
 

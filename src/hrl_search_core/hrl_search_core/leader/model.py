@@ -481,7 +481,13 @@ class LeaderModel:
 
     def table_row(self, table: Any, state: LeaderState) -> NDArray[np.float64]:
         """Return a table's row for a team state, shape (A,) (``LumpedLeaderMDP`` alike)."""
-        return np.asarray(table[self.encode(state)])
+        return self.table_rows((table,), state)[0]
+
+    def table_rows(self, tables: Sequence[Any], state: LeaderState
+                   ) -> list[NDArray[np.float64]]:
+        """Return :meth:`table_row` of several tables, the state encoded once."""
+        index = self.encode(state)
+        return [np.asarray(table[index]) for table in tables]
 
     def decode(self, index: int) -> LeaderState:
         """
