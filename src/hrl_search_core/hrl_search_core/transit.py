@@ -17,11 +17,23 @@ the robot lost on the way with chance ``tau_ij`` before the model's step (which 
 runs without it). ``tau_ij = 1 - prod_b (1 - p_b)`` over the blocks b of the route the
 member will drive (:func:`~hrl_search_core.building.route_into`: the shortest way into j,
 round known fire where there is another way) before j's first block, whose own risk is
-the model's (j's status in the step). Each block on the way counts as a step of the
-model in a partition of that block's status as the leader knows it: ``p_fail_unknown``,
-``p_fail_friendly``, and for a block known to burn the paper's ``p_fail_hostile`` (0.2):
-the team model's 0.05 (``leader_extension``, "Hostile") is for a partition with fire
-somewhere in it, not for driving through the fire.
+the model's (j's status in the step). ``p_b`` is the chance of losing the robot in
+block b as the leader knows it:
+
+- known to burn: ``crossing_fire``, the chance a robot driving through a burning block
+  is destroyed (the simulated world's 0.02 per step over a move's 8 s: 0.15);
+- unknown: the share of the blocks reported so far that burn, ``(h + 1) / (n + 2)``
+  (h of n reported blocks hazardous; Laplace's rule, so that it is defined before any
+  report), times ``crossing_fire``;
+- friendly: 0 (seen without fire; fire spreads at 0.01 per neighbour per step, and the
+  way through takes seconds).
+
+Why not the model's own ``p_fail_*`` per block (0.05 unknown, our reading of a block on
+the way as one step of the model): the model's per-step chances are of its abstract
+step, and per block they made travel about six times as risky as measured (large.yaml:
+50 robots lost on the way in 1,176 orders, 4 %, against 19 % for a route of four
+unknown blocks). The leader then put robots on standby instead of sending them where
+the goals were, and lost more robots than before (``docs/results.md``, 2026-12-15).
 
 The tables are not changed: they are solved or trained for the model without travel,
 and later orders are valued without theirs. This is a one-step lookahead, as the goal
@@ -35,11 +47,13 @@ from collections.abc import Mapping
 import math
 
 from hrl_search_core.building import BlockId, Building, routes_into
-from hrl_search_core.leader import LeaderParams
 from hrl_search_core.vocabulary import BlockStatus
 import numpy as np
 from numpy.typing import NDArray
 
+CROSSING_FIRE = 1.0 - (1.0 - 0.02) ** 8
+"""Chance a robot driving through a burning block is destroyed: the simulated world's
+destruction of 0.02 per step (``world_model.DynamicsParams``) over a move's 8 s."""
 _CACHE_LIMIT = 4096
 
 
@@ -48,17 +62,16 @@ class TransitRisk:
     The chance of losing a robot on its way into each partition (module docstring).
 
     :param building: the building (its grid and doors; no truth is read).
-    :param params: the leader model's parameters, for ``p_fail_unknown`` and
-        ``p_fail_friendly``; a block known to burn counts with the paper's
-        ``p_fail_hostile`` (:class:`~hrl_search_core.leader.LeaderParams`' default).
+    :param crossing_fire: chance a robot driving through a burning block is destroyed.
+    :raises ValueError: if ``crossing_fire`` is not a probability.
     """
 
-    def __init__(self, building: Building, params: LeaderParams) -> None:
-        """Keep the building and the per-block failure chance of each status."""
+    def __init__(self, building: Building, crossing_fire: float = CROSSING_FIRE) -> None:
+        """Keep the building and the chance of crossing fire."""
+        if not 0.0 <= crossing_fire <= 1.0:
+            raise ValueError(f'crossing_fire must be in [0, 1], got {crossing_fire!r}')
         self.building = building
-        self.p_fail = (params.p_fail_unknown, params.p_fail_friendly,
-                       LeaderParams().p_fail_hostile)
-        """Failure chance of one block on the way, by :class:`BlockStatus` value."""
+        self.crossing_fire = crossing_fire
         self._cache: dict[tuple[BlockId, frozenset[BlockId]],
                           tuple[tuple[int, tuple[BlockId, ...]], ...]] = {}
 
@@ -75,10 +88,13 @@ class TransitRisk:
         :return: shape (r,).
         """
         fire = frozenset(block for block, s in status.items() if s is BlockStatus.HAZARDOUS)
+        reported = sum(s is not BlockStatus.UNKNOWN for s in status.values())
+        unknown = self.crossing_fire * (len(fire) + 1) / (reported + 2)
+        lost = {BlockStatus.UNKNOWN: unknown, BlockStatus.FRIENDLY: 0.0,
+                BlockStatus.HAZARDOUS: self.crossing_fire}
         tau = np.zeros(self.building.n_partitions)
         for partition, on_way in self._routes(start, fire):
-            tau[partition - 1] = 1.0 - math.prod(1.0 - self.p_fail[status[block]]
-                                                 for block in on_way)
+            tau[partition - 1] = 1.0 - math.prod(1.0 - lost[status[block]] for block in on_way)
         return tau
 
     def _routes(self, start: BlockId, fire: frozenset[BlockId]

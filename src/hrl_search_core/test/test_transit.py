@@ -3,19 +3,18 @@
 from dataclasses import replace
 
 from hrl_search_core.building import load_building, route_into, routes_into
-from hrl_search_core.leader import LeaderMDP, LeaderParams
+from hrl_search_core.leader import LeaderMDP
 from hrl_search_core.leader_policy import LeaderPolicy
 from hrl_search_core.member import MemberMDP
 from hrl_search_core.member_agent import MemberAgent
 from hrl_search_core.team import Team
-from hrl_search_core.transit import TransitRisk
+from hrl_search_core.transit import CROSSING_FIRE, TransitRisk
 from hrl_search_core.vocabulary import BlockStatus, Health, Move
 import numpy as np
 import pytest
 
 BUILDING = load_building()  # paper: partitions 1 and 2 joined by the one door 1.7-2.7
 MDP = LeaderMDP.for_building(BUILDING)
-PARAMS = LeaderParams()
 
 
 def team_heard() -> Team:
@@ -54,35 +53,35 @@ def test_the_route_goes_round_known_fire_only_where_it_can() -> None:
     assert (1, 7) in through, 'no way round the door: the shortest path'
 
 
-def test_the_risk_counts_each_block_on_the_way_by_its_status() -> None:
-    transit = TransitRisk(BUILDING, PARAMS)
+def test_the_risk_counts_each_block_on_the_way_by_what_is_known_of_it() -> None:
+    transit = TransitRisk(BUILDING)
+    fire = CROSSING_FIRE
+    assert fire == pytest.approx(0.1492, abs=1e-4)
     status = {block: BlockStatus.UNKNOWN for block in BUILDING.blocks}
     # From 1.7 into 2: no block on the way but the door's other side, which is 2's own.
     assert transit.risks((1, 7), status).tolist() == [0.0, 0.0]
-    # From 1.5: 1.7 on the way, unknown.
-    assert transit.risks((1, 5), status) == pytest.approx([0.0, PARAMS.p_fail_unknown])
+    # From 1.5: 1.7 on the way, unknown; nothing reported: a share of 1/2 burns.
+    assert transit.risks((1, 5), status) == pytest.approx([0.0, fire / 2])
+    status[(1, 1)] = status[(1, 2)] = BlockStatus.FRIENDLY
+    status[(2, 2)] = BlockStatus.HAZARDOUS  # 1 of 3 reported burns: (1 + 1) / (3 + 2)
+    assert transit.risks((1, 5), status)[1] == pytest.approx(fire * 2 / 5)
     status[(1, 7)] = BlockStatus.FRIENDLY
-    assert transit.risks((1, 5), status)[1] == pytest.approx(PARAMS.p_fail_friendly)
-    status[(1, 7)] = BlockStatus.HAZARDOUS  # the only way: the paper's hostile chance
-    assert transit.risks((1, 5), status)[1] == pytest.approx(0.2)
-    # From 2.1 into 1: 2.3, 2.5 (or 2.4, 2.6 ...) and 2.7 before 1.7, all unknown.
+    assert transit.risks((1, 5), status)[1] == 0.0
+    status[(1, 7)] = BlockStatus.HAZARDOUS  # the only way: through the fire
+    assert transit.risks((1, 5), status)[1] == pytest.approx(fire)
+    # From 2.1 into 1: 2.3, 2.5 and 2.7 before 1.7, all unknown.
     status = {block: BlockStatus.UNKNOWN for block in BUILDING.blocks}
     _, path = route_into(BUILDING, (2, 1), 1)
     assert transit.risks((2, 1), status)[0] == pytest.approx(
-        1.0 - (1.0 - PARAMS.p_fail_unknown) ** (len(path) - 1))
-
-
-def q_ranking_orders() -> np.ndarray:
-    """Return a table where every state's orders are worth their index, NOOP 0."""
-    q = np.tile(np.arange(MDP.n_actions, dtype=np.float64) / 10.0, (MDP.n_states, 1))
-    q[:, MDP.noop] = 0.0
-    return q
+        1.0 - (1.0 - fire / 2) ** (len(path) - 1))
+    with pytest.raises(ValueError, match='crossing_fire'):
+        TransitRisk(BUILDING, 1.5)
 
 
 def test_an_order_that_moves_a_robot_is_valued_with_its_loss_on_the_way() -> None:
     q = np.random.default_rng(0).normal(size=(MDP.n_states, MDP.n_actions))
     team = team_heard()
-    transit = TransitRisk(BUILDING, PARAMS)
+    transit = TransitRisk(BUILDING)
     plain = LeaderPolicy(MDP, q)
     travelled = LeaderPolicy(MDP, q, transit=transit)
     state = plain.state(team)
@@ -110,5 +109,5 @@ def test_a_robot_is_not_sent_through_fire_for_what_the_order_gains() -> None:
     q[working == 0, order] = -100.0  # the table's value of the state without member_3
     team = team_heard()
     assert LeaderPolicy(MDP, q).decide(team, 0.0)[0] == order
-    assert LeaderPolicy(MDP, q, transit=TransitRisk(BUILDING, PARAMS)).decide(
+    assert LeaderPolicy(MDP, q, transit=TransitRisk(BUILDING)).decide(
         team_heard(), 0.0)[0] == MDP.noop

@@ -141,7 +141,7 @@ class LeaderNode(Node):
                 cache_dir=Path(cache_dir) if cache_dir else default_cache_dir(),
                 belief=GoalBelief(self._building, SensorModel.load().survivor_miss_rate(
                     self._team.config.min_confidence)),
-                transit=TransitRisk(self._building, mdp.params))
+                transit=TransitRisk(self._building))
             alike = ' (robots alike)' if isinstance(mdp, LumpedLeaderMDP) else ''
             described = (f'{policy_kind} policy over {mdp.n_states:,} states{alike}'
                          f'{" (computed now, cached)" if computed else " (from cache)"}')

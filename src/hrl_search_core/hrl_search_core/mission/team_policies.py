@@ -382,7 +382,7 @@ def prepare(name: str, tables: Tables, knowledge_ttl_s: float = DEFAULT_KNOWLEDG
         q, values = tables.member()
         belief = GoalBelief(building, SensorModel.load().survivor_miss_rate(
             TeamConfig().min_confidence))
-        transit = TransitRisk(building, leader_mdp.params)
+        transit = TransitRisk(building)
         if name == 'mdp':
             live = leader_policy(leader_mdp, 'mdp', DWELL_S, cache_dir=cache, belief=belief,
                                  transit=transit)[0]
