@@ -37,6 +37,13 @@ nothing in the model; taking the lowest tied index instead (an assignment, as NO
 the last action) sent robots back and forth across the larger building in the first
 seconds (``docs/results.md``).
 
+Travel (the live team's extension, ``transit``): the model's step puts an assigned robot
+in its partition at once, so an order that sends one across the building through
+unknown blocks or fire is valued as if the way there were safe. With a
+:class:`~hrl_search_core.transit.TransitRisk`, each such order's value is mixed with the
+table's value of the team without that robot, by the chance of losing it on its route
+(:mod:`hrl_search_core.transit`), after the belief's backup and before the choice.
+
 A learned table's noise (issue 10): the eq. (8) leader is trained on the model's own
 samples from the value-iteration Q, bootstrapping on the solution's V, so its limit is
 that Q and every difference from it is noise of the training (a constant rate keeps it);
@@ -296,7 +303,7 @@ class LeaderPolicy:
             orders = self.mdp.assign_actions[i]
             for row, now, gone in zip((q_row, reference), at_state[::2], lost[::2]):
                 if row is not None and now is not None and gone is not None:
-                    row[orders] -= tau * (now[orders] - gone[orders])
+                    row[orders] -= tau * np.maximum(now[orders] - gone[orders], 0.0)
             if q_stderr is not None and lost[1] is not None:
                 q_stderr[orders] = np.hypot((1.0 - tau) * q_stderr[orders],
                                             tau * lost[1][orders])

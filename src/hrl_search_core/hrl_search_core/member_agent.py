@@ -55,9 +55,10 @@ unsearched (unknown) block of the partition can be reached without fire; when no
 it may cross (the search needs those blocks, and the member MDP weighs the risk). A robot
 in a burning block leaves it for a block not known to burn, through a door out of its
 partition when no such block of the partition is next to it and the partition can be
-reached again without fire. And a member whose partition's unsearched blocks lie beyond
-fire, reachable only through another partition, goes round to the nearest of them (a
-*detour*, :attr:`MemberAgent.detour`). Why: in comb.yaml, whose room row a fire splits,
+reached again without fire; one on standby by order does too (then stays), where the
+paper's standby robot would stay in the fire. And a member whose partition's unsearched
+blocks lie beyond fire, reachable only through another partition, goes round to the
+nearest of them (a *detour*, :attr:`MemberAgent.detour`). Why: in comb.yaml, whose room row a fire splits,
 about a third of the robots lost had entered a block they knew to burn, sent by the
 table to the unsearched rooms beyond it (``docs/results.md``); a rule that only kept them
 out left robots idle at the fire while the rooms beyond went unsearched.
@@ -359,7 +360,8 @@ class MemberAgent:
 
         A frame that is unusable (low quality) or not confident enough is answered with
         Stay and not reported. Otherwise the frame is folded into the state, the learner
-        updates the last move's (s, a) with this state's reward (6), and on standby or a
+        updates the last move's (s, a) with this state's reward (6), and on standby (unless
+        its block is known to burn: then it leaves by :meth:`choose_move`'s way out) or a
         diagnosed fault the robot stays; else it moves by :meth:`choose_move`. A move into
         another block is then underway (:attr:`target`) until :meth:`located` reports
         another block.
