@@ -303,7 +303,7 @@ class LeaderPolicy:
             orders = self.mdp.assign_actions[i]
             for row, now, gone in zip((q_row, reference), at_state[::2], lost[::2]):
                 if row is not None and now is not None and gone is not None:
-                    row[orders] -= tau * np.maximum(now[orders] - gone[orders], 0.0)
+                    row[orders] -= tau * (now[orders] - gone[orders])
             if q_stderr is not None and lost[1] is not None:
                 q_stderr[orders] = np.hypot((1.0 - tau) * q_stderr[orders],
                                             tau * lost[1][orders])

@@ -58,10 +58,11 @@ partition when no such block of the partition is next to it and the partition ca
 reached again without fire; one on standby by order does too (then stays), where the
 paper's standby robot would stay in the fire. And a member whose partition's unsearched
 blocks lie beyond fire, reachable only through another partition, goes round to the
-nearest of them (a *detour*, :attr:`MemberAgent.detour`). Why: in comb.yaml, whose room row a fire splits,
-about a third of the robots lost had entered a block they knew to burn, sent by the
-table to the unsearched rooms beyond it (``docs/results.md``); a rule that only kept them
-out left robots idle at the fire while the rooms beyond went unsearched.
+nearest of them (a *detour*, :attr:`MemberAgent.detour`). Why: in comb.yaml, whose room
+row a fire splits, about a third of the robots lost had entered a block they knew to
+burn, sent by the table to the unsearched rooms beyond it (``docs/results.md``); a rule
+that only kept them out left robots idle at the fire while the rooms beyond went
+unsearched.
 
 Goals and orders: a survivor achieves one goal per block however often it is seen
 (:attr:`MemberAgent.survivors_seen`, as the leader's ``Team`` counts it), and a member
@@ -507,7 +508,8 @@ class MemberAgent:
 
         :param partition: target partition, 1-based.
         :param avoid: blocks to keep out of (known fire): the shortest path through none of
-            them, else (no such path) the shortest path (:func:`~hrl_search_core.building.route_into`).
+            them, else (no such path) the shortest path
+            (:func:`~hrl_search_core.building.route_into`).
         :return: the move, or None when in the partition or when no path exists.
         """
         route = route_into(self.mdp.building, self.position, partition, avoid)

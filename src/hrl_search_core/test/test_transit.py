@@ -88,8 +88,8 @@ def test_an_order_that_moves_a_robot_is_valued_with_its_loss_on_the_way() -> Non
     row, planned = plain.rows(team, state)[0], travelled.rows(team, state)[0]
     for i, robot in enumerate(BUILDING.robots):
         tau = transit.risks(robot.start, team.block_status)
-        lost = MDP.encode(replace(state, working=tuple(0 if k == i else w for k, w in
-                                                      enumerate(state.working))))
+        working = tuple(0 if k == i else w for k, w in enumerate(state.working))
+        lost = MDP.encode(replace(state, working=working))
         for j in range(MDP.n_partitions):
             action = MDP.assign_actions[i, j]
             assert planned[action] == pytest.approx(
