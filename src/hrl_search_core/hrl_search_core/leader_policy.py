@@ -81,6 +81,8 @@ Rows = tuple[NDArray[np.float64] | None, NDArray[np.float64] | None,
 SIGNIFICANCE_Z = 1.96
 """Standard errors an order's learned advantage over NOOP must exceed (two-sided 95%, the
 benchmark's intervals)."""
+ROWS_CACHED = 4096
+"""States whose table rows a policy keeps (shared by its fresh copies: the same tables)."""
 BELIEF_ATOL = 1e-9
 """Partition masses within this of the prior's are the prior's (the table's own plan)."""
 
@@ -145,6 +147,8 @@ class LeaderPolicy:
         self._values = None if belief is None else self._table_values()
         self._ordered_at: dict[str, tuple[float, tuple[int, ...], tuple[int, ...]]] = {}
         """Robot -> (sim time, A, G) of its last policy order."""
+        self._rows: dict[LeaderState, Rows] = {}
+        """The tables' rows of states read lately (a state and its travel's recur)."""
 
     def fresh(self) -> LeaderPolicy:
         """Return a policy on the same tables and settings that has given no order yet."""
@@ -216,7 +220,7 @@ class LeaderPolicy:
         """
         state = self.state(team)
         possible = self.possible(team, now_s)
-        q_row, q_stderr, reference, on_belief = self.rows(team, state)
+        q_row, q_stderr, reference, on_belief = self.rows(team, state, possible)
         if q_stderr is None:
             action = self._choice(q_row, possible)
         else:
@@ -246,7 +250,8 @@ class LeaderPolicy:
             return noop
         return action
 
-    def rows(self, team: Team, state: LeaderState
+    def rows(self, team: Team, state: LeaderState,
+             possible: NDArray[np.bool_] | None = None
              ) -> tuple[NDArray[np.float64], NDArray[np.float64] | None,
                         NDArray[np.float64] | None, bool]:
         """
@@ -257,6 +262,8 @@ class LeaderPolicy:
         sends a robot into another partition valued with the chance of losing it on the
         way (:mod:`hrl_search_core.transit`).
 
+        :param possible: the actions that can be carried out (:meth:`possible`): the
+            travel of a robot none of whose orders can be given is not valued; None: all.
         :return: (Q, standard errors or None, reference or None, True if on the belief).
         """
         at_state = self._table_rows(state)
@@ -273,12 +280,13 @@ class LeaderPolicy:
                         None if self.reference is None else planned[:, 1])
                 on_belief = True
         if self.transit is not None:
-            rows = self._on_the_way(team, state, rows, at_state)
+            rows = self._on_the_way(team, state, rows, at_state, possible)
         q_row, q_stderr, reference = rows
         assert q_row is not None
         return q_row, q_stderr, reference, on_belief
 
-    def _on_the_way(self, team: Team, state: LeaderState, rows: Rows, at_state: Rows) -> Rows:
+    def _on_the_way(self, team: Team, state: LeaderState, rows: Rows, at_state: Rows,
+                    possible: NDArray[np.bool_] | None) -> Rows:
         """
         Return ``rows`` with each order that moves a robot valued with its travel risk.
 
@@ -295,12 +303,15 @@ class LeaderPolicy:
             if robot.failed:
                 continue
             start = robot.block if robot.block is not None else self._starts[i]
+            orders = self.mdp.assign_actions[i]
             tau = self.transit.risks(start, team.block_status)
-            if not tau.any():
+            moving = tau > 0.0
+            if possible is not None:
+                moving &= possible[orders]
+            if not moving.any():
                 continue
             lost = self._table_rows(dataclasses.replace(
                 state, working=state.working[:i] + (0,) + state.working[i + 1:]))
-            orders = self.mdp.assign_actions[i]
             for row, now, gone in zip((q_row, reference), at_state[::2], lost[::2]):
                 if row is not None and now is not None and gone is not None:
                     row[orders] -= tau * (now[orders] - gone[orders])
@@ -310,10 +321,16 @@ class LeaderPolicy:
         return q_row, q_stderr, reference
 
     def _table_rows(self, state: LeaderState) -> Rows:
-        """Return the rows of Q, its standard errors and the reference at ``state``."""
-        tables = (self.q, self.q_stderr, self.reference)
-        read = iter(self.mdp.table_rows([t for t in tables if t is not None], state))
-        return tuple(None if t is None else next(read) for t in tables)  # type: ignore
+        """Return the rows of Q, its standard errors and the reference at ``state`` (cached)."""
+        rows = self._rows.get(state)
+        if rows is None:
+            tables = (self.q, self.q_stderr, self.reference)
+            read = iter(self.mdp.table_rows([t for t in tables if t is not None], state))
+            rows = tuple(None if t is None else next(read) for t in tables)  # type: ignore
+            if len(self._rows) >= ROWS_CACHED:
+                self._rows.clear()
+            self._rows[state] = rows
+        return rows
 
     def _table_values(self) -> tuple[NDArray[np.float64], NDArray[np.float64] | None,
                                      NDArray[np.float64]]:
