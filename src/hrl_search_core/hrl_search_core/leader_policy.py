@@ -321,15 +321,22 @@ class LeaderPolicy:
         return q_row, q_stderr, reference
 
     def _table_rows(self, state: LeaderState) -> Rows:
-        """Return the rows of Q, its standard errors and the reference at ``state`` (cached)."""
+        """
+        Return the rows of Q, its standard errors and the reference at ``state``.
+
+        With ``transit``, kept for the next reads: a decision reads its state's and each
+        moving robot's lost state's, and the team's state changes seldom. Without, read
+        each time (a table of random rows, ``random``'s, gives a new row each read).
+        """
         rows = self._rows.get(state)
         if rows is None:
             tables = (self.q, self.q_stderr, self.reference)
             read = iter(self.mdp.table_rows([t for t in tables if t is not None], state))
             rows = tuple(None if t is None else next(read) for t in tables)  # type: ignore
-            if len(self._rows) >= ROWS_CACHED:
-                self._rows.clear()
-            self._rows[state] = rows
+            if self.transit is not None:
+                if len(self._rows) >= ROWS_CACHED:
+                    self._rows.clear()
+                self._rows[state] = rows
         return rows
 
     def _table_values(self) -> tuple[NDArray[np.float64], NDArray[np.float64] | None,

@@ -111,3 +111,28 @@ def test_a_robot_is_not_sent_through_fire_for_what_the_order_gains() -> None:
     assert LeaderPolicy(MDP, q).decide(team, 0.0)[0] == order
     assert LeaderPolicy(MDP, q, transit=TransitRisk(BUILDING)).decide(
         team_heard(), 0.0)[0] == MDP.noop
+
+
+class CountingRows:
+    """A table that counts its reads (as ``random``'s rows are drawn at each read)."""
+
+    def __init__(self) -> None:
+        self.reads = 0
+        self.shape = (MDP.n_states, MDP.n_actions)
+
+    def __getitem__(self, index: int) -> np.ndarray:
+        self.reads += 1
+        return np.zeros(MDP.n_actions)
+
+
+def test_a_table_is_read_at_each_decision_and_its_rows_kept_only_for_travel() -> None:
+    table = CountingRows()
+    policy = LeaderPolicy(MDP, table)  # type: ignore[arg-type]
+    for t in range(3):
+        policy.decide(team_heard(), float(t))
+    assert table.reads == 3, 'without travel every decision reads its row'
+    table = CountingRows()
+    policy = LeaderPolicy(MDP, table, transit=TransitRisk(BUILDING))  # type: ignore[arg-type]
+    for t in range(3):
+        policy.decide(team_heard(), float(t))
+    assert 1 < table.reads < 3 * (1 + len(BUILDING.robots)), 'the same states: rows kept'
