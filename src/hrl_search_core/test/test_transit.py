@@ -1,27 +1,13 @@
-"""Travel: the member's route into a partition, its risk, and the orders valued with it."""
-
-from dataclasses import replace
+"""Travel: the member's route into a partition and its risk (the orders: test_leader_policy)."""
 
 from hrl_search_core.building import load_building, route_into, routes_into
-from hrl_search_core.leader import LeaderMDP
-from hrl_search_core.leader_policy import LeaderPolicy
 from hrl_search_core.member import MemberMDP
 from hrl_search_core.member_agent import MemberAgent
-from hrl_search_core.team import Team
 from hrl_search_core.transit import CROSSING_FIRE, TransitRisk
-from hrl_search_core.vocabulary import BlockStatus, Health, Move
-import numpy as np
+from hrl_search_core.vocabulary import BlockStatus, Move
 import pytest
 
 BUILDING = load_building()  # paper: partitions 1 and 2 joined by the one door 1.7-2.7
-MDP = LeaderMDP.for_building(BUILDING)
-
-
-def team_heard() -> Team:
-    team = Team(BUILDING)
-    for robot in BUILDING.robots:
-        team.heartbeat(robot.name, 0.0, Health.OK, 1.0, robot.start)
-    return team
 
 
 def test_the_route_is_the_members_own() -> None:
@@ -76,63 +62,3 @@ def test_the_risk_counts_each_block_on_the_way_by_what_is_known_of_it() -> None:
         1.0 - (1.0 - fire / 2) ** (len(path) - 1))
     with pytest.raises(ValueError, match='crossing_fire'):
         TransitRisk(BUILDING, 1.5)
-
-
-def test_an_order_that_moves_a_robot_is_valued_with_its_loss_on_the_way() -> None:
-    q = np.random.default_rng(0).normal(size=(MDP.n_states, MDP.n_actions))
-    team = team_heard()
-    transit = TransitRisk(BUILDING)
-    plain = LeaderPolicy(MDP, q)
-    travelled = LeaderPolicy(MDP, q, transit=transit)
-    state = plain.state(team)
-    row, planned = plain.rows(team, state)[0], travelled.rows(team, state)[0]
-    for i, robot in enumerate(BUILDING.robots):
-        tau = transit.risks(robot.start, team.block_status)
-        working = tuple(0 if k == i else w for k, w in enumerate(state.working))
-        lost = MDP.encode(replace(state, working=working))
-        for j in range(MDP.n_partitions):
-            action = MDP.assign_actions[i, j]
-            assert planned[action] == pytest.approx(
-                (1.0 - tau[j]) * row[action] + tau[j] * q[lost, action])
-    others = np.ones(MDP.n_actions, dtype=bool)
-    others[MDP.assign_actions.reshape(-1)] = False
-    assert np.array_equal(planned[others], row[others]), 'standby and NOOP: no travel'
-    assert planned.base is not q and np.array_equal(plain.rows(team, state)[0], row)
-
-
-def test_a_robot_is_not_sent_through_fire_for_what_the_order_gains() -> None:
-    # member_3 (2.1) to partition 1 gains a little over NOOP; losing it costs much more.
-    q = np.zeros((MDP.n_states, MDP.n_actions))
-    order = MDP.assign_actions[2, 0]
-    q[:, order] = 1.0
-    working = MDP.digits(np.arange(MDP.n_states))[MDP.a_axes[2]]
-    q[working == 0, order] = -100.0  # the table's value of the state without member_3
-    team = team_heard()
-    assert LeaderPolicy(MDP, q).decide(team, 0.0)[0] == order
-    assert LeaderPolicy(MDP, q, transit=TransitRisk(BUILDING)).decide(
-        team_heard(), 0.0)[0] == MDP.noop
-
-
-class CountingRows:
-    """A table that counts its reads (as ``random``'s rows are drawn at each read)."""
-
-    def __init__(self) -> None:
-        self.reads = 0
-        self.shape = (MDP.n_states, MDP.n_actions)
-
-    def __getitem__(self, index: int) -> np.ndarray:
-        self.reads += 1
-        return np.zeros(MDP.n_actions)
-
-
-def test_a_table_is_read_at_each_decision_and_its_rows_kept_only_for_travel() -> None:
-    table = CountingRows()
-    policy = LeaderPolicy(MDP, table)  # type: ignore[arg-type]
-    for t in range(3):
-        policy.decide(team_heard(), float(t))
-    assert table.reads == 3, 'without travel every decision reads its row'
-    table = CountingRows()
-    policy = LeaderPolicy(MDP, table, transit=TransitRisk(BUILDING))  # type: ignore[arg-type]
-    for t in range(3):
-        policy.decide(team_heard(), float(t))
-    assert 1 < table.reads < 3 * (1 + len(BUILDING.robots)), 'the same states: rows kept'
