@@ -328,15 +328,17 @@ class LeaderPolicy:
         moving robot's lost state's, and the team's state changes seldom. Without, read
         each time (a table of random rows, ``random``'s, gives a new row each read).
         """
-        rows = self._rows.get(state)
-        if rows is None:
-            tables = (self.q, self.q_stderr, self.reference)
-            read = iter(self.mdp.table_rows([t for t in tables if t is not None], state))
-            rows = tuple(None if t is None else next(read) for t in tables)  # type: ignore
-            if self.transit is not None:
-                if len(self._rows) >= ROWS_CACHED:
-                    self._rows.clear()
-                self._rows[state] = rows
+        kept = self._rows.get(state)
+        if kept is not None:
+            return kept
+        tables = (self.q, self.q_stderr, self.reference)
+        read = iter(self.mdp.table_rows([t for t in tables if t is not None], state))
+        first, second, third = (None if t is None else next(read) for t in tables)
+        rows: Rows = (first, second, third)
+        if self.transit is not None:
+            if len(self._rows) >= ROWS_CACHED:
+                self._rows.clear()
+            self._rows[state] = rows
         return rows
 
     def _table_values(self) -> tuple[NDArray[np.float64], NDArray[np.float64] | None,
