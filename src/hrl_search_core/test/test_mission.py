@@ -4,8 +4,10 @@ from hrl_search_core.building import Building, load_building, parse_building
 from hrl_search_core.learners import EpsilonSchedule, LearnerConfig, QLearner
 from hrl_search_core.mission.runner import Mission, MissionConfig, run_mission
 from hrl_search_core.mission.sensor_model import CLASSES, SensorModel
+from hrl_search_core.leader_policy import LeaderPolicy
+from hrl_search_core.member_agent import MemberAgent
 from hrl_search_core.mission.team_policies import (
-    GreedyLeader, OverlayLearner, prepare, Tables)
+    GreedyLeader, GreedyMember, OverlayLearner, prepare, split_policy, Tables)
 from hrl_search_core.team import Team
 from hrl_search_core.vocabulary import BlockStatus, Health
 from hrl_search_core.world_model import DynamicsParams
@@ -168,6 +170,31 @@ def test_members_hear_each_others_reports_at_the_next_frame(name: str, shares: b
     member_1, member_2 = mission.agents['member_1'], mission.agents['member_2']
     assert member_1.state.block_status == ((1, 1, 0) if shares else (1, 0, 0))
     assert member_2.state.block_status == ((1, 1, 0) if shares else (0, 1, 0))
+
+
+@pytest.mark.parametrize('name, leader, member, shares', [
+    ('mdp/greedy', LeaderPolicy, GreedyMember, False),
+    ('greedy/mdp', GreedyLeader, MemberAgent, True)])
+def test_a_mixed_team_takes_its_leader_from_one_policy_and_members_from_another(
+        name: str, leader: type, member: type, shares: bool) -> None:
+    pair = parse_building(PAIR, 'pair.yaml')
+    tables = Tables(pair, None)
+    mission = Mission(pair, 0, prepare(name, tables), perfect_sensor(), MissionConfig())
+    assert type(mission.leader) is leader
+    assert all(type(agent) is member and agent.shares_reports is shares
+               for agent in mission.agents.values())
+    # Run to the end: the parts work together, and a seed still fixes the mission.
+    result = mission.run()
+    again = run_mission(pair, 0, prepare(name, tables), perfect_sensor(), MissionConfig())
+    assert result.survivors_found == 1 and result.events == again.events
+
+
+def test_a_team_policy_name_is_one_policy_or_a_leader_and_members() -> None:
+    assert split_policy('proposed') == ('proposed', 'proposed')
+    assert split_policy('proposed/greedy') == ('proposed', 'greedy')
+    for bad in ('best', 'proposed/', 'proposed/best', 'mdp/greedy/random', ''):
+        with pytest.raises(ValueError, match='LEADER/MEMBERS'):
+            split_policy(bad)
 
 
 def test_a_member_steps_only_when_a_step_is_due(tiny: Building) -> None:

@@ -3,6 +3,10 @@ The mission benchmark: team policies on many headless missions, paired by seed.
 
     scripts/bench.sh mission [--missions N] [--building FILE] [--policy NAME ...] [--draw]
 
+A NAME is a team policy (``random``, ``greedy``, ``mdp``, ``q_learning``, ``proposed``) or
+``LEADER/MEMBERS``, one policy's leader with another's members (``proposed/greedy``), to
+tell what the leader and what the members do to the figures on the same seeds.
+
 Every policy runs the missions of seeds ``first_seed .. first_seed + N - 1``; a seed fixes
 the world's fire (the fire's draws do not depend on what the robots do), the truth (the
 building file's, or drawn per seed with ``--draw``), the sensor's and the robots' streams,
@@ -29,7 +33,8 @@ from hrl_search_core.mdp import ModelTooLarge
 from hrl_search_core.mission.runner import (
     bin_us, LATENCY_BINS, MissionConfig, MissionResult, run_mission)
 from hrl_search_core.mission.sensor_model import SensorModel
-from hrl_search_core.mission.team_policies import POLICIES, prepare, Tables, TeamPolicy
+from hrl_search_core.mission.team_policies import (
+    POLICIES, prepare, split_policy, Tables, TeamPolicy)
 from hrl_search_core.policy_cache import default_cache_dir
 import numpy as np
 
@@ -160,22 +165,32 @@ def run(building: Building, names: list[str], seeds: range, config: MissionConfi
 
 def table(figures: dict[str, dict[str, object]]) -> str:
     """Return the figures as a plain-text table."""
-    lines = [f'{"policy":<11} {"all found":>9} {"95% CI":>15} {"found":>6} {"t_all s":>8} '
+    width = max([11, *map(len, figures)])
+    lines = [f'{"policy":<{width}} {"all found":>9} {"95% CI":>15} {"found":>6} {"t_all s":>8} '
              f'{"lost":>5} {"energy":>7} {"p50 us":>7} {"p99 us":>7} {"prep s":>7}']
     for name, f in figures.items():
         if 'refused' in f:
-            lines.append(f'{name:<11} refused: {f["refused"]}')
+            lines.append(f'{name:<{width}} refused: {f["refused"]}')
             continue
         ci = f['all_found_ci95']
         assert isinstance(ci, list)
         low, high = ci
         t = f['time_to_all_s_median']
         lines.append(
-            f'{name:<11} {f["all_found_rate"]:>9.3f} {f"[{low:.3f}, {high:.3f}]":>15} '
+            f'{name:<{width}} {f["all_found_rate"]:>9.3f} {f"[{low:.3f}, {high:.3f}]":>15} '
             f'{f["survivors_found_mean"]:>6.2f} {"-" if t is None else f"{t:.1f}":>8} '
             f'{f["robots_lost_mean"]:>5.2f} {f["energy_used_mean"]:>7.3f} '
             f'{f["decision_us_p50"]!s:>7} {f["decision_us_p99"]!s:>7} {f["prepare_s"]:>7}')
     return '\n'.join(lines)
+
+
+def _policy_name(name: str) -> str:
+    """Return ``name`` if it names a team (:func:`split_policy`); else an argparse error."""
+    try:
+        split_policy(name)
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(str(error)) from None
+    return name
 
 
 def main(args: list[str] | None = None) -> int:
@@ -187,9 +202,11 @@ def main(args: list[str] | None = None) -> int:
                         help='missions per policy (default 1000)')
     parser.add_argument('--building', default='', metavar='FILE',
                         help='building YAML (default: the embedded paper building)')
-    parser.add_argument('--policy', action='extend', nargs='+', choices=POLICIES,
+    parser.add_argument('--policy', action='extend', nargs='+', type=_policy_name,
                         metavar='NAME', help=f'team policies (default all: '
-                                             f'{", ".join(POLICIES)})')
+                                             f'{", ".join(POLICIES)}); LEADER/MEMBERS runs '
+                                             f'one policy\'s leader with another\'s members, '
+                                             f'e.g. proposed/greedy')
     parser.add_argument('--draw', action='store_true',
                         help='draw the initial fire and survivors per seed instead of taking '
                              'them from the building file')

@@ -1,4 +1,4 @@
-"""A team too large for a model: the bench reports the refused policies, the demo exits."""
+"""The bench's policies: mixed teams by name; a team too large for a model is reported, not run."""
 
 import json
 from pathlib import Path
@@ -41,3 +41,20 @@ def test_the_demo_refuses_the_building_in_one_line_before_solving(
     assert code == 2
     assert err[-1].startswith(f"demo: building '{name}'") and way_out in err[-1]
     assert not list(tmp_path.glob('*.npy')), 'nothing solved'
+
+
+def test_the_bench_runs_a_mixed_team_beside_the_policies_and_refuses_a_bad_name(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    common = ['--missions', '3', '--jobs', '1', '--cache-dir', str(tmp_path),
+              '--building', str(BUILDINGS / 'ell.yaml')]
+    assert mission_bench.main([*common, '--policy', 'greedy', 'mdp/greedy']) == 0
+    out = capsys.readouterr().out.strip().splitlines()
+    figures = json.loads(out[-1])['policies']
+    assert list(figures) == ['greedy', 'mdp/greedy']
+    assert figures['mdp/greedy']['missions'] == 3
+    assert figures['mdp/greedy']['orders_by_source'] != figures['greedy']['orders_by_source'], (
+        'the mixed team\'s orders are its own leader\'s')
+    assert any(line.startswith('mdp/greedy ') for line in out), 'a row in the table'
+    with pytest.raises(SystemExit) as stop:
+        mission_bench.main([*common, '--policy', 'mdp/best'])
+    assert stop.value.code == 2 and 'LEADER/MEMBERS' in capsys.readouterr().err

@@ -33,6 +33,11 @@ fire and hear their companions' block reports (``MemberAgent(shares_reports=True
 team's extension, ``docs/team.md``); the baselines' members keep the paper's knowledge,
 their own frames of the partition they are in, as issue 10 defined them.
 
+A team can also take its leader from one policy and its members from another:
+``LEADER/MEMBERS`` (e.g. ``proposed/greedy``, the proposed leader with the frontier
+members), so that what the leader and what the members do to a mission's figures can be
+told apart on the same seeds (:func:`split_policy`).
+
 Members learn within a mission only: every mission starts from the same tables (a
 mission is a pure function of building, seed and policy); the online updates go to a
 copy-on-write view of the shared table (:class:`OverlayLearner`), as the tables of the
@@ -75,6 +80,8 @@ from numpy.typing import NDArray
 
 POLICIES = ('random', 'greedy', 'mdp', 'q_learning', 'proposed')
 """Team policies, in the benchmark's order."""
+MIXED = '/'
+"""Separates a team's leader policy from its members' (``proposed/greedy``)."""
 MEMBER_ALPHA = 0.1
 """Members' online learning rate (member.yaml ``learning_rate``)."""
 MEMBER_EPSILON = 0.05
@@ -327,12 +334,30 @@ class Tables:
         return self._member
 
 
+def split_policy(name: str) -> tuple[str, str]:
+    """
+    Return (the leader's policy, the members' policy) of a team policy's name.
+
+    :param name: one of :data:`POLICIES` (leader and members alike), or
+        ``LEADER/MEMBERS`` with each one of them.
+    :raises ValueError: for any other name.
+    """
+    parts = name.split(MIXED)
+    if len(parts) == 1 and name in POLICIES:
+        return name, name
+    if len(parts) == 2 and all(part in POLICIES for part in parts):
+        return parts[0], parts[1]
+    raise ValueError(f'team policy must be one of {", ".join(POLICIES)}, or LEADER{MIXED}MEMBERS '
+                     f'with each one of them (e.g. proposed{MIXED}greedy), got {name!r}')
+
+
 def prepare(name: str, tables: Tables, knowledge_ttl_s: float = DEFAULT_KNOWLEDGE_TTL_S,
             stay_period_s: float = DEFAULT_STAY_PERIOD_S) -> TeamPolicy:
     """
     Solve or load what a team policy needs; return its mission factories.
 
-    :param name: one of :data:`POLICIES`.
+    :param name: one of :data:`POLICIES`, or ``LEADER/MEMBERS`` (:func:`split_policy`):
+        the leader of one with the members of another, each as in its own policy.
     :param tables: the building's shared tables (and cache folder).
     :param knowledge_ttl_s: members' block knowledge lifetime [s, sim time].
     :param stay_period_s: how long a member's Stay lasts [s, sim time] (member.yaml
@@ -343,8 +368,12 @@ def prepare(name: str, tables: Tables, knowledge_ttl_s: float = DEFAULT_KNOWLEDG
     :raises MemberModelTooLarge: for a policy with member tables (``mdp``,
         ``q_learning``, ``proposed``) on a building whose partitions are too large.
     """
-    if name not in POLICIES:
-        raise ValueError(f'team policy must be one of {POLICIES}, got {name!r}')
+    leader, members = split_policy(name)
+    if leader != members:
+        led = prepare(leader, tables, knowledge_ttl_s, stay_period_s)
+        crew = prepare(members, tables, knowledge_ttl_s, stay_period_s)
+        return TeamPolicy(name, led.make_leader, crew.make_member,
+                          led.prepare_s + crew.prepare_s)
     start = time.perf_counter()
     mdp, building, cache = tables.member_mdp, tables.building, tables.cache_dir
 
