@@ -1,11 +1,11 @@
-"""Tests of the headless missions: a hand-checked tiny mission, purity, pairing, learners."""
+"""Headless missions: a hand-checked tiny mission, purity, pairing, learners, mixed teams."""
 
 from hrl_search_core.building import Building, load_building, parse_building
+from hrl_search_core.leader_policy import LeaderPolicy
 from hrl_search_core.learners import EpsilonSchedule, LearnerConfig, QLearner
+from hrl_search_core.member_agent import MemberAgent
 from hrl_search_core.mission.runner import Mission, MissionConfig, run_mission
 from hrl_search_core.mission.sensor_model import CLASSES, SensorModel
-from hrl_search_core.leader_policy import LeaderPolicy
-from hrl_search_core.member_agent import MemberAgent
 from hrl_search_core.mission.team_policies import (
     GreedyLeader, GreedyMember, OverlayLearner, prepare, split_policy, Tables)
 from hrl_search_core.team import Team
