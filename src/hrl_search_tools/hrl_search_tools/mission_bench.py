@@ -205,8 +205,8 @@ def main(args: list[str] | None = None) -> int:
     parser.add_argument('--policy', action='extend', nargs='+', type=_policy_name,
                         metavar='NAME', help=f'team policies (default all: '
                                              f'{", ".join(POLICIES)}); LEADER/MEMBERS runs '
-                                             f'one policy\'s leader with another\'s members, '
-                                             f'e.g. proposed/greedy')
+                                             "one policy's leader with another's members, "
+                                             'e.g. proposed/greedy')
     parser.add_argument('--draw', action='store_true',
                         help='draw the initial fire and survivors per seed instead of taking '
                              'them from the building file')

@@ -53,7 +53,7 @@ def test_the_bench_runs_a_mixed_team_beside_the_policies_and_refuses_a_bad_name(
     assert list(figures) == ['greedy', 'mdp/greedy']
     assert figures['mdp/greedy']['missions'] == 3
     assert figures['mdp/greedy']['orders_by_source'] != figures['greedy']['orders_by_source'], (
-        'the mixed team\'s orders are its own leader\'s')
+        "the mixed team's orders are its own leader's")
     assert any(line.startswith('mdp/greedy ') for line in out), 'a row in the table'
     with pytest.raises(SystemExit) as stop:
         mission_bench.main([*common, '--policy', 'mdp/best'])
