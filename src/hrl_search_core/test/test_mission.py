@@ -1,6 +1,9 @@
 """Headless missions: a hand-checked tiny mission, purity, pairing, learners, mixed teams."""
 
+from pathlib import Path
+
 from hrl_search_core.building import Building, load_building, parse_building
+from hrl_search_core.leader import LeaderModelTooLarge
 from hrl_search_core.leader_policy import LeaderPolicy
 from hrl_search_core.learners import EpsilonSchedule, LearnerConfig, QLearner
 from hrl_search_core.member_agent import MemberAgent
@@ -14,6 +17,7 @@ from hrl_search_core.world_model import DynamicsParams
 import numpy as np
 import pytest
 
+BUILDINGS = Path(__file__).parent / 'buildings'
 TINY = """
 name: tiny
 grid: |
@@ -187,6 +191,25 @@ def test_a_mixed_team_takes_its_leader_from_one_policy_and_members_from_another(
     result = mission.run()
     again = run_mission(pair, 0, prepare(name, tables), perfect_sensor(), MissionConfig())
     assert result.survivors_found == 1 and result.events == again.events
+
+
+def test_each_part_of_a_mixed_team_reads_only_its_own_tables() -> None:
+    # crowd.yaml: six robots, too many for the leader MDP even with robots alike; its
+    # member model is small. The frontier leader reads no leader table, so it leads the
+    # planned members; the planned leader is refused whoever its members are.
+    crowd = load_building(BUILDINGS / 'crowd.yaml')
+    tables = Tables(crowd, None)
+    policy = prepare('greedy/mdp', tables)
+    assert tables._leader is None, 'no leader model was built'
+    result = run_mission(crowd, 0, policy, perfect_sensor(), MissionConfig(time_limit_s=60.0))
+    assert result.orders_by_source and result.sim_time_s > 0.0
+    for name in ('mdp/greedy', 'mdp'):
+        with pytest.raises(LeaderModelTooLarge, match='crowd'):
+            prepare(name, tables)
+    # And the other way round: the frontier members read no member table.
+    pair = Tables(parse_building(PAIR, 'pair.yaml'), None)
+    prepare('mdp/greedy', pair)
+    assert pair._member is None and pair._leader is not None
 
 
 def test_a_team_policy_name_is_one_policy_or_a_leader_and_members() -> None:

@@ -1,5 +1,7 @@
 """The learner's interface to headless missions: reset, step, observation, reward, done."""
 
+from pathlib import Path
+
 from hrl_search_core.building import load_building, parse_building
 from hrl_search_core.mission.env import MissionEnv
 from hrl_search_core.mission.runner import MissionConfig, run_mission
@@ -80,3 +82,19 @@ def test_a_team_of_any_size_steps() -> None:
         observation, total = step.observation, total + step.reward
     assert total == env.result.survivors_found - env.result.robots_lost
     assert env.result.exit_reason in ('all survivors found', 'all robots lost', 'timeout')
+
+
+def test_the_planned_members_serve_a_team_too_large_for_the_leader_model() -> None:
+    # crowd.yaml: six robots whose leader MDP is too large even with robots alike; the
+    # proposed members come without it, under the frontier leader's policy name.
+    crowd = load_building(Path(__file__).parent / 'buildings' / 'crowd.yaml')
+    tables = Tables(crowd, None)
+    env = MissionEnv(crowd, prepare('greedy/proposed', tables), SENSOR, CONFIG)
+    assert tables._leader is None
+    observation = env.reset(0)
+    assert len(observation.robots) == 6
+    step = env.step({observation.robots[0]: 2})
+    assert step.observation.partition[0] == 2 and not step.refused
+    while not env.done:
+        env.step(None)
+    assert env.result.survivors_found >= 1

@@ -28,8 +28,10 @@ As for the live leader's policy (``LeaderPolicy.possible``), an order that canno
 carried out is not given and is counted in :attr:`Step.refused`: an order to a failed
 robot (``a_i = 0``: the leader's failure rules put it on standby), or one that changes
 nothing (a working robot to its own partition, a robot on standby to standby). The
-members' own moves are the policy's members' (e.g. ``greedy``'s, which need no leader
-model; ``mdp`` and ``proposed`` members come with their leader's table).
+members' own moves are the policy's members' (any team policy's: ``greedy``'s, or
+``greedy/proposed``, the proposed members without a leader model, for a team too large
+for one; :func:`~hrl_search_core.mission.team_policies.prepare` builds only the tables a
+part reads).
 
 The observation is what a leader may know (the :class:`~hrl_search_core.team.Team`
 picture built from heartbeats and reports), never the truth: one array entry per robot,

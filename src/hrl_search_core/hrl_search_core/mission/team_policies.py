@@ -36,7 +36,10 @@ their own frames of the partition they are in, as issue 10 defined them.
 A team can also take its leader from one policy and its members from another:
 ``LEADER/MEMBERS`` (e.g. ``proposed/greedy``, the proposed leader with the frontier
 members), so that what the leader and what the members do to a mission's figures can be
-told apart on the same seeds (:func:`split_policy`).
+told apart on the same seeds (:func:`split_policy`). Each part reads only its own tables,
+so ``greedy/proposed`` runs the proposed members on a team too large for the leader MDP
+(the frontier leader reads none), and ``proposed/greedy`` a building too large for the
+member model.
 
 Members learn within a mission only: every mission starts from the same tables (a
 mission is a pure function of building, seed and policy); the online updates go to a
@@ -80,6 +83,8 @@ from numpy.typing import NDArray
 
 POLICIES = ('random', 'greedy', 'mdp', 'q_learning', 'proposed')
 """Team policies, in the benchmark's order."""
+BASELINES = ('random', 'greedy')
+"""The policies that read no table (a leader or members of any size)."""
 MIXED = '/'
 """Separates a team's leader policy from its members' (``proposed/greedy``)."""
 MEMBER_ALPHA = 0.1
@@ -321,6 +326,20 @@ class Tables:
             self._leader = team_leader_mdp(self.building)
         return self._leader
 
+    def check_sizes(self, leader: bool, members: bool) -> None:
+        """
+        Refuse the leader or the member model if too large, before either is solved.
+
+        :param leader: check the leader model (building it allocates nothing state-sized).
+        :param members: check the member model.
+        :raises LeaderModelTooLarge: as :attr:`leader_mdp`.
+        :raises MemberModelTooLarge: as ``MemberMDP.check_size``.
+        """
+        if leader:
+            self.leader_mdp  # built for its refusal; solved later, by the leader's policy
+        if members:
+            self.member_mdp.check_size()
+
     def member(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """
         Return the member MDP's (Q, V) at the live discount.
@@ -356,6 +375,10 @@ def prepare(name: str, tables: Tables, knowledge_ttl_s: float = DEFAULT_KNOWLEDG
     """
     Solve or load what a team policy needs; return its mission factories.
 
+    The leader and the members are prepared apart, each with only the tables it reads,
+    so a mixed team needs the leader model only for a leader that plans: ``greedy/mdp``
+    runs on a team too large for the leader MDP (the frontier leader reads no table).
+
     :param name: one of :data:`POLICIES`, or ``LEADER/MEMBERS`` (:func:`split_policy`):
         the leader of one with the members of another, each as in its own policy.
     :param tables: the building's shared tables (and cache folder).
@@ -363,78 +386,72 @@ def prepare(name: str, tables: Tables, knowledge_ttl_s: float = DEFAULT_KNOWLEDG
     :param stay_period_s: how long a member's Stay lasts [s, sim time] (member.yaml
         ``stay_period``).
     :raises ValueError: for an unknown name.
-    :raises LeaderModelTooLarge: for a policy with leader tables (``mdp``, ``q_learning``,
-        ``proposed``) on a team too large for the leader MDP even lumped.
-    :raises MemberModelTooLarge: for a policy with member tables (``mdp``,
-        ``q_learning``, ``proposed``) on a building whose partitions are too large.
+    :raises LeaderModelTooLarge: for a leader with tables (``mdp``, ``q_learning``,
+        ``proposed``) of a team too large for the leader MDP even lumped.
+    :raises MemberModelTooLarge: for members with tables (``mdp``, ``q_learning``,
+        ``proposed``) on a building whose partitions are too large.
     """
     leader, members = split_policy(name)
-    if leader != members:
-        led = prepare(leader, tables, knowledge_ttl_s, stay_period_s)
-        crew = prepare(members, tables, knowledge_ttl_s, stay_period_s)
-        return TeamPolicy(name, led.make_leader, crew.make_member,
-                          led.prepare_s + crew.prepare_s)
     start = time.perf_counter()
-    mdp, building, cache = tables.member_mdp, tables.building, tables.cache_dir
+    tables.check_sizes(leader not in BASELINES, members not in BASELINES)
+    make_leader = _leader_part(leader, tables)
+    make_member = _member_part(members, tables, knowledge_ttl_s, stay_period_s)
+    return TeamPolicy(name, make_leader, make_member, time.perf_counter() - start)
 
-    def agent(kind: type[MemberAgent], learner: object, robot: Robot,
-              rng: np.random.Generator) -> MemberAgent:
+
+def _leader_part(name: str, tables: Tables) -> MakeLeader:
+    """Return the leader factory of policy ``name`` (:func:`prepare`)."""
+    building, cache = tables.building, tables.cache_dir
+    if name == 'random':
+        # Random rows need only the actions and the state's encoding, no tables: a model
+        # of any size (nothing state-sized is allocated).
+        numbering = LeaderModel.for_building(building)
+        shape = (numbering.n_states, numbering.n_actions)
+
+        def random_leader(rng: np.random.Generator) -> Leader:
+            rows = _RandomRows(shape, rng)
+            return LeaderPolicy(numbering, rows, DWELL_S)  # type: ignore[arg-type]
+        return random_leader
+    if name == 'greedy':
+        return lambda rng: GreedyLeader(building)
+    leader_mdp = tables.leader_mdp
+    belief = GoalBelief(building, SensorModel.load().survivor_miss_rate(
+        TeamConfig().min_confidence))
+    transit = TransitRisk(building)
+    if name == 'q_learning':
+        live = LeaderPolicy(leader_mdp, _eq7_leader_q(leader_mdp, cache), DWELL_S,
+                            belief=belief, transit=transit)
+    else:
+        live = leader_policy(leader_mdp, 'mdp' if name == 'mdp' else 'q_learning', DWELL_S,
+                             cache_dir=cache, belief=belief, transit=transit)[0]
+    return lambda rng: live.fresh()
+
+
+def _member_part(name: str, tables: Tables, knowledge_ttl_s: float,
+                 stay_period_s: float) -> MakeMember:
+    """Return the member factory of policy ``name`` (:func:`prepare`)."""
+    mdp = tables.member_mdp
+    kind = {'random': RandomMember, 'greedy': GreedyMember}.get(name, MemberAgent)
+    if kind is not MemberAgent or name == 'mdp':
+        frozen = FrozenLearner(np.zeros((1, len(Move))) if kind is not MemberAgent
+                               else tables.member()[0])
+
+        def learner() -> FrozenLearner | OverlayLearner:
+            return frozen
+    else:
+        q, values = tables.member()
+        rule = 'eq7' if name == 'q_learning' else 'eq8'
+        config = LearnerConfig(alpha=MEMBER_ALPHA, gamma=DEFAULT_GAMMA, rule=rule,
+                               epsilon=EpsilonSchedule(start=0.0, decay_steps=0,
+                                                       end=MEMBER_EPSILON))
+
+        def learner() -> FrozenLearner | OverlayLearner:
+            return OverlayLearner(q, config, values if rule == 'eq8' else None)
+
+    def make_member(robot: Robot, rng: np.random.Generator) -> MemberAgent:
         # The baselines keep the paper's member knowledge (their own frames of the current
         # partition); the planned and learned teams remember and share fire (member_agent).
-        return kind(mdp, robot.start, learner, HealthMonitor(HealthConfig()), rng,  # type: ignore
-                    knowledge_ttl_s=knowledge_ttl_s, stay_period_s=stay_period_s,
-                    shares_reports=kind not in (RandomMember, GreedyMember))
-
-    make_leader: MakeLeader
-    make_member: MakeMember
-    if name in ('random', 'greedy'):
-        kind = RandomMember if name == 'random' else GreedyMember
-        none = FrozenLearner(np.zeros((1, len(Move))))
-
-        def make_member(robot: Robot, rng: np.random.Generator) -> MemberAgent:
-            return agent(kind, none, robot, rng)
-
-        if name == 'random':
-            # Random rows need only the actions and the state's encoding, no tables: a
-            # model of any size (nothing state-sized is allocated).
-            numbering = LeaderModel.for_building(building)
-            shape = (numbering.n_states, numbering.n_actions)
-
-            def make_leader(rng: np.random.Generator) -> Leader:
-                rows = _RandomRows(shape, rng)
-                return LeaderPolicy(numbering, rows, DWELL_S)  # type: ignore[arg-type]
-        else:
-            def make_leader(rng: np.random.Generator) -> Leader:
-                return GreedyLeader(building)
-    else:
-        leader_mdp = tables.leader_mdp
-        q, values = tables.member()
-        belief = GoalBelief(building, SensorModel.load().survivor_miss_rate(
-            TeamConfig().min_confidence))
-        transit = TransitRisk(building)
-        if name == 'mdp':
-            live = leader_policy(leader_mdp, 'mdp', DWELL_S, cache_dir=cache, belief=belief,
-                                 transit=transit)[0]
-            frozen = FrozenLearner(q)
-
-            def make_member(robot: Robot, rng: np.random.Generator) -> MemberAgent:
-                return agent(MemberAgent, frozen, robot, rng)
-        else:
-            rule = 'eq7' if name == 'q_learning' else 'eq8'
-            live = (LeaderPolicy(leader_mdp, _eq7_leader_q(leader_mdp, cache), DWELL_S,
-                                 belief=belief, transit=transit)
-                    if rule == 'eq7'
-                    else leader_policy(leader_mdp, 'q_learning', DWELL_S, cache_dir=cache,
-                                       belief=belief, transit=transit)[0])
-            config = LearnerConfig(alpha=MEMBER_ALPHA, gamma=DEFAULT_GAMMA, rule=rule,
-                                   epsilon=EpsilonSchedule(start=0.0, decay_steps=0,
-                                                           end=MEMBER_EPSILON))
-
-            def make_member(robot: Robot, rng: np.random.Generator) -> MemberAgent:
-                learner = OverlayLearner(q, config, values if rule == 'eq8' else None)
-                return agent(MemberAgent, learner, robot, rng)
-
-        def make_leader(rng: np.random.Generator) -> Leader:
-            return live.fresh()
-
-    return TeamPolicy(name, make_leader, make_member, time.perf_counter() - start)
+        return kind(mdp, robot.start, learner(), HealthMonitor(HealthConfig()),
+                    rng, knowledge_ttl_s=knowledge_ttl_s, stay_period_s=stay_period_s,
+                    shares_reports=kind is MemberAgent)
+    return make_member
