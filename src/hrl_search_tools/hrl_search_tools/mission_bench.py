@@ -14,7 +14,9 @@ so the policies meet the same fires and survivors. Prints a table, progress on s
 and as its last line one JSON object (see :func:`summarise` for the fields). A policy that
 cannot be built for the building (its exact leader MDP is above
 ``leader.MAX_LEADER_STATES``) runs no mission: its entry is ``{"missions": 0, "refused":
-"<why, and the way out>"}`` and the other policies run.
+"<why, and the way out>"}`` and the other policies run. A team too large for the leader
+MDP still runs its members' policy under the frontier leader, ``greedy/MEMBERS``, which
+reads no leader table: the refusal says so.
 """
 
 from __future__ import annotations
@@ -29,12 +31,13 @@ import sys
 import time
 
 from hrl_search_core.building import Building, load_building
+from hrl_search_core.leader import LeaderModelTooLarge
 from hrl_search_core.mdp import ModelTooLarge
 from hrl_search_core.mission.runner import (
     bin_us, LATENCY_BINS, MissionConfig, MissionResult, run_mission)
 from hrl_search_core.mission.sensor_model import SensorModel
 from hrl_search_core.mission.team_policies import (
-    POLICIES, prepare, split_policy, Tables, TeamPolicy)
+    MIXED, POLICIES, prepare, split_policy, Tables, TeamPolicy)
 from hrl_search_core.policy_cache import default_cache_dir
 import numpy as np
 
@@ -141,8 +144,14 @@ def run(building: Building, names: list[str], seeds: range, config: MissionConfi
         try:
             _PREPARED[name] = prepare(name, tables)
         except ModelTooLarge as error:
-            refused[name] = {'missions': 0, 'refused': str(error)}
-            print(f'{name}: refused: {error}', file=sys.stderr, flush=True)
+            why = str(error)
+            if isinstance(error, LeaderModelTooLarge):
+                members = split_policy(name)[1]
+                team = 'greedy' if members == 'greedy' else f'greedy{MIXED}{members}'
+                why += (f'; here, --policy {team} runs the {members} members with the '
+                        'frontier leader, which needs no leader MDP')
+            refused[name] = {'missions': 0, 'refused': why}
+            print(f'{name}: refused: {why}', file=sys.stderr, flush=True)
             continue
         prepare_s[name] = time.perf_counter() - start
         print(f'{name}: prepared in {prepare_s[name]:.1f} s', file=sys.stderr, flush=True)

@@ -31,6 +31,18 @@ def test_a_policy_too_large_for_the_building_is_reported_not_run(
     json.dumps(figures)  # the JSON line can hold it
 
 
+def test_a_team_too_large_for_the_leader_model_runs_its_members_under_the_frontier_leader(
+) -> None:
+    building = load_building(BUILDINGS / 'crowd.yaml')
+    figures = mission_bench.run(building, ['greedy/mdp', 'mdp', 'mdp/greedy'], range(2),
+                                MissionConfig(time_limit_s=60.0), 1, None)
+    assert figures['greedy/mdp']['missions'] == 2
+    for name, way_out in (('mdp', '--policy greedy/mdp '), ('mdp/greedy', '--policy greedy ')):
+        refused = figures[name]['refused']
+        assert figures[name]['missions'] == 0
+        assert isinstance(refused, str) and way_out in refused and 'policy:=none' in refused
+
+
 @pytest.mark.parametrize('file, name, way_out', TOO_LARGE)
 def test_the_demo_refuses_the_building_in_one_line_before_solving(
         tmp_path: Path, capsys: pytest.CaptureFixture[str], file: str, name: str,
