@@ -40,7 +40,7 @@ def test_four_rooms_is_refused_by_the_full_encoding_before_allocating() -> None:
     line = refusal(lambda: LeaderMDP.for_building(FOUR_ROOMS), LeaderModelTooLarge, 1.0,
                    10_000_000)  # not 14 GB
     for part in ("building 'four-rooms'", '84,934,656 states', f'{MAX_LEADER_STATES:,}',
-                 'policy:=none', 'fewer robots'):
+                 'policy:=greedy', 'policy:=none', 'fewer robots'):
         assert part in line
 
 
@@ -57,7 +57,7 @@ def test_the_team_plans_on_four_rooms_with_robots_alike() -> None:
 def test_a_crowd_too_large_even_lumped_is_refused_before_allocating() -> None:
     line = refusal(lambda: team_leader_mdp(CROWD), LeaderModelTooLarge, 1.0, 10_000_000)
     for part in ("building 'crowd'", '21,743,271,936 states', '70,326,144 with robots alike',
-                 f'{MAX_LEADER_STATES:,}', 'policy:=none', 'fewer robots'):
+                 f'{MAX_LEADER_STATES:,}', 'policy:=greedy', 'policy:=none', 'fewer robots'):
         assert part in line
 
 

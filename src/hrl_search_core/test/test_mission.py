@@ -3,6 +3,7 @@
 from pathlib import Path
 
 from hrl_search_core.building import Building, load_building, parse_building
+from hrl_search_core.greedy_leader import GreedyLeader
 from hrl_search_core.leader import LeaderModelTooLarge
 from hrl_search_core.leader_policy import LeaderPolicy
 from hrl_search_core.learners import EpsilonSchedule, LearnerConfig, QLearner
@@ -10,9 +11,7 @@ from hrl_search_core.member_agent import MemberAgent
 from hrl_search_core.mission.runner import Mission, MissionConfig, run_mission
 from hrl_search_core.mission.sensor_model import CLASSES, SensorModel
 from hrl_search_core.mission.team_policies import (
-    GreedyLeader, GreedyMember, OverlayLearner, prepare, split_policy, Tables)
-from hrl_search_core.team import Team
-from hrl_search_core.vocabulary import BlockStatus, Health
+    GreedyMember, OverlayLearner, prepare, split_policy, Tables)
 from hrl_search_core.world_model import DynamicsParams
 import numpy as np
 import pytest
@@ -101,23 +100,6 @@ def test_overlay_learner_updates_as_the_q_learner(rule: str) -> None:
     for s in range(6):
         assert np.allclose(overlay[s], reference.q[s])
     assert np.array_equal(base, np.random.default_rng(1).random((6, 5))), 'base untouched'
-
-
-def test_greedy_leader_sends_a_robot_to_the_unsearched_partition() -> None:
-    paper = load_building()
-    team = Team(paper)
-    for name in paper.robot_names:
-        team.heartbeat(name, 0.0, Health.OK, 1.0, None)
-    for block in paper.blocks:
-        if block[0] == 1:
-            team.block_report(block, BlockStatus.FRIENDLY, 0.9, False)
-    leader = GreedyLeader(paper)
-    _, orders = leader.decide(team, 1.0)
-    # Partition 1 is all known: its first robot goes to partition 2, the only open one.
-    assert [(o.robot, o.partition) for o in orders] == [('member_1', 2)]
-    _, orders = leader.decide(team, 2.0)
-    assert [(o.robot, o.partition) for o in orders] == [('member_2', 2)]
-    assert leader.decide(team, 3.0)[1] == [], 'all in the open partition'
 
 
 FOUR_WINGS = """

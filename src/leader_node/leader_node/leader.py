@@ -1,4 +1,4 @@
-"""Leader robot node: ROS glue around hrl_search_core.team and leader_policy."""
+"""Leader robot node: ROS glue around hrl_search_core.team, leader_policy and greedy_leader."""
 
 from __future__ import annotations
 
@@ -11,6 +11,7 @@ from pathlib import Path
 from diagnostic_msgs.msg import DiagnosticStatus
 from hrl_search_core.building import Building
 from hrl_search_core.goal_belief import GoalBelief
+from hrl_search_core.greedy_leader import GreedyLeader
 from hrl_search_core.inbox import Inbox
 from hrl_search_core.leader import LeaderModelTooLarge, LumpedLeaderMDP
 from hrl_search_core.leader_extension import team_leader_mdp
@@ -53,6 +54,10 @@ def _seconds(low: float, high: float, description: str, read_only: bool = True
 
 NO_POLICY = 'none'
 """The ``policy`` value that switches decisions off (the rules still run)."""
+FRONTIER_POLICY = 'greedy'
+"""The ``policy`` value of the frontier leader: no model, so a team of any size."""
+POLICY_KINDS = (*LEADER_POLICIES, FRONTIER_POLICY, NO_POLICY)
+"""Every value of the ``policy`` parameter."""
 
 
 CHECKS_PER_HEARTBEAT = 4
@@ -111,12 +116,13 @@ class LeaderNode(Node):
         policy_kind = self.declare_parameter(
             'policy', 'q_learning', ParameterDescriptor(
                 description='Leader policy: q_learning (eq. 8 trained on the leader MDP, '
-                            'from its solution), mdp (value iteration), or none (no '
-                            'decisions: heartbeats, rules, orders and team state only, for '
-                            'teams too large for the leader MDP, e.g. load tests)',
+                            'from its solution), mdp (value iteration), greedy (the '
+                            'frontier leader: spreads the robots over the partitions with '
+                            'unsearched blocks; no model, for teams too large for the '
+                            'leader MDP), or none (no decisions: heartbeats, rules, orders '
+                            'and team state only, e.g. load tests)',
                 read_only=True,
-                additional_constraints=f'one of {", ".join(LEADER_POLICIES)}, '
-                                       f'{NO_POLICY}')).value
+                additional_constraints=f'one of {", ".join(POLICY_KINDS)}')).value
         cache_dir = self.declare_parameter(
             'cache_dir', '', ParameterDescriptor(
                 description='Folder of cached policies; empty = $XDG_CACHE_HOME/hrl_search',
@@ -129,9 +135,15 @@ class LeaderNode(Node):
         self._order_sequence = 0
         self._timeout_s = timeout
         self._team = Team(self._building, TeamConfig(heartbeat_timeout_s=timeout))
-        self._policy: LeaderPolicy | None = None
+        self._policy: LeaderPolicy | GreedyLeader | None = None
         described = 'no policy'
-        if policy_kind != NO_POLICY:
+        if policy_kind not in POLICY_KINDS:
+            raise StartupError(f'policy must be one of {", ".join(POLICY_KINDS)}, '
+                               f'got {policy_kind!r}')
+        if policy_kind == FRONTIER_POLICY:
+            self._policy = GreedyLeader(self._building, dwell)
+            described = 'greedy policy (the frontier leader, no model)'
+        elif policy_kind != NO_POLICY:
             try:
                 mdp = team_leader_mdp(self._building)
             except LeaderModelTooLarge as error:  # checked before anything is allocated

@@ -35,7 +35,7 @@ from math import comb
 from typing import Any, Sequence, TYPE_CHECKING
 
 from hrl_search_core.leader.model import (
-    ActionKind, LeaderModelTooLarge, LeaderState, MAX_LEADER_STATES)
+    ActionKind, LeaderModelTooLarge, LeaderState, MAX_LEADER_STATES, TOO_LARGE_WAY_OUT)
 from hrl_search_core.mdp import tie_floor, unravel
 from hrl_search_core.vocabulary import BlockStatus
 import numpy as np
@@ -68,8 +68,7 @@ def check_lumped_size(n_agents: int, n_partitions: int, n_goals: int, where: str
             f'{where or "team"}: the exact leader MDP of {p} robots, {r} partitions and '
             f'{q} goals has {full:,} states, and {n_states:,} with robots alike, above the '
             f'limit of {MAX_LEADER_STATES:,} (its Q-table would need '
-            f'{n_states * (p * r + p + 1) * 8 / 1e9:.1f} GB); run the leader with '
-            'policy:=none (rules only) or use fewer robots, partitions or goals')
+            f'{n_states * (p * r + p + 1) * 8 / 1e9:.1f} GB); {TOO_LARGE_WAY_OUT}')
     return n_states
 
 

@@ -35,6 +35,9 @@ Digits = Sequence[NDArray[np.int64]] | NDArray[np.int64]
 # "hostile" is HAZARDOUS): numpy takes an IntEnum as a strong int64.
 _UNKNOWN, _FRIENDLY, _HOSTILE = (s.value for s in BlockStatus)
 
+TOO_LARGE_WAY_OUT = ('run the leader with policy:=greedy (the frontier leader, no model) '
+                     'or policy:=none (rules only), or use fewer robots, partitions or goals')
+"""What a refusal of a too-large leader model tells the user to do instead."""
 MAX_LEADER_STATES = 10_000_000
 """
 Largest exact leader MDP the team builds (S of eq. 1).
@@ -75,9 +78,8 @@ def check_leader_size(n_agents: int, n_partitions: int, n_goals: int, where: str
         raise LeaderModelTooLarge(
             f'{where or "team"}: the exact leader MDP of {p} robots, {r} partitions and '
             f'{q} goals has {n_states:,} states, above the limit of {MAX_LEADER_STATES:,} '
-            f'(its Q-table would need {n_states * (p * r + p + 1) * 8 / 1e9:.1f} GB); run '
-            'the leader with policy:=none (rules only) or use fewer robots, partitions or '
-            'goals')
+            f'(its Q-table would need {n_states * (p * r + p + 1) * 8 / 1e9:.1f} GB); '
+            f'{TOO_LARGE_WAY_OUT}')
     return n_states
 
 

@@ -14,7 +14,8 @@ A :class:`TeamPolicy` makes, per mission, one leader (anything with the
   partitions once every block has a report): one reassignment per decision, a robot
   from a partition outside that set, else from the busiest partition to the idlest when
   they differ by two or more, to the idlest (ties to the lowest partition); a robot
-  keeps an order for the live leader's dwell. A member heads for its assigned partition
+  keeps an order for the live leader's dwell (:mod:`~hrl_search_core.greedy_leader`,
+  also the leader node's ``policy:=greedy``). A member heads for its assigned partition
   by the shortest route, then to the nearest block of its partition it does not know
   (known blocks age as for every member), through blocks not known hazardous; with none
   left it leaves a hazardous block for the nearest friendly one, else stays.
@@ -53,13 +54,13 @@ from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass
 import hashlib
-import math
 from pathlib import Path
 import time
 from typing import Protocol
 
 from hrl_search_core.building import BlockId, Building, Robot
 from hrl_search_core.goal_belief import GoalBelief
+from hrl_search_core.greedy_leader import GreedyLeader
 from hrl_search_core.leader import LeaderTables
 from hrl_search_core.leader.model import LeaderModel
 from hrl_search_core.leader_extension import team_leader_mdp
@@ -77,7 +78,7 @@ from hrl_search_core.policy_cache import (
 from hrl_search_core.solvers import DEFAULT_GAMMA
 from hrl_search_core.team import Order, Team, TeamConfig
 from hrl_search_core.transit import TransitRisk
-from hrl_search_core.vocabulary import BlockStatus, Move, Reason, RobotMode
+from hrl_search_core.vocabulary import BlockStatus, Move
 import numpy as np
 from numpy.typing import NDArray
 
@@ -231,45 +232,6 @@ class GreedyMember(MemberAgent):
         return None
 
 
-class GreedyLeader:
-    """The frontier leader of the module docstring."""
-
-    def __init__(self, building: Building, dwell_s: float = DWELL_S) -> None:
-        """Keep the building's sizes; no robot has been ordered yet."""
-        self.building = building
-        self.dwell_s = dwell_s
-        self._ordered_at: dict[str, float] = {}
-
-    def decide(self, team: Team, now_s: float) -> tuple[int, list[Order]]:
-        """Reassign at most one working robot; return (the leader MDP action, the orders)."""
-        p, r = len(self.building.robots), self.building.n_partitions
-        noop = p * r + p
-        if all(team.goal_achieved):
-            return noop, []
-        open_partitions = sorted({b[0] for b, s in team.block_status.items()
-                                  if s is BlockStatus.UNKNOWN}) or list(range(1, r + 1))
-        working = [robot for robot in team.robots.values()
-                   if not robot.failed and robot.mode is RobotMode.WORKING]
-        load = {j: sum(robot.partition == j for robot in working) for j in range(1, r + 1)}
-        idlest = min(open_partitions, key=lambda j: (load[j], j))
-        movable = [robot for robot in working
-                   if now_s - self._ordered_at.get(robot.name, -math.inf) >= self.dwell_s]
-        outside = [robot for robot in movable if robot.partition not in open_partitions]
-        busiest = max(open_partitions, key=lambda j: (load[j], -j))
-        crowded = [robot for robot in movable if robot.partition == busiest]
-        if outside:
-            robot = outside[0]
-        elif crowded and load[busiest] - load[idlest] >= 2:
-            robot = crowded[0]
-        else:
-            return noop, []
-        team.assign(robot.name, idlest)
-        self._ordered_at[robot.name] = now_s
-        index = list(team.robots).index(robot.name)
-        return index * r + idlest - 1, [Order(robot.name, idlest, False, Reason.POLICY,
-                                              f'greedy: partition {idlest} least covered')]
-
-
 class _RandomRows:
     """A Q-table of fresh uniform draws: its greedy action is a uniformly random one."""
 
@@ -413,7 +375,7 @@ def _leader_part(name: str, tables: Tables) -> MakeLeader:
             return LeaderPolicy(numbering, rows, DWELL_S)  # type: ignore[arg-type]
         return random_leader
     if name == 'greedy':
-        return lambda rng: GreedyLeader(building)
+        return lambda rng: GreedyLeader(building, DWELL_S)
     leader_mdp = tables.leader_mdp
     belief = GoalBelief(building, SensorModel.load().survivor_miss_rate(
         TeamConfig().min_confidence))
