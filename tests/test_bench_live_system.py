@@ -74,3 +74,24 @@ def test_leader_load_detects_stopped_members_inside_the_bound(ros_domain: int) -
     assert 0 < figures['leader_cpu_fraction'] < 2  # type: ignore[operator]
     assert figures['heartbeats_sent'] > 20 * 15 / 0.5 * 0.9  # type: ignore[operator]
     assert done.returncode == 0
+
+
+def test_a_team_too_large_for_the_leader_model_runs_live_under_the_frontier_leader(
+        ros_domain: int, tmp_path: Path) -> None:
+    # crowd.yaml: six robots, too many for the leader MDP even with robots alike; the
+    # planned leader refuses it (test_inputs_system), the frontier leader leads it.
+    crowd = SCRIPTS.parent / 'src' / 'hrl_search_core' / 'test' / 'buildings' / 'crowd.yaml'
+    done = subprocess.run(
+        [str(SCRIPTS / 'bench.sh'), 'live', '--missions', '1', '--timeout', '150',
+         '--building', str(crowd), '--leader-policy', 'greedy', '--domain', str(ros_domain),
+         '--run-dir', str(tmp_path)],
+        capture_output=True, text=True, timeout=400)
+    assert done.returncode == 0, done.stderr[-3000:]
+    figures = last_json(done.stdout)
+    assert figures['policy'] == 'greedy/proposed', 'named as its headless counterpart'
+    assert figures['missions'] == 1 and figures['survivors_found_mean'] >= 1
+    shares = figures['orders_by_source']
+    assert isinstance(shares, dict) and shares.get('policy', 0) > 0, 'the leader led'
+    leader_log = (tmp_path / 'seed0' / 'leader.log').read_text()
+    assert 'leading 6 robots' in leader_log and 'greedy policy' in leader_log
+    assert 'Traceback' not in leader_log

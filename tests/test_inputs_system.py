@@ -241,7 +241,8 @@ BIG_ROOMS = CROWD.with_name('big_rooms.yaml')
      'learning_rule'),
     (['hrl_search_sim', 'sim', '-p', 'building_file:=/no/such.yaml'], 'building_file'),
     # a team too large for the leader MDP even lumped: refused before anything is allocated
-    (['leader_node', 'leader', '-p', f'building_file:={CROWD}'], 'policy:=none'),
+    (['leader_node', 'leader', '-p', f'building_file:={CROWD}'], 'policy:=greedy'),
+    (['leader_node', 'leader', '-p', 'policy:=best'], 'policy must be one of'),
     # rooms too large for the member MDP: the same, before solving
     (['member_node', 'member', '-r', '__ns:=/member_1', '-p', f'building_file:={BIG_ROOMS}'],
      'split the partitions'),

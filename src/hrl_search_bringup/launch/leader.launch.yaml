@@ -14,6 +14,10 @@ launch:
     default: $(find-pkg-share leader_node)/config/leader.yaml
     description: the leader's parameters
 - arg:
+    name: policy
+    default: q_learning
+    description: the leader's policy (overrides the params file's), q_learning, mdp, greedy (the frontier leader, no model, for teams too large for the leader MDP) or none (rules only)
+- arg:
     name: cache_dir
     default: ''
     description: folder of the cached MDP solutions ('' = $XDG_CACHE_HOME/hrl_search)
@@ -37,6 +41,8 @@ launch:
       - from: $(var params_file)
       - name: building_file
         value: $(var building_file)
+      - name: policy
+        value: $(var policy)
       - name: use_sim_time
         value: $(var use_sim_time)
       - name: cache_dir

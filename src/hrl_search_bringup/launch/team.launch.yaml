@@ -1,7 +1,8 @@
 # The whole team: the sim, the leader and one member per robot. scripts/demo.sh reads this
 # file to start its team (hrl_search_tools.launch_file), so the demo runs what ros2 launch
-# runs. Up to four robots: robot_1..robot_4 name them (none = no such robot; the paper
-# building has three, large.yaml four); sim:=false runs the team on real robots.
+# runs. Up to eight robots: robot_1..robot_8 name them (none = no such robot; the paper
+# building has three, large.yaml four); sim:=false runs the team on real robots. A team
+# too large for the leader MDP takes leader_policy:=greedy, the frontier leader.
 #   ros2 launch hrl_search_bringup team.launch.yaml namespace:=/team_a seed:=1
 launch:
 - arg:
@@ -28,6 +29,26 @@ launch:
     name: robot_4
     default: none
     description: fourth robot's name in the building file (none = the building has three)
+- arg:
+    name: robot_5
+    default: none
+    description: fifth robot's name in the building file (none = no such robot)
+- arg:
+    name: robot_6
+    default: none
+    description: sixth robot's name in the building file (none = no such robot)
+- arg:
+    name: robot_7
+    default: none
+    description: seventh robot's name in the building file (none = no such robot)
+- arg:
+    name: robot_8
+    default: none
+    description: eighth robot's name in the building file (none = no such robot)
+- arg:
+    name: leader_policy
+    default: q_learning
+    description: the leader's policy, q_learning, mdp, greedy (the frontier leader, no model, for teams too large for the leader MDP) or none (rules only)
 - arg:
     name: seed
     default: '0'
@@ -96,6 +117,8 @@ launch:
       value: $(var building_file)
     - name: params_file
       value: $(var leader_params_file)
+    - name: policy
+      value: $(var leader_policy)
     - name: cache_dir
       value: $(var cache_dir)
     - name: team_key_file
@@ -174,6 +197,94 @@ launch:
     arg:
     - name: robot
       value: $(var robot_4)
+    - name: namespace
+      value: $(var namespace)
+    - name: building_file
+      value: $(var building_file)
+    - name: params_file
+      value: $(var member_params_file)
+    - name: cache_dir
+      value: $(var cache_dir)
+    - name: qtable_dir
+      value: $(var qtable_dir)
+    - name: team_key_file
+      value: $(var team_key_file)
+    - name: seed
+      value: $(var seed)
+    - name: use_sim_time
+      value: $(var sim)
+- include:
+    if: $(not-equals $(var robot_5) none)
+    file: $(var launch_dir)/member.launch.yaml
+    arg:
+    - name: robot
+      value: $(var robot_5)
+    - name: namespace
+      value: $(var namespace)
+    - name: building_file
+      value: $(var building_file)
+    - name: params_file
+      value: $(var member_params_file)
+    - name: cache_dir
+      value: $(var cache_dir)
+    - name: qtable_dir
+      value: $(var qtable_dir)
+    - name: team_key_file
+      value: $(var team_key_file)
+    - name: seed
+      value: $(var seed)
+    - name: use_sim_time
+      value: $(var sim)
+- include:
+    if: $(not-equals $(var robot_6) none)
+    file: $(var launch_dir)/member.launch.yaml
+    arg:
+    - name: robot
+      value: $(var robot_6)
+    - name: namespace
+      value: $(var namespace)
+    - name: building_file
+      value: $(var building_file)
+    - name: params_file
+      value: $(var member_params_file)
+    - name: cache_dir
+      value: $(var cache_dir)
+    - name: qtable_dir
+      value: $(var qtable_dir)
+    - name: team_key_file
+      value: $(var team_key_file)
+    - name: seed
+      value: $(var seed)
+    - name: use_sim_time
+      value: $(var sim)
+- include:
+    if: $(not-equals $(var robot_7) none)
+    file: $(var launch_dir)/member.launch.yaml
+    arg:
+    - name: robot
+      value: $(var robot_7)
+    - name: namespace
+      value: $(var namespace)
+    - name: building_file
+      value: $(var building_file)
+    - name: params_file
+      value: $(var member_params_file)
+    - name: cache_dir
+      value: $(var cache_dir)
+    - name: qtable_dir
+      value: $(var qtable_dir)
+    - name: team_key_file
+      value: $(var team_key_file)
+    - name: seed
+      value: $(var seed)
+    - name: use_sim_time
+      value: $(var sim)
+- include:
+    if: $(not-equals $(var robot_8) none)
+    file: $(var launch_dir)/member.launch.yaml
+    arg:
+    - name: robot
+      value: $(var robot_8)
     - name: namespace
       value: $(var namespace)
     - name: building_file

@@ -85,8 +85,8 @@ from hrl_search_tools.fuzz import fuzz_publishers, RATE_HZ
 from hrl_search_tools.intruder import DETAIL, Intruder, log_time
 from hrl_search_tools.mission import Interrupts
 from hrl_search_tools.mission_run import (
-    LATCHED, MissionObserver, prepare_policies, stop_all, team_key, team_processes,
-    TeamProcess)
+    LATCHED, MissionObserver, parse_args as mission_parse_args, prepare_policies, stop_all,
+    team_key, team_processes, TeamProcess)
 from hrl_search_tools.netns import (
     bridged_namespaces, in_namespace, set_link, space_name, unavailable)
 import rclpy
@@ -260,8 +260,8 @@ class Team:
         os.environ['ROS_DOMAIN_ID'] = str(domain)  # the processes inherit it
         os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
         self.qtables = run_dir / 'qtables'
-        mission = argparse.Namespace(seed=options.seed, real_time_factor=options.real_time_factor,
-                                     record='')
+        mission = mission_parse_args(['--seed', str(options.seed), '--real-time-factor',
+                                      str(options.real_time_factor)])
         self.processes = team_processes(building, mission, building_file, cache_dir, run_dir,
                                         ns, self.qtables)
         for process in self.processes:

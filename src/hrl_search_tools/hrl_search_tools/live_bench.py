@@ -2,7 +2,7 @@
 The live mission benchmark: the real node graph, one demo mission per seed, in sequence.
 
     scripts/bench.sh live --missions N [--building FILE] [--keep-tables] [--first-seed S]
-                          [--repeat K]
+                          [--repeat K] [--leader-policy KIND]
 
 Each mission is the demo itself (the installed ``mission`` entry point of
 ``scripts/demo.sh``, run as a subprocess: sim, leader and one member per robot, each its
@@ -50,12 +50,14 @@ import time
 from ament_index_python.packages import get_package_prefix
 from hrl_search_core.building import BlockId, Building, default_building_path, load_building
 from hrl_search_core.mission.runner import MissionResult
+from hrl_search_core.policy_cache import LEADER_POLICIES
 from hrl_search_core.team import order_source
 from hrl_search_core.vocabulary import Reason
 from hrl_search_core.world_model import dynamics_rngs, WorldModel
 from hrl_search_msgs.msg import Assignment, GroundTruth, MoveCommand
 from hrl_search_tools.domains import claim_domain
 from hrl_search_tools.mission_bench import summarise
+from leader_node.leader import FRONTIER_POLICY
 import numpy as np
 import rclpy
 from rclpy.context import Context
@@ -82,8 +84,13 @@ STOP_MARGIN_S = 60.0
 """Wall time a mission may run past its own --timeout (solve, start, shutdown) [s]."""
 SINGLE_PUBLISHER = ('/clock', '/sim/ground_truth', '/leader/team_state')
 """Topics one node of the mission publishes: a second publisher is a stranger on the domain."""
-DEFAULT_POLICY = 'proposed'
-"""The live team's policy, named as in the headless benchmark (eq. 8 leader and members)."""
+LIVE_TEAMS = {LEADER_POLICIES[0]: 'proposed', 'mdp': 'mdp/proposed',
+              FRONTIER_POLICY: f'{FRONTIER_POLICY}/proposed'}
+"""The live team by its leader's ``policy`` (the demo's ``--leader-policy``), named as in
+the headless benchmark, whose figures for that name are the ones to set beside it: the
+members are eq. 8's either way."""
+DEFAULT_POLICY = LIVE_TEAMS[LEADER_POLICIES[0]]
+"""The live default team's policy (eq. 8 leader and members)."""
 DECISIONS_NOT_MEASURED = ('the nodes do not publish their decision times; the headless '
                           'benchmark measures the same decision code')
 
@@ -244,6 +251,8 @@ class LiveMission:
     ready_s: float | None
     """Wall time from the demo's start to the first sim clock heard (solve, start) [s]."""
     false: list[tuple[str, float, str]]
+    policy: str = DEFAULT_POLICY
+    """The team's name in the headless benchmark (:data:`LIVE_TEAMS`)."""
 
     def same_fire_as_headless(self, building: Building) -> bool | None:
         """Return whether the live fire matched the headless world's (None: no truth)."""
@@ -263,7 +272,7 @@ class LiveMission:
         lost = self.summary.get('robots_lost', [])
         assert isinstance(lost, list)
         return MissionResult(
-            policy=DEFAULT_POLICY, seed=self.seed, survivors_total=total,
+            policy=self.policy, seed=self.seed, survivors_total=total,
             survivors_found=found, time_to_all_s=sim_s if found == total else None,
             sim_time_s=sim_s, exit_reason=str(self.summary.get('exit_reason', 'no summary')),
             robots_lost=len(lost),
@@ -277,7 +286,7 @@ def run_mission(building: Building, building_file: str, seed: int, domain: int,
     command = [str(Path(get_package_prefix('hrl_search_tools')) / 'lib' / 'hrl_search_tools'
                    / 'mission'), '--building', building_file, '--seed', str(seed),
                '--timeout', str(options.timeout), '--run-dir', str(run_dir),
-               '--cache-dir', str(cache_dir)]
+               '--cache-dir', str(cache_dir), '--leader-policy', options.leader_policy]
     env = dict(os.environ, ROS_DOMAIN_ID=str(domain))
     env.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
     context = Context()
@@ -318,7 +327,7 @@ def run_mission(building: Building, building_file: str, seed: int, domain: int,
     ready = record.first_clock_wall_s
     return LiveMission(seed, domain, summary, record, time.monotonic() - start,
                        None if ready is None else round(ready - start, 1),
-                       false_standbys(record, set()))
+                       false_standbys(record, set()), LIVE_TEAMS[options.leader_policy])
 
 
 def repeated(missions: list[LiveMission]) -> dict[str, object]:
@@ -439,6 +448,10 @@ def main(args: list[str] | None = None) -> int:
                         help='run every seed K times (all seeds, then all again), each '
                              'from fresh tables, and report how many repeated their events '
                              '(default 1)')
+    parser.add_argument('--leader-policy', default=LEADER_POLICIES[0], choices=LIVE_TEAMS,
+                        help=f"the leader's policy, the demo's --leader-policy (default "
+                             f'{LEADER_POLICIES[0]}); {FRONTIER_POLICY} for a team too '
+                             'large for the leader MDP')
     options = parser.parse_args(sys.argv[1:] if args is None else args)
     if options.missions < 1:
         parser.error('--missions must be at least 1')
@@ -490,8 +503,9 @@ def main(args: list[str] | None = None) -> int:
     if options.repeat > 1:
         figures['repeated'] = repeated(missions)
     print(table(building, missions))
+    team = LIVE_TEAMS[options.leader_policy]
     print(json.dumps({
-        'bench': 'live', 'building': building.name, 'policy': DEFAULT_POLICY,
+        'bench': 'live', 'building': building.name, 'policy': team,
         'seeds': [seeds.start, seeds.stop - 1], 'timeout_s': options.timeout,
         'wall_s': round(time.monotonic() - start, 1), 'run_dir': str(run_root), **figures}))
     return 0

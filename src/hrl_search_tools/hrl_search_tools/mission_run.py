@@ -49,11 +49,12 @@ import time
 from ament_index_python.packages import get_package_prefix, get_package_share_directory
 from hrl_search_core.building import Building, BuildingError, default_building_path
 from hrl_search_core.building import load_building
-from hrl_search_core.leader import LumpedLeaderMDP
+from hrl_search_core.leader import LeaderModelTooLarge, LumpedLeaderMDP
 from hrl_search_core.leader_extension import team_leader_mdp
 from hrl_search_core.mdp import ModelTooLarge
 from hrl_search_core.member import MemberMDP
-from hrl_search_core.policy_cache import default_cache_dir, leader_policy, member_values
+from hrl_search_core.policy_cache import (
+    default_cache_dir, LEADER_POLICIES, leader_policy, member_values)
 from hrl_search_core.team import order_source
 from hrl_search_msgs.msg import Assignment, BlockStatus, GroundTruth
 from hrl_search_ros.auth import default_key_file, make_key_file
@@ -62,6 +63,7 @@ from hrl_search_tools.launch_file import LaunchFile, LaunchFileError
 from hrl_search_tools.map_picture import draw_map
 from hrl_search_tools.mission import Interrupts
 from hrl_search_tools.mission_log import BadTruth, make_truth, MissionLog, Truth
+from leader_node.leader import FRONTIER_POLICY, NO_POLICY, POLICY_KINDS
 import rclpy
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
@@ -224,6 +226,11 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
                         help='SIGKILL that member process at that sim time (repeatable)')
     parser.add_argument('--real-time-factor', type=float, default=2.0, metavar='X',
                         help='sim seconds per wall second (default 2)')
+    parser.add_argument('--leader-policy', default=LEADER_POLICIES[0], choices=POLICY_KINDS,
+                        help=f"the leader's policy (default {LEADER_POLICIES[0]}, eq. 8); "
+                        f'{FRONTIER_POLICY} is the frontier leader, which needs no model: '
+                        f'for teams too large for the leader MDP; {NO_POLICY} gives rule '
+                        'orders only')
     parser.add_argument('--run-dir', default='', metavar='DIR',
                         help='where node logs and the map go (default: runs/<time>-seed<N>)')
     parser.add_argument('--cache-dir', default='', metavar='DIR',
@@ -270,15 +277,19 @@ def announce_solve(what: str, expected_s: float, work: threading.Thread,
     return True
 
 
-def prepare_policies(building: Building, cache_dir: Path, interrupts: Interrupts) -> bool:
+def prepare_policies(building: Building, cache_dir: Path, interrupts: Interrupts,
+                     leader_kind: str = LEADER_POLICIES[0]) -> bool:
     """
     Solve the member and leader models once (cached) before the nodes load them.
 
+    :param leader_kind: the leader's policy; only those of ``LEADER_POLICIES`` have a
+        model to solve (the frontier leader and the rules read none).
     :return: False if interrupted.
-    :raises ModelTooLarge: before any solving, for a team too large for the leader or
-        partitions too large for the member.
+    :raises ModelTooLarge: before any solving, for a team too large for the leader (with
+        a leader policy that has a model) or partitions too large for the member.
     """
-    leader = team_leader_mdp(building)  # refuses a too-large team before the member solve
+    # Refuses a too-large team before the member solve.
+    leader = team_leader_mdp(building) if leader_kind in LEADER_POLICIES else None
     member = MemberMDP(building)
     member.check_size()
     work = threading.Thread(target=member_values, args=(member,),
@@ -286,11 +297,14 @@ def prepare_policies(building: Building, cache_dir: Path, interrupts: Interrupts
     if not announce_solve(f'one-time solve of the member MDP ({member.n_states:,} states)',
                           5.0, work, interrupts):
         return False
+    if leader is None:
+        return True
     # What the leader node loads: the trained table, its errors and the reference table.
-    work = threading.Thread(target=leader_policy, args=(leader, 'q_learning', 0.0),
+    work = threading.Thread(target=leader_policy, args=(leader, leader_kind, 0.0),
                             kwargs={'cache_dir': cache_dir})
     alike = ', robots alike' if isinstance(leader, LumpedLeaderMDP) else ''
-    return announce_solve(f'one-time eq. (8) training of the leader policy '
+    how = 'eq. (8) training' if leader_kind == 'q_learning' else 'value iteration'
+    return announce_solve(f'one-time {how} of the leader policy '
                           f'({leader.n_states:,} states{alike})', 10.0, work, interrupts)
 
 
@@ -348,6 +362,7 @@ def team_launch(building: Building, options: argparse.Namespace, building_file: 
     # The leader and members sign their heartbeats, reports and orders with the team key.
     given.update(namespace=ns, building_file=building_file, seed=str(options.seed),
                  real_time_factor=str(options.real_time_factor), cache_dir=str(cache_dir),
+                 leader_policy=options.leader_policy,
                  qtable_dir=str(qtables or cache_dir / 'qtables' / building.name),
                  team_key_file=str(team_key()))
     return LaunchFile(path, given)
@@ -462,7 +477,8 @@ def run(options: argparse.Namespace, interrupts: Interrupts) -> tuple[dict[str, 
     exit_reason = 'interrupted'
     display = StatusDisplay()
     try:
-        if not interrupts.count and prepare_policies(building, cache_dir, interrupts):
+        if not interrupts.count and prepare_policies(building, cache_dir, interrupts,
+                                                     options.leader_policy):
             ns = options.namespace.rstrip('/')
             processes = team_processes(building, options, building_file, cache_dir, run_dir,
                                        ns)
@@ -521,7 +537,9 @@ def main(args: list[str] | None, interrupts: Interrupts) -> int:
         summary, report = run(options, interrupts)
     except (BuildingError, FileNotFoundError, KeyError, LaunchFileError,
             ModelTooLarge) as error:
-        print(f'demo: {error}', file=sys.stderr)
+        way_out = (f'; here, demo.sh --leader-policy {FRONTIER_POLICY} (or {NO_POLICY})'
+                   if isinstance(error, LeaderModelTooLarge) else '')
+        print(f'demo: {error}{way_out}', file=sys.stderr)
         return 2
     print(report)
     print(json.dumps(summary))

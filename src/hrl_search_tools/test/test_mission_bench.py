@@ -11,9 +11,10 @@ import pytest
 
 BUILDINGS = Path(__file__).parents[2] / 'hrl_search_core' / 'test' / 'buildings'
 TOO_LARGE = [  # (file, its name, what the refusal says to do)
-    ('crowd.yaml', 'crowd', 'policy:=none'),  # the leader's model, even robots alike
+    ('crowd.yaml', 'crowd', 'policy:=greedy'),  # the leader's model, even robots alike
     ('big_rooms.yaml', 'big-rooms', 'split the partitions'),  # the member's model
 ]
+DEMO_WAY_OUT = {'crowd': 'demo.sh --leader-policy greedy', 'big-rooms': 'split the partitions'}
 
 
 @pytest.mark.parametrize('file, name, way_out', TOO_LARGE)
@@ -40,7 +41,7 @@ def test_a_team_too_large_for_the_leader_model_runs_its_members_under_the_fronti
     for name, way_out in (('mdp', '--policy greedy/mdp '), ('mdp/greedy', '--policy greedy ')):
         refused = figures[name]['refused']
         assert figures[name]['missions'] == 0
-        assert isinstance(refused, str) and way_out in refused and 'policy:=none' in refused
+        assert isinstance(refused, str) and way_out in refused and 'policy:=greedy' in refused
 
 
 @pytest.mark.parametrize('file, name, way_out', TOO_LARGE)
@@ -52,6 +53,7 @@ def test_the_demo_refuses_the_building_in_one_line_before_solving(
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2
     assert err[-1].startswith(f"demo: building '{name}'") and way_out in err[-1]
+    assert DEMO_WAY_OUT[name] in err[-1], 'with the way out of the demo itself'
     assert not list(tmp_path.glob('*.npy')), 'nothing solved'
 
 
