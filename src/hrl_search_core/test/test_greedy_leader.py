@@ -11,19 +11,21 @@ from hrl_search_core.vocabulary import BlockStatus, Health, Reason
 import pytest
 
 
-def heard_team(building_file: Path | None = None) -> Team:
+def heard_team(building_file: Path | None = None, known: frozenset[int] = frozenset()
+               ) -> Team:
+    """Return a team with every robot heard at 0 s and the partitions ``known`` all seen."""
     building = load_building(building_file)
     team = Team(building)
     for name in building.robot_names:
         team.heartbeat(name, 0.0, Health.OK, 1.0, None)
+    for block in building.blocks:
+        if block[0] in known:
+            team.block_report(block, BlockStatus.FRIENDLY, 0.9, False)
     return team
 
 
 def test_it_sends_a_robot_to_the_unsearched_partition() -> None:
-    team = heard_team()
-    for block in team.building.blocks:
-        if block[0] == 1:
-            team.block_report(block, BlockStatus.FRIENDLY, 0.9, False)
+    team = heard_team(known=frozenset({1}))
     leader = GreedyLeader(team.building, 10.0)
     action, orders = leader.decide(team, 1.0)
     # Partition 1 is all known: its first robot goes to partition 2, the only open one.
@@ -39,10 +41,7 @@ def test_it_sends_a_robot_to_the_unsearched_partition() -> None:
 
 
 def test_a_robot_keeps_its_order_for_the_dwell_also_one_adopted() -> None:
-    team = heard_team()
-    for block in team.building.blocks:
-        if block[0] == 1:
-            team.block_report(block, BlockStatus.FRIENDLY, 0.9, False)
+    team = heard_team(known=frozenset({1}))
     leader = GreedyLeader(team.building, 10.0)
     # member_1 kept the order a leader before this one gave it (adopted at 0.5 s) ...
     leader.keep(team, 'member_1', 0.5)
@@ -54,13 +53,10 @@ def test_a_robot_keeps_its_order_for_the_dwell_also_one_adopted() -> None:
 
 def test_it_leads_a_team_too_large_for_the_leader_model() -> None:
     crowd = Path(__file__).parent / 'buildings' / 'crowd.yaml'
-    team = heard_team(crowd)
+    team = heard_team(crowd, known=frozenset({1, 2, 3}))  # everything known but partition 4
     with pytest.raises(LeaderModelTooLarge):
         team_leader_mdp(team.building)
     leader = GreedyLeader(team.building, 10.0)
-    for block in team.building.blocks:  # everything known but partition 4
-        if block[0] != 4:
-            team.block_report(block, BlockStatus.FRIENDLY, 0.9, False)
     ordered = [o.partition for t in range(1, 8) for o in leader.decide(team, float(t))[1]]
     assert ordered and set(ordered) == {4}
     assert all(robot.partition == 4 for robot in team.robots.values())
