@@ -33,6 +33,17 @@ mixture over where its survivor is, ``m_kj p_goal_likely + (1 - m_kj) p_goal_els
 and the cover term counts the mass. For a goal whose prior lies in one partition (the
 paper's building, ``large.yaml``) both are the paper's model exactly.
 
+*Search by block* (ours): a robot searches its partition a block at a time, so what it
+can find in a step is the mass of a block, the partition's mass over its blocks, not the
+partition's mass. The goal chance reads ``e_kj = min(1, m_kj s / n_j)`` in place of
+``m_kj``, ``n_j`` partition j's blocks and ``s`` the mean partition's (``search_scale``,
+``s / n_j``): ``p_goal_likely`` is read as the paper's chance for a partition of the
+building's mean size that holds the whole goal. The cover term still counts the mass.
+Partitions alike leave ``search_scale`` empty (all 1): the model and its cached tables as
+before. Without it, with a prior uniform by block, a partition of 4 blocks held less
+mass than one of 6 and a robot there was worth less: the planned leader took the small
+partition's only robot out of it after its first move (``line.yaml``).
+
 *Belief* (ours): the state {A, B, C, G, Sb} of eq. (1) keeps no belief, so a partition
 searched without a find would keep its prior mass, and with a uniform prior the policy
 kept a robot where it had searched (a partition seen friendly is safer than an unknown
@@ -90,6 +101,10 @@ class TeamLeaderParams(LeaderParams):
     p_fail_hostile: float = 0.05
     """P(working agent fails in one step | active, its partition hostile): the unknown
     partition's 0.05, not the paper model's 0.2 (module docstring, "Hostile")."""
+    search_scale: tuple[float, ...] = ()
+    """Per partition j = 1..r, the mean partition's blocks over partition j's: a robot
+    searches a block at a time, so the mass it searches in a step is m_kj times this
+    (module docstring, "Search by block"); empty: partitions alike, all 1."""
 
     def __post_init__(self) -> None:
         """
@@ -106,6 +121,9 @@ class TeamLeaderParams(LeaderParams):
             if any(not 0.0 <= m <= 1.0 for m in row) or not math.isclose(sum(row), 1.0):
                 raise ValueError('goal_partition_priors rows must be probabilities summing '
                                  f'to 1, got {row!r}')
+        if any(not (math.isfinite(x) and x > 0.0) for x in self.search_scale):
+            raise ValueError(f'search_scale entries must be finite and > 0, got '
+                             f'{self.search_scale!r}')
 
 
 SuccessorRows = Callable[[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64],
@@ -143,6 +161,9 @@ class TeamLeaderModel(LeaderModel):
         if priors and (len(priors) != n_goals or any(len(m) != n_partitions for m in priors)):
             raise ValueError(f'goal_partition_priors needs {n_goals} rows of {n_partitions} '
                              f'entries, got {priors!r}')
+        if params.search_scale and len(params.search_scale) != n_partitions:
+            raise ValueError(f'search_scale needs {n_partitions} entries, got '
+                             f'{params.search_scale!r}')
         super().__init__(n_agents, n_partitions, n_goals, params)
 
     @property
@@ -155,18 +176,28 @@ class TeamLeaderModel(LeaderModel):
         mass[np.arange(self.n_goals), list(self.goal_partitions)] = 1.0
         return mass
 
+    @property
+    def search_scale(self) -> NDArray[np.float64]:
+        """Return the search scale per partition, shape (r,) (all 1: partitions alike)."""
+        return np.array(self.params.search_scale or (1.0,) * self.n_partitions)
+
     def _goal_table(self) -> NDArray[np.float64]:
         """p_goal[k, j] of the prior masses (:meth:`goal_chances`)."""
         return self.goal_chances(self.goal_mass)
 
     def goal_chances(self, mass: NDArray[np.float64]) -> NDArray[np.float64]:
         """
-        Return p_goal[k, j] = m_kj p_goal_likely + (1 - m_kj) p_goal_elsewhere (docstring).
+        Return p_goal[k, j] = e_kj p_goal_likely + (1 - e_kj) p_goal_elsewhere (docstring).
+
+        ``e_kj = min(1, m_kj search_scale_j)``, the mass a robot in partition j searches
+        per step, as a share of what it would in a partition of the mean size ("Search by
+        block").
 
         :param mass: m[k, j], shape (q, r).
         """
         prm = self.params
-        return mass * prm.p_goal_likely + (1.0 - mass) * prm.p_goal_elsewhere
+        share = np.minimum(1.0, mass * self.search_scale)
+        return share * prm.p_goal_likely + (1.0 - share) * prm.p_goal_elsewhere
 
     def uncovered_goals(self, a: Digits, sb: Digits, c: Digits, g: Digits,
                         mass: NDArray[np.float64] | None = None) -> NDArray[np.float64]:
@@ -350,7 +381,8 @@ def team_leader_mdp(building: Building, params: TeamLeaderParams | None = None
     Return the live team's leader MDP of a building (what the leader node and demo load).
 
     Each goal's mass per partition comes from the building's goal priors
-    (``goal_partition_priors``), unless ``params`` gives them. The full encoding while it
+    (``goal_partition_priors``), and the search scale from its partitions' sizes when they
+    differ (``search_scale``), unless ``params`` gives them. The full encoding while it
     fits ``MAX_LEADER_STATES``, else the lumped one, robots alike
     (:mod:`hrl_search_core.leader.lumped`): the same model, exactly, in fewer states.
 
@@ -365,6 +397,11 @@ def team_leader_mdp(building: Building, params: TeamLeaderParams | None = None
             tuple(round(building.partition_prior(k, j), 12)
                   for j in range(1, building.n_partitions + 1))
             for k in range(building.n_goals)))
+    sizes = [building.partition_size(j) for j in range(1, building.n_partitions + 1)]
+    if not base.search_scale and len(set(sizes)) > 1:
+        # Partitions alike keep the scale empty: the same model, and its cached tables.
+        base = dataclasses.replace(base, search_scale=tuple(
+            round(float(np.mean(sizes)) / size, 12) for size in sizes))
     p, r, q = len(building.robots), building.n_partitions, building.n_goals
     if full_states(p, r, q) <= MAX_LEADER_STATES:
         mdp = TeamLeaderMDP.for_building(building, base)

@@ -5,7 +5,9 @@ The leader's goal belief and the plan on it: a partition searched empty gives it
 (held to the kernel's backup of a model built with those masses as its priors) and the
 policy that plans on it (``solo.yaml``: one robot, the survivor in the partition it does
 not start in; before the belief, the planned leaders kept it in the partition it had
-searched, in every mission).
+searched, in every mission). The search scale: a robot searches a block at a time, so the
+mass it can find per step is its partition's mass per block (``line.yaml``: before the
+scale, the planned leader took the small partition's only robot out of it).
 """
 
 import dataclasses
@@ -28,6 +30,7 @@ import pytest
 HERE = Path(__file__).parent / 'buildings'
 SOLO = load_building(HERE / 'solo.yaml')
 ELL = load_building(HERE / 'ell.yaml')
+LINE = load_building(HERE / 'line.yaml')  # partitions of 6, 6 and 4 blocks, a uniform prior
 MISS = 0.01
 
 
@@ -77,6 +80,24 @@ def test_every_block_searched_empty_leaves_the_priors_proportions() -> None:
     assert np.allclose(GoalBelief(ELL, MISS).partition_masses(team), [[1 / 3] * 3] * 2)
 
 
+def test_the_model_scales_only_partitions_that_differ() -> None:
+    line = team_leader_mdp(LINE)
+    mean = 16 / 3
+    assert line.params.search_scale == pytest.approx((mean / 6, mean / 6, mean / 4))
+    # The prior's goal chances: alike in every partition, as the prior is uniform by block;
+    # a whole goal in one partition is the paper's p_goal_likely there (the share capped).
+    chances = line.goal_chances(line.goal_mass)
+    assert np.allclose(chances, chances[0, 0])
+    assert line.goal_chances(np.array([[0.0, 0.0, 1.0]]))[0, 2] == line.params.p_goal_likely
+    # Partitions alike: no scale, the model (and its cached tables) as before.
+    ell = team_leader_mdp(ELL)
+    assert ell.params.search_scale == () and np.allclose(ell.search_scale, 1.0)
+    assert np.allclose(ell.goal_chances(ell.goal_mass), ell.goal_mass * ell.params.p_goal_likely
+                       + (1 - ell.goal_mass) * ell.params.p_goal_elsewhere)
+    with pytest.raises(ValueError, match='search_scale'):
+        dataclasses.replace(line.params, search_scale=(1.0, 0.0, 1.0))
+
+
 def test_the_miss_rate_is_the_classifiers_measured_one() -> None:
     sensor = SensorModel.load()
     confident = sum(count for name in ('friendly_survivor', 'hazardous_survivor')
@@ -91,7 +112,7 @@ def test_the_miss_rate_is_the_classifiers_measured_one() -> None:
         GoalBelief(SOLO, 1.0)
 
 
-@pytest.mark.parametrize('building', [load_building(), ELL], ids=['paper', 'ell'])
+@pytest.mark.parametrize('building', [load_building(), ELL, LINE], ids=['paper', 'ell', 'line'])
 def test_the_plan_on_a_belief_is_the_models_backup_with_those_masses(building) -> None:
     mdp = team_leader_mdp(building)
     solution = value_iteration(mdp, DEFAULT_GAMMA, 1e-6)
@@ -161,3 +182,33 @@ def test_the_planned_teams_find_solos_survivor_in_every_seed(tmp_path) -> None:
         for seed in range(6):
             result = run_mission(SOLO, seed, policy, sensor, MissionConfig(time_limit_s=300.0))
             assert result.survivors_found == 1, (name, seed, result.exit_reason)
+
+
+def test_the_small_partitions_only_robot_keeps_searching_it(tmp_path) -> None:
+    # line.yaml at 10 s of seed 0: two blocks of each partition searched, all friendly;
+    # partition 3 holds less mass than 2, but as much per unsearched block. Without the
+    # search scale the solved leader sent member_3 from partition 3 to partition 2 here.
+    mdp = team_leader_mdp(LINE)
+    belief = GoalBelief(LINE, SensorModel.load().survivor_miss_rate())
+    policy, _ = leader_policy(mdp, 'mdp', 10.0, cache_dir=tmp_path, belief=belief)
+    team = heard(LINE)
+    for block in [(1, 4), (1, 5), (2, 5), (2, 6), (3, 1), (3, 2)]:
+        team.block_report(block, BlockStatus.FRIENDLY, 0.9, False)
+    assert policy.decide(team, 10.0)[1] == []
+    # Once partition 3 is searched through, its robot is sent where the goals may be.
+    for block in [(3, 3), (3, 4)]:
+        team.block_report(block, BlockStatus.FRIENDLY, 0.9, False)
+    orders = policy.decide(team, 11.0)[1]
+    assert [(o.robot, o.partition) for o in orders] in ([('member_3', 1)], [('member_3', 2)])
+
+
+def test_the_planned_team_finds_both_survivors_of_the_line(tmp_path) -> None:
+    tables = Tables(LINE, tmp_path)
+    sensor = SensorModel.load()
+    policy = prepare('mdp', tables)
+    results = [run_mission(LINE, seed, policy, sensor, MissionConfig(time_limit_s=300.0))
+               for seed in range(6)]
+    assert all(r.all_found for r in results), [r.exit_reason for r in results]
+    # The small partition's survivor (3.4) is found by the robot that starts there.
+    assert all(('found', '3.4 by member_3') in {(e[1], e[2]) for e in r.events}
+               for r in results), [r.events for r in results if not r.all_found]
