@@ -131,6 +131,35 @@ SuccessorRows = Callable[[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64
 """(post-action digits, A' outcomes, B' outcomes, G' outcomes) -> table rows (belief_q)."""
 
 
+@dataclass(frozen=True)
+class BeliefBasis:
+    """
+    One state's part of :meth:`TeamLeaderModel.belief_q` that the goal masses do not change.
+
+    Per action a and outcome g of the open goals (G'): what follows, summed over the
+    outcomes of B' and A' with their probabilities.
+    """
+
+    values: NDArray[np.float64]
+    """sum_{B', A'} T W, shape (A, G') or (A, G', K); with the prior's cover term taken
+    out (added back as a cost in ``W``'s R)."""
+    variance: NDArray[np.float64] | None
+    """sum_{B', A'} T^2 se^2, shape (A, G'); None without standard errors."""
+    reach: NDArray[np.float64] | None
+    """P(A' | s, a), shape (A, A'); None without the cover term."""
+    uncovered: NDArray[np.float64] | None
+    """1 if no active searcher is in partition j after A', shape (A A', r) (rows: a then
+    A'); None without the cover term."""
+    active: NDArray[np.int64]
+    """a_i sb_i after each action, shape (p, A)."""
+    assigned: NDArray[np.int64]
+    """c_i after each action (0-based partitions), shape (p, A)."""
+    goals: NDArray[np.int64]
+    """g_k now, shape (q,)."""
+    g_next: NDArray[np.int64]
+    """g_k per outcome of G', shape (q, G')."""
+
+
 class TeamLeaderModel(LeaderModel):
     """
     The leader model of section 3.1 with the goal-cover term in its reward (module docstring).
@@ -176,10 +205,12 @@ class TeamLeaderModel(LeaderModel):
         mass[np.arange(self.n_goals), list(self.goal_partitions)] = 1.0
         return mass
 
-    @property
+    @functools.cached_property
     def search_scale(self) -> NDArray[np.float64]:
         """Return the search scale per partition, shape (r,) (all 1: partitions alike)."""
-        return np.array(self.params.search_scale or (1.0,) * self.n_partitions)
+        scale = np.array(self.params.search_scale or (1.0,) * self.n_partitions)
+        scale.flags.writeable = False
+        return scale
 
     def _goal_table(self) -> NDArray[np.float64]:
         """p_goal[k, j] of the prior masses (:meth:`goal_chances`)."""
@@ -244,89 +275,133 @@ class TeamLeaderModel(LeaderModel):
         ``mass``; ``Q_m(s, a) = sum_{s'} T_m(s' | s, a) (R_m(s') + gamma V(s'))``, given
         ``W = R + gamma V`` of this model (the prior's cover term in R is swapped for the
         belief's). With the prior's masses and a solved V it is the solved Q (a test holds
-        both to the kernel's backup). The successors of one state are enumerated as the
-        product of what a step can change: unknown partitions (B'), working agents given
-        B' (A'), open goals (G'); at most 3^r 2^p 2^q of them.
+        both to the kernel's backup). :meth:`belief_basis` then :meth:`belief_backup`: a
+        decision reads the same state under several masses, and the first holds what the
+        masses do not change.
 
         :param state: the leader's state s.
         :param mass: m[k, j], shape (q, r), rows summing to 1.
         :param next_values: W(s') = R(s') + gamma V(s'), shape (S,), for a table's V; or
             shape (S, K), K tables' at once (a row per state: one read per successor).
         :param next_stderr: standard errors of ``next_values``, shape (S,), or None.
-        :param table_rows: the rows of ``next_values`` the successors are, from the
-            post-action digits (n_digits, A) and the outcomes of A', B', G' (digits,
-            outcomes), shape (A, B' outcomes, A' outcomes, G' outcomes): a lumped
-            table's (robots alike); None: their state indices (of :attr:`shape`).
+        :param table_rows: as :meth:`belief_basis`.
         :return: (Q_m(s, a) per action, shape (A,) or (A, K); the standard errors of the
             first from ``next_stderr`` (``sqrt(sum T^2 se^2)``, independent entries), or
             None).
         """
-        p, r, prm = self.n_agents, self.n_partitions, self.params
-        mass = np.asarray(mass, dtype=np.float64).reshape(self.n_goals, r)
+        return self.belief_backup(
+            self.belief_basis(state, next_values, next_stderr, table_rows), mass)
+
+    def belief_basis(self, state: LeaderState, next_values: NDArray[np.float64],
+                     next_stderr: NDArray[np.float64] | None = None,
+                     table_rows: SuccessorRows | None = None) -> BeliefBasis:
+        """
+        Return what :meth:`belief_q` reads at ``state`` that the goal masses do not change.
+
+        A step's successor factors into unknown partitions (B'), working agents given B'
+        (A') and open goals (G'), at most 3^r 2^p 2^q outcomes per action; the masses
+        enter only G's factor and the cover term, so the values are summed here over B'
+        and A' once, per action and G' outcome.
+
+        :param next_values: as :meth:`belief_q`.
+        :param next_stderr: as :meth:`belief_q`.
+        :param table_rows: the rows of ``next_values`` the successors are, from the
+            post-action digits (n_digits, A) and the outcomes of A', B', G' (digits,
+            outcomes), shape (A, B' outcomes, A' outcomes, G' outcomes): a lumped
+            table's (robots alike); None: their state indices (of :attr:`shape`).
+        """
+        r, prm = self.n_partitions, self.params
         now = np.array(self.state_digits(state))
         rows, cols, set_to, strides = self._action_digits
         post = np.repeat(now[:, np.newaxis], self.n_actions, axis=1)
         post[rows, cols] = set_to
         c, sb = post[self.c_axes], post[self.sb_axes]
-        a_now, b_now, g_now = now[self.a_axes], now[self.b_axes], now[self.g_axes]
+        a_now, g_now = now[self.a_axes], now[self.g_axes]
         active = a_now[:, np.newaxis] * sb
-        b_var = [j for j in range(r) if b_now[j] == BlockStatus.UNKNOWN.value]
-        a_var = [i for i in range(p) if a_now[i] == 1 or prm.p_recover > 0.0]
-        g_var = [k for k in range(self.n_goals) if g_now[k] == 0]
+        # The varying digits from the state's own tuples (digit order; plain ints, fast).
+        b_var = tuple(j for j, b in enumerate(state.partition_status)
+                      if b == BlockStatus.UNKNOWN.value)
+        a_var = tuple(i for i, a in enumerate(state.working) if a == 1 or prm.p_recover > 0.0)
+        g_var = tuple(k for k, g in enumerate(state.goals) if g == 0)
         # Outcomes of B', A', G' (columns), the digits they set and their shift of s'.
-        b_next, b_shift = _outcomes(tuple(b_now), tuple(b_var), 3,
-                                    tuple(strides[self.b_axes]))
-        a_next, a_shift = _outcomes(tuple(a_now), tuple(a_var), 2,
-                                    tuple(strides[self.a_axes]))
-        g_next, g_shift = _outcomes(tuple(g_now), tuple(g_var), 2,
-                                    tuple(strides[self.g_axes]))
-        # Each factor for every partition, agent or goal at once; a digit that cannot
-        # change has probability 1 of its value (known status, failed agent, achieved goal).
+        b_strides, a_strides, g_strides = self._group_strides
+        b_next, b_shift = _outcomes(state.partition_status, b_var, 3, b_strides)
+        a_next, a_shift = _outcomes(state.working, a_var, 2, a_strides)
+        g_next, g_shift = _outcomes(state.goals, g_var, 2, g_strides)
+        n_actions, n_b, n_a, n_g = self.n_actions, b_next.shape[1], a_next.shape[1], len(g_shift)
+        # B' then A' given B', per action; a digit that cannot change has probability 1 of
+        # its value (known status, failed agent).
         n_j = (active[np.newaxis] * (c[np.newaxis] == np.arange(r)[:, np.newaxis, np.newaxis])
                ).sum(axis=1)
-        found = np.where(b_now[:, np.newaxis] == BlockStatus.UNKNOWN.value,
-                         1.0 - (1.0 - prm.p_discover) ** n_j, 0.0)
-        b_table = np.stack([1.0 - found, found * prm.p_friendly,
-                            found * (1.0 - prm.p_friendly)], axis=-1)
-        known = b_now != BlockStatus.UNKNOWN.value
-        b_table[known] = np.eye(3)[b_now[known]][:, np.newaxis, :]
-        p_b = np.take_along_axis(b_table, np.broadcast_to(
-            b_next[:, np.newaxis, :], (r, self.n_actions, b_next.shape[1])), axis=2).prod(axis=0)
+        found = 1.0 - (1.0 - prm.p_discover) ** n_j[list(b_var)]
+        p_b = np.ones((n_actions, n_b))
+        for row, j in enumerate(b_var):
+            factor = np.stack([1.0 - found[row], found[row] * prm.p_friendly,
+                               found[row] * (1.0 - prm.p_friendly)], axis=-1)
+            p_b *= factor[:, b_next[j]]
         fail = np.where(sb[..., np.newaxis] == 1, self._p_fail_by_status[b_next[c]],
                         prm.p_fail_standby)
         alive = np.where(a_now[:, np.newaxis, np.newaxis] == 1, 1.0 - fail, prm.p_recover)
         p_a = np.where(a_next[:, np.newaxis, np.newaxis, :] == 1, alive[..., np.newaxis],
                        1.0 - alive[..., np.newaxis]).prod(axis=0)
-        chances = self.goal_chances(mass)
-        achieved = np.where(g_now[:, np.newaxis] == 1, 1.0, 1.0 - (
-            1.0 - active[np.newaxis] * chances[:, c]).prod(axis=1))
-        p_g = np.where(g_next[:, np.newaxis, :] == 1, achieved[..., np.newaxis],
-                       1.0 - achieved[..., np.newaxis]).prod(axis=0)
-        prob = (p_a[..., np.newaxis] * p_b[:, :, np.newaxis, np.newaxis]
-                * p_g[:, np.newaxis, np.newaxis, :])
+        weight = (p_b[..., np.newaxis] * p_a).reshape(n_actions, 1, n_b * n_a)
         if table_rows is None:
-            index = ((strides @ post)[:, np.newaxis, np.newaxis, np.newaxis]
-                     + b_shift[:, np.newaxis, np.newaxis] + a_shift[:, np.newaxis] + g_shift)
+            shift = (b_shift[:, np.newaxis, np.newaxis] + a_shift[:, np.newaxis] + g_shift)
+            index = (strides @ post)[:, np.newaxis] + shift.reshape(1, -1)
         else:
-            index = table_rows(post, a_next, b_next, g_next)
-        ahead = next_values[index]
-        q_row = np.einsum('abcd,abcd...->a...', prob, ahead)
+            index = table_rows(post, a_next, b_next, g_next).reshape(n_actions, -1)
+        ahead = next_values[index].reshape(n_actions, n_b * n_a, -1)
+        values = (weight @ ahead).reshape((n_actions, n_g) + next_values.shape[1:])
+        variance = None
+        if next_stderr is not None:
+            spread = next_stderr[index].reshape(n_actions, n_b * n_a, n_g) ** 2
+            variance = (weight ** 2 @ spread).reshape(n_actions, n_g)
+        reach = uncovered = None
         if prm.lambda_goal_cover > 0.0 and self.n_goals:
-            # n(s') of the prior (in the table's R) and of the belief, as uncovered_goals;
-            # they depend on A' and G' only.
+            # The cover term's n(s') depends on A' and G' only: the prior's (in the table's
+            # R) is taken out here, the belief's put in by belief_backup.
+            reach = (p_b[..., np.newaxis] * p_a).sum(axis=1)
             searcher = sb[:, np.newaxis, :] * (c[:, np.newaxis, :] == np.arange(r)[:, np.newaxis])
             uncovered = 1.0 - (searcher[..., np.newaxis] * a_next[:, np.newaxis, np.newaxis, :]
                                ).max(axis=0)
-            open_next = 1 - g_next
-            n_prior, n_belief = (((m.T @ open_next)[:, np.newaxis, np.newaxis, :]
-                                  * uncovered[..., np.newaxis]).sum(axis=0)
-                                 for m in (self.goal_mass, mass))
-            swap = prm.lambda_goal_cover * (np.exp(n_prior) - np.exp(n_belief))
-            covered = (prob.sum(axis=1) * swap).sum(axis=(1, 2))
-            q_row = q_row + (covered[:, np.newaxis] if q_row.ndim == 2 else covered)
-        if next_stderr is None:
+            uncovered = np.ascontiguousarray(uncovered.reshape(r, -1).T)
+            prior = np.exp(uncovered @ (self.goal_mass.T @ (1 - g_next)))
+            taken = prm.lambda_goal_cover * (
+                reach[:, np.newaxis, :] @ prior.reshape(n_actions, n_a, n_g))[:, 0]
+            values = values + (taken[..., np.newaxis] if values.ndim == 3 else taken)
+        return BeliefBasis(values, variance, reach, uncovered, active, c, g_now, g_next)
+
+    def belief_backup(self, basis: BeliefBasis, mass: NDArray[np.float64]
+                      ) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
+        """Return :meth:`belief_q` from its state's ``basis`` and the masses m[k, j]."""
+        mass = np.asarray(mass, dtype=np.float64).reshape(self.n_goals, self.n_partitions)
+        chances = self.goal_chances(mass)
+        achieved = np.where(basis.goals[:, np.newaxis] == 1, 1.0, 1.0 - (
+            1.0 - basis.active[np.newaxis] * chances[:, basis.assigned]).prod(axis=1))
+        g_next = basis.g_next
+        p_g = np.where(g_next[:, np.newaxis, :] == 1, achieved[..., np.newaxis],
+                       1.0 - achieved[..., np.newaxis]).prod(axis=0)
+        if basis.values.ndim == 3:
+            q_row = (p_g[:, np.newaxis, :] @ basis.values)[:, 0]
+        else:
+            q_row = (p_g * basis.values).sum(axis=1)
+        if basis.reach is not None and basis.uncovered is not None:
+            belief = np.exp(basis.uncovered @ (mass.T @ (1 - g_next))).reshape(
+                basis.reach.shape + (-1,))
+            put = self.params.lambda_goal_cover * (
+                (basis.reach[:, np.newaxis, :] @ belief)[:, 0] * p_g).sum(axis=1)
+            q_row = q_row - (put[:, np.newaxis] if q_row.ndim == 2 else put)
+        if basis.variance is None:
             return q_row, None
-        return q_row, np.sqrt((prob ** 2 * next_stderr[index] ** 2).sum(axis=(-3, -2, -1)))
+        return q_row, np.sqrt((p_g ** 2 * basis.variance).sum(axis=1))
+
+    @functools.cached_property
+    def _group_strides(self) -> tuple[tuple[int, ...], tuple[int, ...], tuple[int, ...]]:
+        """Return the strides of the B, A and G digits in the state index."""
+        strides = self._action_digits[3]
+        b, a, g = (tuple(int(x) for x in strides[axes])
+                   for axes in (self.b_axes, self.a_axes, self.g_axes))
+        return b, a, g
 
     @functools.cached_property
     def _action_digits(self) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64],

@@ -57,13 +57,12 @@ NOOP exceeds ``SIGNIFICANCE_Z`` standard errors of that difference.
 from __future__ import annotations
 
 import copy
-import dataclasses
 import math
 from typing import TYPE_CHECKING
 
 from hrl_search_core.leader import ActionKind, LeaderState, LumpedLeaderMDP
 from hrl_search_core.leader.model import LeaderModel
-from hrl_search_core.leader_extension import TeamLeaderMDP, TeamLeaderModel
+from hrl_search_core.leader_extension import BeliefBasis, TeamLeaderMDP, TeamLeaderModel
 from hrl_search_core.mdp import greedy_actions, TIE_RTOL
 from hrl_search_core.solvers import DEFAULT_GAMMA
 from hrl_search_core.team import Order, Team
@@ -83,6 +82,8 @@ SIGNIFICANCE_Z = 1.96
 benchmark's intervals)."""
 ROWS_CACHED = 4096
 """States whose table rows a policy keeps (shared by its fresh copies: the same tables)."""
+BASES_CACHED = 1024
+"""States whose belief basis a policy keeps (likewise; each is some kB)."""
 BELIEF_ATOL = 1e-9
 """Partition masses within this of the prior's are the prior's (the table's own plan)."""
 
@@ -149,6 +150,9 @@ class LeaderPolicy:
         """Robot -> (sim time, A, G) of its last policy order."""
         self._rows: dict[LeaderState, Rows] = {}
         """The tables' rows of states read lately (a state and its travel's recur)."""
+        self._bases: dict[LeaderState, BeliefBasis] = {}
+        """The belief backup's part of states read lately (new reports change the masses
+        far more often than the state)."""
 
     def fresh(self) -> LeaderPolicy:
         """Return a policy on the same tables and settings that has given no order yet."""
@@ -171,12 +175,17 @@ class LeaderPolicy:
             goals=tuple(int(g) for g in team.goal_achieved),
             standby=tuple(0 if r.mode is RobotMode.STANDBY else 1 for r in robots))
 
-    def possible(self, team: Team, now_s: float) -> NDArray[np.bool_]:
-        """Return which actions can be carried out at sim time ``now_s`` [s], shape (A,)."""
+    def possible(self, team: Team, now_s: float, state: LeaderState | None = None
+                 ) -> NDArray[np.bool_]:
+        """
+        Return which actions can be carried out at sim time ``now_s`` [s], shape (A,).
+
+        :param state: the team's state (:meth:`state`), if the caller has it.
+        """
         r = self.mdp.n_partitions
         mask = np.zeros(self.mdp.n_actions, dtype=bool)
         mask[self.mdp.noop] = True
-        state = self.state(team)
+        state = self.state(team) if state is None else state
         for i, robot in enumerate(team.robots.values()):
             if robot.failed or robot.mode is RobotMode.UNKNOWN:
                 continue
@@ -219,7 +228,7 @@ class LeaderPolicy:
         :return: (the action, 0-based; the orders it gives, none for NOOP).
         """
         state = self.state(team)
-        possible = self.possible(team, now_s)
+        possible = self.possible(team, now_s, state)
         q_row, q_stderr, reference, on_belief = self.rows(team, state, possible)
         if q_stderr is None:
             action = self._choice(q_row, possible)
@@ -274,8 +283,13 @@ class LeaderPolicy:
             next_values, next_stderr, prior_mass = self._values
             if np.abs(mass - prior_mass).max(initial=0.0) > BELIEF_ATOL:
                 assert isinstance(self.mdp, TeamLeaderMDP | LumpedLeaderMDP)
-                planned, planned_stderr = self.mdp.belief_q(state, mass, next_values,
-                                                            next_stderr)
+                basis = self._bases.get(state)
+                if basis is None:
+                    if len(self._bases) >= BASES_CACHED:
+                        self._bases.clear()
+                    basis = self.mdp.belief_basis(state, next_values, next_stderr)
+                    self._bases[state] = basis
+                planned, planned_stderr = self.mdp.belief_backup(basis, mass)
                 rows = (planned[:, 0], planned_stderr,
                         None if self.reference is None else planned[:, 1])
                 on_belief = True
@@ -299,19 +313,21 @@ class LeaderPolicy:
         q_row, q_stderr, reference = (None if r is None else np.array(r, dtype=np.float64)
                                       for r in rows)
         assert q_row is not None
+        working, starts = [], []
         for i, robot in enumerate(team.robots.values()):
-            if robot.failed:
-                continue
-            start = robot.block if robot.block is not None else self._starts[i]
+            if not robot.failed:
+                working.append(i)
+                starts.append(robot.block if robot.block is not None else self._starts[i])
+        for i, tau in zip(working, self.transit.risks_of(starts, team.block_status)):
             orders = self.mdp.assign_actions[i]
-            tau = self.transit.risks(start, team.block_status)
             moving = tau > 0.0
             if possible is not None:
                 moving &= possible[orders]
             if not moving.any():
                 continue
-            lost = self._table_rows(dataclasses.replace(
-                state, working=state.working[:i] + (0,) + state.working[i + 1:]))
+            lost = self._table_rows(LeaderState(
+                state.working[:i] + (0,) + state.working[i + 1:], state.partition_status,
+                state.assigned, state.goals, state.standby))
             for row, now, gone in zip((q_row, reference), at_state[::2], lost[::2]):
                 if row is not None and now is not None and gone is not None:
                     row[orders] -= tau * (now[orders] - gone[orders])

@@ -125,15 +125,12 @@ class Team:
     @property
     def partition_status(self) -> list[BlockStatus]:
         """Status of each partition (B), index 0 = partition 1."""
-        statuses = []
-        for partition in range(1, self.building.n_partitions + 1):
-            seen = {status for (p, _), status in self.block_status.items() if p == partition}
-            if BlockStatus.HAZARDOUS in seen:
-                statuses.append(BlockStatus.HAZARDOUS)
-            elif BlockStatus.FRIENDLY in seen:
-                statuses.append(BlockStatus.FRIENDLY)
-            else:
-                statuses.append(BlockStatus.UNKNOWN)
+        statuses = [BlockStatus.UNKNOWN] * self.building.n_partitions
+        for (partition, _), status in self.block_status.items():
+            seen = statuses[partition - 1]
+            if status is BlockStatus.HAZARDOUS or (status is BlockStatus.FRIENDLY
+                                                   and seen is BlockStatus.UNKNOWN):
+                statuses[partition - 1] = status
         return statuses
 
     def heartbeat(self, name: str, now_s: float, health: Health, energy: float,

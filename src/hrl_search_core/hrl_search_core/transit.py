@@ -43,7 +43,7 @@ Q(s with a_i = 0, a))``, the belief's plan less what the table says the loss wou
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 import math
 
 from hrl_search_core.building import BlockId, Building, routes_into
@@ -87,15 +87,24 @@ class TransitRisk:
         :param status: the leader's status of every block of the building.
         :return: shape (r,).
         """
+        return self.risks_of([start], status)[0]
+
+    def risks_of(self, starts: Sequence[BlockId], status: Mapping[BlockId, BlockStatus]
+                 ) -> list[NDArray[np.float64]]:
+        """Return :meth:`risks` of robots in each of ``starts``, the status read once."""
         fire = frozenset(block for block, s in status.items() if s is BlockStatus.HAZARDOUS)
         reported = sum(s is not BlockStatus.UNKNOWN for s in status.values())
         unknown = self.crossing_fire * (len(fire) + 1) / (reported + 2)
         lost = {BlockStatus.UNKNOWN: unknown, BlockStatus.FRIENDLY: 0.0,
                 BlockStatus.HAZARDOUS: self.crossing_fire}
-        tau = np.zeros(self.building.n_partitions)
-        for partition, on_way in self._routes(start, fire):
-            tau[partition - 1] = 1.0 - math.prod(1.0 - lost[status[block]] for block in on_way)
-        return tau
+        taus = []
+        for start in starts:
+            tau = np.zeros(self.building.n_partitions)
+            for partition, on_way in self._routes(start, fire):
+                tau[partition - 1] = 1.0 - math.prod(1.0 - lost[status[block]]
+                                                     for block in on_way)
+            taus.append(tau)
+        return taus
 
     def _routes(self, start: BlockId, fire: frozenset[BlockId]
                 ) -> tuple[tuple[int, tuple[BlockId, ...]], ...]:

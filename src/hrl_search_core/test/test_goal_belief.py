@@ -138,6 +138,31 @@ def test_the_plan_on_a_belief_is_the_models_backup_with_those_masses(building) -
         assert np.allclose(rows[:, 1] - rows[:, 0], 1.0)  # a table's column each; T sums to 1
 
 
+def test_one_states_basis_serves_every_belief() -> None:
+    # The policy keeps a state's basis and reads it under each new belief: nothing in it
+    # may depend on the masses.
+    mdp = team_leader_mdp(LINE)
+    solution = value_iteration(mdp, DEFAULT_GAMMA, 1e-6)
+    assert solution.q is not None
+    values = solution.q.max(axis=1)
+    next_values = mdp.state_rewards() + DEFAULT_GAMMA * values
+    rng = np.random.default_rng(3)
+    stderr = rng.random(mdp.n_states)
+    states = [mdp.decode(int(s)) for s in rng.integers(0, mdp.n_states, 10)]
+    bases = [mdp.belief_basis(state, next_values, stderr) for state in states]
+    for mass in [mdp.goal_mass] + [rng.dirichlet(np.ones(3), 2) for _ in range(2)]:
+        other = TeamLeaderMDP(mdp.n_agents, mdp.n_partitions, mdp.n_goals, dataclasses.replace(
+            mdp.params, goal_partition_priors=tuple(tuple(row) for row in mass)))
+        backup = other.q_backup(values, DEFAULT_GAMMA).reshape(mdp.n_states, -1)
+        for state, basis in zip(states, bases):
+            row, se = mdp.belief_backup(basis, mass)
+            assert np.allclose(row, backup[mdp.encode(state)], atol=1e-9)
+        assert se is not None and np.allclose(se, np.sqrt([  # the last state's (slow)
+            sum(prob ** 2 * stderr[other.encode(nxt)] ** 2
+                for nxt, prob in other.transition(state, action))
+            for action in range(mdp.n_actions)]))
+
+
 def test_the_plans_standard_errors_carry_the_tables() -> None:
     mdp = team_leader_mdp(SOLO)
     rng = np.random.default_rng(2)
@@ -159,6 +184,26 @@ def searched_partition_one(policy: LeaderPolicy) -> tuple[Team, list]:  # type: 
     team.block_report((1, 1), BlockStatus.FRIENDLY, 0.9, False)
     team.block_report((1, 2), BlockStatus.FRIENDLY, 0.9, False)
     return team, policy.decide(team, 20.0)[1]
+
+
+def test_the_policy_reads_a_new_belief_in_a_state_it_has_read(tmp_path) -> None:
+    mdp = team_leader_mdp(SOLO)
+    belief = GoalBelief(SOLO, MISS)
+    policy, _ = leader_policy(mdp, 'q_learning', 10.0, cache_dir=tmp_path, belief=belief)
+    assert policy._values is not None
+    next_values, next_stderr, _ = policy._values
+    team = heard(SOLO)
+    team.block_report((1, 1), BlockStatus.FRIENDLY, 0.9, False)
+    state = policy.state(team)
+    first = policy.rows(team, state)
+    team.block_report((1, 2), BlockStatus.FRIENDLY, 0.9, False)  # the masses, not the state
+    assert policy.state(team) == state
+    second = policy.rows(team, state)
+    assert not np.allclose(first[0], second[0])
+    for rows in (first, second):
+        assert rows[3]  # on the belief
+    q, se = mdp.belief_q(state, belief.partition_masses(team), next_values, next_stderr)
+    assert np.allclose(second[0], q[:, 0]) and se is not None and np.allclose(second[1], se)
 
 
 @pytest.mark.parametrize('kind', ['mdp', 'q_learning'])

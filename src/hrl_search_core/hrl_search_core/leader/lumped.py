@@ -43,6 +43,7 @@ from numpy.typing import NDArray
 
 if TYPE_CHECKING:
     from hrl_search_core.leader.model import LeaderModel
+    from hrl_search_core.leader_extension import BeliefBasis
 
 _UNKNOWN = BlockStatus.UNKNOWN.value
 
@@ -467,9 +468,20 @@ class LumpedLeaderMDP:
 
         :raises AttributeError: for a model without goal masses (the paper's).
         """
+        return self.belief_backup(self.belief_basis(state, next_values, next_stderr), mass)
+
+    def belief_basis(self, state: LeaderState, next_values: NDArray[np.float64],
+                     next_stderr: NDArray[np.float64] | None = None) -> BeliefBasis:
+        """Return ``TeamLeaderModel.belief_basis`` over lumped values (:meth:`belief_q`)."""
+        basis: BeliefBasis = self.model.belief_basis(  # type: ignore[attr-defined]
+            state, next_values, next_stderr, table_rows=self.successor_rows)
+        return basis
+
+    def belief_backup(self, basis: BeliefBasis, mass: NDArray[np.float64]
+                      ) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
+        """Return ``TeamLeaderModel.belief_backup`` (:meth:`belief_q`)."""
         planned: tuple[NDArray[np.float64], NDArray[np.float64] | None] = (
-            self.model.belief_q(  # type: ignore[attr-defined]
-                state, mass, next_values, next_stderr, table_rows=self.successor_rows))
+            self.model.belief_backup(basis, mass))  # type: ignore[attr-defined]
         return planned
 
     @property
