@@ -93,11 +93,16 @@ class AgentOrbits:
         """Number of multisets."""
         self._binom = np.array([[comb(u, k) for k in range(p + 1)]
                                 for u in range(self.n_types + p)], dtype=np.int64)
+        self._binom_rows: list[list[int]] = self._binom.tolist()
         sorted_types = np.array(list(itertools.combinations_with_replacement(
             range(self.n_types), p)), dtype=np.int64).T
         self.types = np.empty_like(sorted_types)
         """Sorted types of every multiset, shape (p, count), column m for multiset m."""
         self.types[:, self.rank(sorted_types)] = sorted_types
+
+    def rank_one(self, sorted_types: Sequence[int]) -> int:
+        """Return :meth:`rank` of one multiset, its types sorted, in plain ints."""
+        return sum(self._binom_rows[t + k][k + 1] for k, t in enumerate(sorted_types))
 
     def rank(self, sorted_types: NDArray[np.int64]) -> NDArray[np.int64]:
         """Return the number of each multiset, given its types sorted, shape (p, N)."""
@@ -180,6 +185,8 @@ class LumpedLeaderMDP:
             rows = np.flatnonzero(outcome_p[:, k].any(axis=1))
             self._flips.append((rows, outcome_p[rows, k, :, None], reached[rows, k]))
         self._rewards: NDArray[np.float64] | None = None
+        self._columns_of: dict[tuple[int, ...], NDArray[np.int64]] = {}
+        """The table columns of each placing of the agents read so far (at most p!)."""
 
     # What the rest of the core reads, as the full model's
 
@@ -290,17 +297,23 @@ class LumpedLeaderMDP:
                            d[model.b_axes], d[model.g_axes])
         return rows.reshape(np.shape(full_indices))
 
-    def _canonical(self, state: LeaderState) -> tuple[int, NDArray[np.int64]]:
+    def _canonical(self, state: LeaderState) -> tuple[int, tuple[int, ...]]:
         """Return (lumped index, place of each team agent in the canonical order)."""
-        model = self.model
-        d = np.array(model.state_digits(state))
-        types = AgentOrbits.type_of(d[model.c_axes], d[model.sb_axes], d[model.a_axes])
-        order = np.argsort(types, kind='stable')  # agents alike keep the team's order
-        place = np.empty_like(order)
-        place[order] = np.arange(len(order))
-        m = self.orbits.rank(types[order][:, None])
-        index = self._index(m, d[model.b_axes][:, None], d[model.g_axes][:, None])
-        return int(index[0]), place
+        self.model.state_digits(state)  # checks the state's sizes and ranges
+        # One state, in plain ints: a decision reads several, and numpy's per-call cost
+        # on arrays of p entries was most of the time.
+        types = [(2 * (c - 1) + sb) * 2 + a  # AgentOrbits.type_of
+                 for a, c, sb in zip(state.working, state.assigned, state.standby)]
+        order = sorted(range(len(types)), key=types.__getitem__)  # agents alike keep theirs
+        place = [0] * len(order)
+        for k, agent in enumerate(order):
+            place[agent] = k
+        index = self.orbits.rank_one([types[agent] for agent in order])
+        for digit in state.partition_status:
+            index = index * 3 + digit
+        for digit in state.goals:
+            index = index * 2 + digit
+        return index, tuple(place)
 
     def encode(self, state: LeaderState) -> int:
         """Return the lumped index of a team state (its agents in any order)."""
@@ -333,10 +346,19 @@ class LumpedLeaderMDP:
                    ) -> list[NDArray[np.float64]]:
         """Return :meth:`table_row` of several tables, the state placed once."""
         index, place = self._canonical(state)
-        p, r = self.n_agents, self.n_partitions
-        columns = np.concatenate([(place[:, None] * r + np.arange(r)).reshape(-1),
-                                  p * r + place, [self.noop]])
+        columns = self._columns(place)
         return [np.asarray(table[index])[columns] for table in tables]
+
+    def _columns(self, place: tuple[int, ...]) -> NDArray[np.int64]:
+        """Return the lumped table's column of each team action, agents placed (cached)."""
+        columns = self._columns_of.get(place)
+        if columns is None:
+            p, r, at = self.n_agents, self.n_partitions, np.array(place)
+            columns = np.concatenate([(at[:, None] * r + np.arange(r)).reshape(-1),
+                                      p * r + at, [self.noop]])
+            columns.flags.writeable = False
+            self._columns_of[place] = columns
+        return columns
 
     # Rewards and backups
 
