@@ -112,23 +112,40 @@ def test_the_miss_rate_is_the_classifiers_measured_one() -> None:
         GoalBelief(SOLO, 1.0)
 
 
-@pytest.mark.parametrize('building', [load_building(), ELL, LINE], ids=['paper', 'ell', 'line'])
-def test_the_plan_on_a_belief_is_the_models_backup_with_those_masses(building) -> None:
+def solved(building):  # type: ignore[no-untyped-def]
+    """Return the live model, its solved Q and V, and W = R + gamma V."""
     mdp = team_leader_mdp(building)
     solution = value_iteration(mdp, DEFAULT_GAMMA, 1e-6)
     assert solution.q is not None
     values = solution.q.max(axis=1)
-    next_values = mdp.state_rewards() + DEFAULT_GAMMA * values
+    return mdp, solution.q, values, mdp.state_rewards() + DEFAULT_GAMMA * values
+
+
+def with_priors(mdp, mass) -> TeamLeaderMDP:  # type: ignore[no-untyped-def]
+    """Return the model with ``mass`` as its goal priors (what a belief plans on)."""
+    return TeamLeaderMDP(mdp.n_agents, mdp.n_partitions, mdp.n_goals, dataclasses.replace(
+        mdp.params, goal_partition_priors=tuple(tuple(row) for row in mass)))
+
+
+def transition_stderr(mdp, state, stderr):  # type: ignore[no-untyped-def]
+    """Return sqrt(sum T^2 se^2) per action from the reference transition (slow)."""
+    return np.sqrt([sum(prob ** 2 * stderr[mdp.encode(nxt)] ** 2
+                        for nxt, prob in mdp.transition(state, action))
+                    for action in range(mdp.n_actions)])
+
+
+@pytest.mark.parametrize('building', [load_building(), ELL, LINE], ids=['paper', 'ell', 'line'])
+def test_the_plan_on_a_belief_is_the_models_backup_with_those_masses(building) -> None:
+    mdp, q, values, next_values = solved(building)
     rng = np.random.default_rng(1)
     states = rng.integers(0, mdp.n_states, 60)
     # The prior's masses: the solved Q itself.
     for s in states[:20]:
         row, _ = mdp.belief_q(mdp.decode(int(s)), mdp.goal_mass, next_values)
-        assert np.allclose(row, solution.q[s], atol=1e-4)
+        assert np.allclose(row, q[s], atol=1e-4)
     # Other masses: the kernel's backup of a model whose priors are those masses.
     mass = rng.dirichlet(np.ones(building.n_partitions), building.n_goals)
-    other = TeamLeaderMDP(mdp.n_agents, mdp.n_partitions, mdp.n_goals, dataclasses.replace(
-        mdp.params, goal_partition_priors=tuple(tuple(row) for row in mass)))
+    other = with_priors(mdp, mass)
     backup = other.q_backup(values, DEFAULT_GAMMA).reshape(mdp.n_states, -1)
     for s in states:
         both = np.stack([next_values, next_values + 1], axis=1)
@@ -141,26 +158,19 @@ def test_the_plan_on_a_belief_is_the_models_backup_with_those_masses(building) -
 def test_one_states_basis_serves_every_belief() -> None:
     # The policy keeps a state's basis and reads it under each new belief: nothing in it
     # may depend on the masses.
-    mdp = team_leader_mdp(LINE)
-    solution = value_iteration(mdp, DEFAULT_GAMMA, 1e-6)
-    assert solution.q is not None
-    values = solution.q.max(axis=1)
-    next_values = mdp.state_rewards() + DEFAULT_GAMMA * values
+    mdp, _, values, next_values = solved(LINE)
     rng = np.random.default_rng(3)
     stderr = rng.random(mdp.n_states)
     states = [mdp.decode(int(s)) for s in rng.integers(0, mdp.n_states, 10)]
     bases = [mdp.belief_basis(state, next_values, stderr) for state in states]
     for mass in [mdp.goal_mass] + [rng.dirichlet(np.ones(3), 2) for _ in range(2)]:
-        other = TeamLeaderMDP(mdp.n_agents, mdp.n_partitions, mdp.n_goals, dataclasses.replace(
-            mdp.params, goal_partition_priors=tuple(tuple(row) for row in mass)))
+        other = with_priors(mdp, mass)
         backup = other.q_backup(values, DEFAULT_GAMMA).reshape(mdp.n_states, -1)
         for state, basis in zip(states, bases):
             row, se = mdp.belief_backup(basis, mass)
             assert np.allclose(row, backup[mdp.encode(state)], atol=1e-9)
-        assert se is not None and np.allclose(se, np.sqrt([  # the last state's (slow)
-            sum(prob ** 2 * stderr[other.encode(nxt)] ** 2
-                for nxt, prob in other.transition(state, action))
-            for action in range(mdp.n_actions)]))
+        assert se is not None and np.allclose(  # the last state's (slow)
+            se, transition_stderr(other, state, stderr))
 
 
 def test_the_plans_standard_errors_carry_the_tables() -> None:
@@ -171,12 +181,7 @@ def test_the_plans_standard_errors_carry_the_tables() -> None:
     state = mdp.initial_state()
     _, se = mdp.belief_q(state, mass, np.zeros(mdp.n_states), stderr)
     assert se is not None
-    other = TeamLeaderMDP(1, 2, 1, dataclasses.replace(mdp.params, goal_partition_priors=((
-        0.1, 0.9),)))
-    for action in range(mdp.n_actions):
-        expected = np.sqrt(sum(prob ** 2 * stderr[other.encode(nxt)] ** 2
-                               for nxt, prob in other.transition(state, action)))
-        assert se[action] == pytest.approx(expected)
+    assert se == pytest.approx(transition_stderr(with_priors(mdp, mass), state, stderr))
 
 
 def searched_partition_one(policy: LeaderPolicy) -> tuple[Team, list]:  # type: ignore[type-arg]
