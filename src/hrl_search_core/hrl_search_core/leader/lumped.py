@@ -43,7 +43,6 @@ from numpy.typing import NDArray
 
 if TYPE_CHECKING:
     from hrl_search_core.leader.model import LeaderModel
-    from hrl_search_core.leader_extension import BeliefBasis
 
 _UNKNOWN = BlockStatus.UNKNOWN.value
 
@@ -493,13 +492,17 @@ class LumpedLeaderMDP:
         return self.belief_backup(self.belief_basis(state, next_values, next_stderr), mass)
 
     def belief_basis(self, state: LeaderState, next_values: NDArray[np.float64],
-                     next_stderr: NDArray[np.float64] | None = None) -> BeliefBasis:
-        """Return ``TeamLeaderModel.belief_basis`` over lumped values (:meth:`belief_q`)."""
-        basis: BeliefBasis = self.model.belief_basis(  # type: ignore[attr-defined]
-            state, next_values, next_stderr, table_rows=self.successor_rows)
-        return basis
+                     next_stderr: NDArray[np.float64] | None = None) -> Any:
+        """
+        Return ``TeamLeaderModel.belief_basis`` over lumped values (:meth:`belief_q`).
 
-    def belief_backup(self, basis: BeliefBasis, mass: NDArray[np.float64]
+        A ``leader_extension.BeliefBasis``, typed ``Any`` here: the leader package does not
+        import the live team's extension, which imports it.
+        """
+        return self.model.belief_basis(  # type: ignore[attr-defined]
+            state, next_values, next_stderr, table_rows=self.successor_rows)
+
+    def belief_backup(self, basis: Any, mass: NDArray[np.float64]
                       ) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
         """Return ``TeamLeaderModel.belief_backup`` (:meth:`belief_q`)."""
         planned: tuple[NDArray[np.float64], NDArray[np.float64] | None] = (
