@@ -127,8 +127,8 @@ class TeamLeaderParams(LeaderParams):
 
 
 SuccessorRows = Callable[[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64],
-                          NDArray[np.int64]], NDArray[np.int64]]
-"""(post-action digits, A' outcomes, B' outcomes, G' outcomes) -> table rows (belief_q)."""
+                          NDArray[np.int64], NDArray[np.int64]], NDArray[np.int64]]
+"""(C and Sb after each action, A', B', G' outcomes) -> table rows (belief_basis)."""
 
 
 @dataclass(frozen=True)
@@ -305,10 +305,10 @@ class TeamLeaderModel(LeaderModel):
 
         :param next_values: as :meth:`belief_q`.
         :param next_stderr: as :meth:`belief_q`.
-        :param table_rows: the rows of ``next_values`` the successors are, from the
-            post-action digits (n_digits, A) and the outcomes of A', B', G' (digits,
-            outcomes), shape (A, B' outcomes, A' outcomes, G' outcomes): a lumped
-            table's (robots alike); None: their state indices (of :attr:`shape`).
+        :param table_rows: the rows of ``next_values`` the successors are, from C and Sb
+            after each action (p, A) and the outcomes of A', B', G' (digits, outcomes),
+            shape (A, B' outcomes, A' outcomes, G' outcomes): a lumped table's (robots
+            alike); None: their state indices (of :attr:`shape`).
         """
         r, prm = self.n_partitions, self.params
         now = np.array(self.state_digits(state))
@@ -319,9 +319,9 @@ class TeamLeaderModel(LeaderModel):
         a_now, g_now = now[self.a_axes], now[self.g_axes]
         active = a_now[:, np.newaxis] * sb
         # The varying digits from the state's own tuples (digit order; plain ints, fast).
-        b_var = tuple(j for j, b in enumerate(state.partition_status)
-                      if b == BlockStatus.UNKNOWN.value)
-        a_var = tuple(i for i, a in enumerate(state.working) if a == 1 or prm.p_recover > 0.0)
+        unknown, recovers = BlockStatus.UNKNOWN.value, prm.p_recover > 0.0
+        b_var = tuple(j for j, b in enumerate(state.partition_status) if b == unknown)
+        a_var = tuple(i for i, a in enumerate(state.working) if a == 1 or recovers)
         g_var = tuple(k for k, g in enumerate(state.goals) if g == 0)
         # Outcomes of B', A', G' (columns), the digits they set and their shift of s'.
         b_strides, a_strides, g_strides = self._group_strides
@@ -331,14 +331,15 @@ class TeamLeaderModel(LeaderModel):
         n_actions, n_b, n_a, n_g = self.n_actions, b_next.shape[1], a_next.shape[1], len(g_shift)
         # B' then A' given B', per action; a digit that cannot change has probability 1 of
         # its value (known status, failed agent).
-        n_j = (active[np.newaxis] * (c[np.newaxis] == np.arange(r)[:, np.newaxis, np.newaxis])
-               ).sum(axis=1)
-        found = 1.0 - (1.0 - prm.p_discover) ** n_j[list(b_var)]
+        in_j = c[:, np.newaxis, :] == self._partitions  # agent i in j after a, (p, r, A)
         p_b = np.ones((n_actions, n_b))
-        for row, j in enumerate(b_var):
-            factor = np.stack([1.0 - found[row], found[row] * prm.p_friendly,
-                               found[row] * (1.0 - prm.p_friendly)], axis=-1)
-            p_b *= factor[:, b_next[j]]
+        if b_var:
+            n_j = (active[:, np.newaxis, :] * in_j).sum(axis=0)
+            found = 1.0 - (1.0 - prm.p_discover) ** n_j[list(b_var)]
+            for row, j in enumerate(b_var):
+                factor = np.stack([1.0 - found[row], found[row] * prm.p_friendly,
+                                   found[row] * (1.0 - prm.p_friendly)], axis=-1)
+                p_b *= factor[:, b_next[j]]
         fail = np.where(sb[..., np.newaxis] == 1, self._p_fail_by_status[b_next[c]],
                         prm.p_fail_standby)
         alive = np.where(a_now[:, np.newaxis, np.newaxis] == 1, 1.0 - fail, prm.p_recover)
@@ -349,7 +350,7 @@ class TeamLeaderModel(LeaderModel):
             shift = (b_shift[:, np.newaxis, np.newaxis] + a_shift[:, np.newaxis] + g_shift)
             index = (strides @ post)[:, np.newaxis] + shift.reshape(1, -1)
         else:
-            index = table_rows(post, a_next, b_next, g_next).reshape(n_actions, -1)
+            index = table_rows(c, sb, a_next, b_next, g_next).reshape(n_actions, -1)
         ahead = next_values[index].reshape(n_actions, n_b * n_a, -1)
         values = (weight @ ahead).reshape((n_actions, n_g) + next_values.shape[1:])
         variance = None
@@ -360,8 +361,8 @@ class TeamLeaderModel(LeaderModel):
         if prm.lambda_goal_cover > 0.0 and self.n_goals:
             # The cover term's n(s') depends on A' and G' only: the prior's (in the table's
             # R) is taken out here, the belief's put in by belief_backup.
-            reach = (p_b[..., np.newaxis] * p_a).sum(axis=1)
-            searcher = sb[:, np.newaxis, :] * (c[:, np.newaxis, :] == np.arange(r)[:, np.newaxis])
+            reach = weight.reshape(n_actions, n_b, n_a).sum(axis=1)
+            searcher = sb[:, np.newaxis, :] * in_j
             uncovered = 1.0 - (searcher[..., np.newaxis] * a_next[:, np.newaxis, np.newaxis, :]
                                ).max(axis=0)
             uncovered = np.ascontiguousarray(uncovered.reshape(r, -1).T)
@@ -394,6 +395,11 @@ class TeamLeaderModel(LeaderModel):
         if basis.variance is None:
             return q_row, None
         return q_row, np.sqrt((p_g ** 2 * basis.variance).sum(axis=1))
+
+    @functools.cached_property
+    def _partitions(self) -> NDArray[np.int64]:
+        """Return the 0-based partitions as a column, shape (r, 1)."""
+        return np.arange(self.n_partitions)[:, np.newaxis]
 
     @functools.cached_property
     def _group_strides(self) -> tuple[tuple[int, ...], tuple[int, ...], tuple[int, ...]]:

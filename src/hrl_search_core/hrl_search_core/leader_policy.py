@@ -153,6 +153,8 @@ class LeaderPolicy:
         self._bases: dict[LeaderState, BeliefBasis] = {}
         """The belief backup's part of states read lately (new reports change the masses
         far more often than the state)."""
+        self._last_belief: tuple[LeaderState, NDArray[np.float64], Rows] | None = None
+        """The last decision's state, masses and rows on the belief."""
 
     def fresh(self) -> LeaderPolicy:
         """Return a policy on the same tables and settings that has given no order yet."""
@@ -280,24 +282,35 @@ class LeaderPolicy:
         if self.belief is not None:
             mass = self.belief.partition_masses(team)
             assert self._values is not None
-            next_values, next_stderr, prior_mass = self._values
-            if np.abs(mass - prior_mass).max(initial=0.0) > BELIEF_ATOL:
-                assert isinstance(self.mdp, TeamLeaderMDP | LumpedLeaderMDP)
-                basis = self._bases.get(state)
-                if basis is None:
-                    if len(self._bases) >= BASES_CACHED:
-                        self._bases.clear()
-                    basis = self.mdp.belief_basis(state, next_values, next_stderr)
-                    self._bases[state] = basis
-                planned, planned_stderr = self.mdp.belief_backup(basis, mass)
-                rows = (planned[:, 0], planned_stderr,
-                        None if self.reference is None else planned[:, 1])
-                on_belief = True
+            if np.abs(mass - self._values[2]).max(initial=0.0) > BELIEF_ATOL:
+                rows, on_belief = self._belief_rows(state, mass), True
         if self.transit is not None:
             rows = self._on_the_way(team, state, rows, at_state, possible)
         q_row, q_stderr, reference = rows
         assert q_row is not None
         return q_row, q_stderr, reference, on_belief
+
+    def _belief_rows(self, state: LeaderState, mass: NDArray[np.float64]) -> Rows:
+        """Return the rows of the backup under ``mass`` at ``state`` (module docstring)."""
+        last = self._last_belief
+        if last is not None and last[0] == state and np.array_equal(last[1], mass):
+            return last[2]  # most decisions come between reports: the same state and masses
+        assert self._values is not None
+        assert isinstance(self.mdp, TeamLeaderMDP | LumpedLeaderMDP)
+        next_values, next_stderr, _ = self._values
+        basis = self._bases.get(state)
+        if basis is None:
+            if len(self._bases) >= BASES_CACHED:
+                self._bases.clear()
+            basis = self.mdp.belief_basis(state, next_values, next_stderr)
+            self._bases[state] = basis
+        planned, planned_stderr = self.mdp.belief_backup(basis, mass)
+        for table in (planned, planned_stderr):
+            if table is not None:
+                table.flags.writeable = False  # kept for the next decision
+        rows = (planned[:, 0], planned_stderr, None if self.reference is None else planned[:, 1])
+        self._last_belief = (state, mass, rows)
+        return rows
 
     def _on_the_way(self, team: Team, state: LeaderState, rows: Rows, at_state: Rows,
                     possible: NDArray[np.bool_] | None) -> Rows:

@@ -201,6 +201,11 @@ def test_the_policy_reads_a_new_belief_in_a_state_it_has_read(tmp_path) -> None:
     team.block_report((1, 1), BlockStatus.FRIENDLY, 0.9, False)
     state = policy.state(team)
     first = policy.rows(team, state)
+    # The next decision in the same state under the same masses reads the same rows,
+    # kept and not written (no report came between).
+    again = policy.rows(team, state)
+    assert all(x is y for x, y in zip(first[:3], again[:3]))
+    assert not first[0].flags.writeable
     team.block_report((1, 2), BlockStatus.FRIENDLY, 0.9, False)  # the masses, not the state
     assert policy.state(team) == state
     second = policy.rows(team, state)

@@ -105,10 +105,8 @@ class AgentOrbits:
 
     def rank(self, sorted_types: NDArray[np.int64]) -> NDArray[np.int64]:
         """Return the number of each multiset, given its types sorted, shape (p, N)."""
-        total = np.zeros(sorted_types.shape[1:], dtype=np.int64)
-        for k in range(self.n_agents):
-            total += self._binom[sorted_types[k] + k, k + 1]
-        return total
+        k = np.arange(self.n_agents).reshape((-1,) + (1,) * (sorted_types.ndim - 1))
+        return np.asarray(self._binom[sorted_types + k, k + 1].sum(axis=0), dtype=np.int64)
 
     @staticmethod
     def type_of(c: NDArray[np.int64], sb: NDArray[np.int64],
@@ -150,6 +148,9 @@ class LumpedLeaderMDP:
         self.shape: tuple[int, ...] = (n_m,) + (3,) * r + (2,) * q
         """Radix of each digit of the lumped state index: m, then B, then G."""
         self._n_b, self._n_g = 3 ** r, 2 ** q
+        self._b_weights = 3 ** np.arange(r, dtype=np.int64)[::-1]
+        self._g_weights = 2 ** np.arange(q, dtype=np.int64)[::-1]
+        """Place value of each B and G digit in the lumped index below m (:meth:`_index`)."""
         c, sb, a = self.orbits.digits(np.arange(n_m))
         self._post = np.empty((n_m, model.n_actions), dtype=np.int64)
         """Multiset after each action, shape (multisets, A)."""
@@ -263,22 +264,18 @@ class LumpedLeaderMDP:
             index = index * 2 + digit
         return np.asarray(index, dtype=np.int64)
 
-    def successor_rows(self, post: NDArray[np.int64], a_next: NDArray[np.int64],
-                       b_next: NDArray[np.int64], g_next: NDArray[np.int64]
-                       ) -> NDArray[np.int64]:
+    def successor_rows(self, c: NDArray[np.int64], sb: NDArray[np.int64],
+                       a_next: NDArray[np.int64], b_next: NDArray[np.int64],
+                       g_next: NDArray[np.int64]) -> NDArray[np.int64]:
         """
-        Return the lumped rows of one state's successors (``belief_q``'s ``table_rows``).
+        Return the lumped rows of one state's successors (``belief_basis``'s ``table_rows``).
 
-        :param post: the post-action digits of the model's encoding, shape (n_digits, A).
+        :param c: C digits after each action (0-based partitions), shape (p, A); ``sb`` alike.
         :param a_next: A' per outcome, shape (p, Na); ``b_next`` (r, Nb), ``g_next`` (q, Ng).
         :return: shape (A, Nb, Na, Ng).
         """
-        model = self.model
-        m = self._multiset(post[model.c_axes][:, :, None], post[model.sb_axes][:, :, None],
-                           a_next[:, None, :])
-        none = np.zeros((0, 1), dtype=np.int64)
-        b = self._index(np.zeros(b_next.shape[1], dtype=np.int64), b_next, none)
-        g = self._index(np.zeros(g_next.shape[1], dtype=np.int64), none, g_next)
+        m = self._multiset(c[:, :, None], sb[:, :, None], a_next[:, None, :])
+        b, g = self._b_weights @ b_next, self._g_weights @ g_next
         return ((m[:, None, :, None] * self._n_b + b[None, :, None, None]) * self._n_g
                 + g[None, None, None, :])
 
