@@ -175,6 +175,28 @@ def test_a_mixed_team_takes_its_leader_from_one_policy_and_members_from_another(
     assert result.survivors_found == 1 and result.events == again.events
 
 
+def test_the_learning_members_explore_with_the_epsilon_given() -> None:
+    pair = parse_building(PAIR, 'pair.yaml')
+    tables = Tables(pair, None)
+    robot, rng = pair.robots[0], np.random.default_rng(0)
+    for epsilon in (0.0, 0.3):
+        member = prepare('greedy/proposed', tables, member_epsilon=epsilon).make_member(robot, rng)
+        assert member.learner is not None and member.learner.epsilon == epsilon
+    planned = prepare('greedy/mdp', tables, member_epsilon=0.3).make_member(robot, rng)
+    assert planned.learner is not None and planned.learner.epsilon == 0.0, (
+        'the planned members do not explore')
+    # Every move the table's, or every move a draw: other missions, each fixed by its seed.
+
+    def events(epsilon: float) -> list[object]:
+        policy = prepare('greedy/proposed', tables, member_epsilon=epsilon)
+        return [run_mission(pair, seed, policy, perfect_sensor(), MissionConfig()).events
+                for seed in range(3)]
+    assert events(0.0) != events(1.0)
+    assert events(0.0) == events(0.0)
+    with pytest.raises(ValueError, match='member_epsilon'):
+        prepare('proposed', tables, member_epsilon=1.5)
+
+
 def test_each_part_of_a_mixed_team_reads_only_its_own_tables() -> None:
     # crowd.yaml: six robots, too many for the leader MDP even with robots alike; its
     # member model is small. The frontier leader reads no leader table, so it leads the

@@ -2,6 +2,7 @@
 The mission benchmark: team policies on many headless missions, paired by seed.
 
     scripts/bench.sh mission [--missions N] [--building FILE] [--policy NAME ...] [--draw]
+                              [--member-epsilon E]
 
 A NAME is a team policy (``random``, ``greedy``, ``mdp``, ``q_learning``, ``proposed``) or
 ``LEADER/MEMBERS``, one policy's leader with another's members (``proposed/greedy``), to
@@ -37,7 +38,7 @@ from hrl_search_core.mission.runner import (
     bin_us, LATENCY_BINS, MissionConfig, MissionResult, run_mission)
 from hrl_search_core.mission.sensor_model import SensorModel
 from hrl_search_core.mission.team_policies import (
-    MIXED, POLICIES, prepare, split_policy, Tables, TeamPolicy)
+    MEMBER_EPSILON, MIXED, POLICIES, prepare, split_policy, Tables, TeamPolicy)
 from hrl_search_core.policy_cache import default_cache_dir
 import numpy as np
 
@@ -133,8 +134,13 @@ def _run_chunk(task: tuple[str, list[int]]) -> tuple[str, list[MissionResult]]:
 
 
 def run(building: Building, names: list[str], seeds: range, config: MissionConfig,
-        jobs: int, cache_dir: Path | None) -> dict[str, dict[str, object]]:
-    """Prepare every policy, run its missions on ``jobs`` processes, return the figures."""
+        jobs: int, cache_dir: Path | None, member_epsilon: float = MEMBER_EPSILON
+        ) -> dict[str, dict[str, object]]:
+    """
+    Prepare every policy, run its missions on ``jobs`` processes, return the figures.
+
+    :param member_epsilon: the learning members' exploration (``team_policies.prepare``).
+    """
     global _JOB
     tables = Tables(building, cache_dir)
     prepare_s: dict[str, float] = {}
@@ -142,7 +148,7 @@ def run(building: Building, names: list[str], seeds: range, config: MissionConfi
     for name in names:
         start = time.perf_counter()
         try:
-            _PREPARED[name] = prepare(name, tables)
+            _PREPARED[name] = prepare(name, tables, member_epsilon=member_epsilon)
         except ModelTooLarge as error:
             why = str(error)
             if isinstance(error, LeaderModelTooLarge):
@@ -225,24 +231,32 @@ def main(args: list[str] | None = None) -> int:
                         help='worker processes (default 2)')
     parser.add_argument('--time-limit', type=float, default=600.0, metavar='S',
                         help='give a mission up after S sim seconds (default 600)')
+    parser.add_argument('--member-epsilon', type=float, default=MEMBER_EPSILON, metavar='E',
+                        help='exploration of the learning members (q_learning, proposed) '
+                             f"per move (default {MEMBER_EPSILON}, the member node's "
+                             'epsilon); 0 keeps their online updates without exploring')
     parser.add_argument('--cache-dir', default='', metavar='DIR',
                         help='policy cache (default: $XDG_CACHE_HOME/hrl_search)')
     options = parser.parse_args(sys.argv[1:] if args is None else args)
     if options.missions < 1 or options.jobs < 1:
         parser.error('--missions and --jobs must be at least 1')
+    if not 0.0 <= options.member_epsilon <= 1.0:
+        parser.error(f'--member-epsilon must be in [0, 1], got {options.member_epsilon}')
     building = load_building(options.building or None)
     names = options.policy or list(POLICIES)
     seeds = range(options.first_seed, options.first_seed + options.missions)
     config = MissionConfig(time_limit_s=options.time_limit, draw_truth=options.draw)
     start = time.perf_counter()
     figures = run(building, names, seeds, config, options.jobs,
-                  Path(options.cache_dir) if options.cache_dir else default_cache_dir())
+                  Path(options.cache_dir) if options.cache_dir else default_cache_dir(),
+                  options.member_epsilon)
     print(table(figures))
     print(json.dumps({
         'bench': 'mission', 'building': building.name, 'missions': options.missions,
         'seeds': [seeds.start, seeds.stop - 1],
         'truth': 'drawn per seed' if options.draw else 'building file',
-        'time_limit_s': options.time_limit, 'jobs': options.jobs,
+        'time_limit_s': options.time_limit, 'member_epsilon': options.member_epsilon,
+        'jobs': options.jobs,
         'wall_s': round(time.perf_counter() - start, 1), 'policies': figures}))
     return 0
 

@@ -72,3 +72,20 @@ def test_the_bench_runs_a_mixed_team_beside_the_policies_and_refuses_a_bad_name(
     with pytest.raises(SystemExit) as stop:
         mission_bench.main([*common, '--policy', 'mdp/best'])
     assert stop.value.code == 2 and 'LEADER/MEMBERS' in capsys.readouterr().err
+
+
+def test_the_bench_sets_the_learning_members_exploration_and_reports_it(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    common = ['--missions', '3', '--jobs', '1', '--cache-dir', str(tmp_path),
+              '--building', str(BUILDINGS / 'solo.yaml'), '--policy', 'greedy/proposed']
+    figures = {}
+    for epsilon in ('0', '1'):
+        assert mission_bench.main([*common, '--member-epsilon', epsilon]) == 0
+        line = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+        assert line['member_epsilon'] == float(epsilon)
+        figures[epsilon] = line['policies']['greedy/proposed']
+    assert figures['0']['energy_used_mean'] != figures['1']['energy_used_mean'], (
+        'a member that explores every move drives another way')
+    with pytest.raises(SystemExit) as stop:
+        mission_bench.main([*common, '--member-epsilon', '-0.1'])
+    assert stop.value.code == 2 and '--member-epsilon' in capsys.readouterr().err

@@ -24,7 +24,8 @@ A :class:`TeamPolicy` makes, per mission, one leader (anything with the
 - ``q_learning``: eq. (7) everywhere: the leader's Q trained with eq. (7) on the leader
   MDP from its solution (the live ``q_learning`` leader's settings with the rule
   changed), members learning online with eq. (7) from the member MDP's Q, exploring
-  with the live epsilon.
+  with the live epsilon (``prepare``'s ``member_epsilon``, the bench's
+  ``--member-epsilon``, sets another for both learned teams).
 - ``proposed``: eq. (8): the live default (``q_learning`` leader, trained with eq. (8),
   giving no order whose learned advantage is within its training's measured noise,
   ``leader_policy``; members learning online with eq. (8)).
@@ -333,7 +334,8 @@ def split_policy(name: str) -> tuple[str, str]:
 
 
 def prepare(name: str, tables: Tables, knowledge_ttl_s: float = DEFAULT_KNOWLEDGE_TTL_S,
-            stay_period_s: float = DEFAULT_STAY_PERIOD_S) -> TeamPolicy:
+            stay_period_s: float = DEFAULT_STAY_PERIOD_S,
+            member_epsilon: float = MEMBER_EPSILON) -> TeamPolicy:
     """
     Solve or load what a team policy needs; return its mission factories.
 
@@ -347,17 +349,22 @@ def prepare(name: str, tables: Tables, knowledge_ttl_s: float = DEFAULT_KNOWLEDG
     :param knowledge_ttl_s: members' block knowledge lifetime [s, sim time].
     :param stay_period_s: how long a member's Stay lasts [s, sim time] (member.yaml
         ``stay_period``).
-    :raises ValueError: for an unknown name.
+    :param member_epsilon: the learning members' exploration (``q_learning``,
+        ``proposed``; member.yaml ``epsilon``); the planned and baseline members do not
+        explore. 0 keeps the online updates and takes the table's move every step.
+    :raises ValueError: for an unknown name, or ``member_epsilon`` outside [0, 1].
     :raises LeaderModelTooLarge: for a leader with tables (``mdp``, ``q_learning``,
         ``proposed``) of a team too large for the leader MDP even lumped.
     :raises MemberModelTooLarge: for members with tables (``mdp``, ``q_learning``,
         ``proposed``) on a building whose partitions are too large.
     """
     leader, members = split_policy(name)
+    if not 0.0 <= member_epsilon <= 1.0:
+        raise ValueError(f'member_epsilon must be in [0, 1], got {member_epsilon!r}')
     start = time.perf_counter()
     tables.check_sizes(leader not in BASELINES, members not in BASELINES)
     make_leader = _leader_part(leader, tables)
-    make_member = _member_part(members, tables, knowledge_ttl_s, stay_period_s)
+    make_member = _member_part(members, tables, knowledge_ttl_s, stay_period_s, member_epsilon)
     return TeamPolicy(name, make_leader, make_member, time.perf_counter() - start)
 
 
@@ -390,7 +397,7 @@ def _leader_part(name: str, tables: Tables) -> MakeLeader:
 
 
 def _member_part(name: str, tables: Tables, knowledge_ttl_s: float,
-                 stay_period_s: float) -> MakeMember:
+                 stay_period_s: float, epsilon: float) -> MakeMember:
     """Return the member factory of policy ``name`` (:func:`prepare`)."""
     mdp = tables.member_mdp
     kind = {'random': RandomMember, 'greedy': GreedyMember}.get(name, MemberAgent)
@@ -404,8 +411,7 @@ def _member_part(name: str, tables: Tables, knowledge_ttl_s: float,
         q, values = tables.member()
         rule = 'eq7' if name == 'q_learning' else 'eq8'
         config = LearnerConfig(alpha=MEMBER_ALPHA, gamma=DEFAULT_GAMMA, rule=rule,
-                               epsilon=EpsilonSchedule(start=0.0, decay_steps=0,
-                                                       end=MEMBER_EPSILON))
+                               epsilon=EpsilonSchedule(start=0.0, decay_steps=0, end=epsilon))
 
         def learner() -> FrozenLearner | OverlayLearner:
             return OverlayLearner(q, config, values if rule == 'eq8' else None)
