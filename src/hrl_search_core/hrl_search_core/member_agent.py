@@ -69,6 +69,16 @@ Goals and orders: a survivor achieves one goal per block however often it is see
 in its assigned partition chooses among the moves that keep it there (reward
 (6)'s r2 pays for leaving a partition a companion shares; the leader's order overrules
 it, ``docs/team.md``).
+
+Destruction (our reading; :meth:`MemberAgent.destroyed`): the member MDP's fault (``f``,
+Fig. 4) comes from the status of the block a move leads to, and is absorbing. A robot the
+fire destroys is that fault at its worst, and the news of it is the last the member gets:
+it makes no more steps, so no update of eq. (7) or (8) would ever carry it. The last action
+that left the robot in the block it was destroyed in (the move into it, or a later Stay)
+learns that outcome: the reward of its state with ``f = 1``, then that state's value.
+Why: without it only the robots that survive fire teach their tables, at the price r4 of
+one hazardous block, and a table kept over missions loses the model's fear of fire (yard,
+``docs/results.md``).
 """
 
 from __future__ import annotations
@@ -244,6 +254,9 @@ class MemberAgent:
         """Block (of the current partition) -> sim time its status was last observed [s]."""
         self._previous: tuple[int, int] | None = None
         """(state, action) of the last move, until the next frame gives its reward."""
+        self._entry: tuple[int, int] | None = None
+        """(state, action) of the last action that left the robot in its block (the move into
+        it, or a later Stay; None at the start): a destruction there is its outcome."""
         self._look = False
         """True from an arrival in another block until the frame that looks at it."""
         self.hazards: set[BlockId] = set()
@@ -329,6 +342,7 @@ class MemberAgent:
             raise KeyError(f'no block {block} in building {self.mdp.building.name!r}')
         if block == self.position:
             return False
+        self._entry = self._previous
         s = self.state
         if block[0] != s.partition:
             known = tuple(BlockStatus.HAZARDOUS if (block[0], b) in self.hazards
@@ -341,6 +355,21 @@ class MemberAgent:
         ended, self.target = self.target is not None, None
         self._look = self.shares_reports
         return ended
+
+    def destroyed(self) -> None:
+        """
+        Record the robot's destruction, once (module docstring: destruction).
+
+        The last action that left the robot in its block (the move into it, or a later
+        Stay) gets one more update: the reward of the state with ``f = 1``, that state
+        the next (its row, or V, for the value after). A move underway out of the block
+        learns nothing (it did not leave the robot there), nor does a robot that has not
+        acted in its start block. The agent makes no step after this.
+        """
+        entry, self._entry, self._previous = self._entry, None, None
+        faulted = self.observe(MemberObservation(fault=True))
+        if entry is not None and self.learner is not None:
+            self.learner.update(*entry, self.mdp.state_reward(self.state), faulted)
 
     # -- the step --------------------------------------------------------------------------
 
@@ -403,6 +432,8 @@ class MemberAgent:
         dest = self.mdp.building.move(block, move)
         self.target = dest if dest != block else None
         self._previous = (state, int(move) - 1)
+        if self.target is None:
+            self._entry = self._previous
         return StepOutcome(move, True, block)
 
     def choose_move(self) -> Move:

@@ -279,6 +279,41 @@ def test_a_robot_that_arrives_in_fire_does_not_stop_to_look(mdp: MemberMDP) -> N
     assert (1, 3) in agent.hazards and len(learner.updates) == 1
 
 
+def test_a_destroyed_robot_learns_the_fault_by_the_move_that_brought_it_there(
+        mdp: MemberMDP) -> None:
+    agent, learner = _agent(mdp, (1, 1), int(Move.BACK) - 1)
+    agent.order(1, standby=False)
+    agent.step(Frame(1, False, 0.9), 0.0)
+    into = agent.index, int(Move.BACK) - 1
+    agent.located((1, 3))
+    assert agent.step(Frame(2, False, 0.9), 8.0).move is Move.BACK, 'leaving the fire'
+    learned = len(learner.updates)
+    agent.destroyed()  # in 1.3, on the way out
+    assert agent.state.fault == 1 and agent.state.block == 3
+    assert learner.updates[learned:] == [
+        (*into, mdp.state_reward(agent.state), agent.index)], 'the move in, not the move out'
+    agent.destroyed()
+    assert len(learner.updates) == learned + 1, 'learned once'
+
+
+def test_a_destroyed_robot_learns_the_fault_by_its_last_stay(mdp: MemberMDP) -> None:
+    agent, learner = _agent(mdp, (1, 1), int(Move.STAY) - 1)
+    agent.order(1, standby=False)
+    agent.step(Frame(1, False, 0.9), 0.0)
+    agent.step(Frame(1, False, 0.9), 0.5)
+    stay = agent.index, int(Move.STAY) - 1
+    agent.destroyed()
+    assert learner.updates[-1] == (*stay, mdp.state_reward(agent.state), agent.index)
+    assert mdp.state_reward(agent.state) < mdp.state_reward(replace(agent.state, fault=0))
+
+
+def test_a_robot_destroyed_before_it_acts_learns_nothing(mdp: MemberMDP) -> None:
+    agent, learner = _agent(mdp, (1, 3), int(Move.RIGHT) - 1)
+    agent.step(Frame(2, False, 0.9), 0.0)  # waiting for its first order
+    agent.destroyed()
+    assert learner.updates == [] and agent.state.fault == 1
+
+
 def test_a_companions_report_is_heard_before_moving_on(mdp: MemberMDP) -> None:
     # member_2's case of the paper building: at 1.4 it would go Left into 1.3, which
     # member_1 has just seen burning.

@@ -12,6 +12,7 @@ from hrl_search_core.mission.runner import Mission, MissionConfig, run_mission
 from hrl_search_core.mission.sensor_model import CLASSES, SensorModel
 from hrl_search_core.mission.team_policies import (
     GreedyMember, OverlayLearner, prepare, split_policy, Tables)
+from hrl_search_core.vocabulary import Move
 from hrl_search_core.world_model import DynamicsParams
 import numpy as np
 import pytest
@@ -232,3 +233,39 @@ def test_a_member_steps_only_when_a_step_is_due(tiny: Building) -> None:
     assert result.events == [(0.5, 'order', 'member_1: partition 1 (rule-initial)'),
                              (9.0, 'found', '1.2 by member_1')]
     assert result.energy_used == pytest.approx(2 * 0.002 + 0.01), 'two Stays, one move'
+
+
+def test_a_destroyed_member_learns_it_and_a_kept_table_carries_it_to_the_next_mission(
+        tiny: Building) -> None:
+    fire = parse_building(TINY.replace('hazards: []', 'hazards: [[1, 2]]'), 'fire.yaml')
+    config = MissionConfig(dynamics=DynamicsParams(destroy_probability=1.0),
+                           time_limit_s=30.0)
+    tables = Tables(fire, None)
+    q, _ = tables.member()
+    fresh, kept = (prepare('greedy/proposed', tables, keep_tables=keep) for keep in (False, True))
+    assert not fresh.keeps_tables and kept.keeps_tables
+    mission = Mission(fire, 0, kept, perfect_sensor(), config)
+    agent = mission.agents['member_1']
+    while agent.target is None:
+        mission.advance()
+    # 1.0 s: the first move, Right into the burning 1.2; it arrives at 9.0 s and the
+    # world step of that tick destroys it, before any frame there: only destruction
+    # teaches that move its outcome (the fault state's reward and value).
+    assert (mission.now_s, agent.target) == (1.0, (1, 2))
+    moved, right = agent.index, int(Move.RIGHT) - 1
+    first = mission.run()
+    assert first.events[-1] == (9.0, 'destroyed', 'member_1')
+    assert agent.state.fault == 1 and isinstance(agent.learner, OverlayLearner)
+    assert agent.learner[moved][right] < q[moved][right] - 100.0
+    # A kept table starts the next mission where this one left it; after a death or two
+    # the robot no longer takes that move first. A fresh table repeats the first mission.
+    again = Mission(fire, 0, kept, perfect_sensor(), config)
+    assert again.agents['member_1'].learner is agent.learner
+    later = [again.run().events] + [run_mission(fire, 0, kept, perfect_sensor(), config).events
+                                    for _ in range(2)]
+    assert any(events != first.events for events in later)
+    fresh_runs = [run_mission(fire, 0, fresh, perfect_sensor(), config).events
+                  for _ in range(3)]
+    assert fresh_runs == [first.events] * 3
+    assert Mission(fire, 0, fresh, perfect_sensor(), config).agents[
+        'member_1'].learner[moved][right] == q[moved][right]

@@ -2,7 +2,7 @@
 The mission benchmark: team policies on many headless missions, paired by seed.
 
     scripts/bench.sh mission [--missions N] [--building FILE] [--policy NAME ...] [--draw]
-                              [--member-epsilon E]
+                              [--member-epsilon E] [--keep-tables]
 
 A NAME is a team policy (``random``, ``greedy``, ``mdp``, ``q_learning``, ``proposed``) or
 ``LEADER/MEMBERS``, one policy's leader with another's members (``proposed/greedy``), to
@@ -18,6 +18,13 @@ cannot be built for the building (its exact leader MDP is above
 "<why, and the way out>"}`` and the other policies run. A team too large for the leader
 MDP still runs its members' policy under the frontier leader, ``greedy/MEMBERS``, which
 reads no leader table: the refusal says so.
+
+With ``--keep-tables`` each robot of a learning team keeps its table from one mission to
+the next (``team_policies.prepare``'s ``keep_tables``: learning over missions, as the live
+team's cache keeps it, and ``scripts/bench.sh live --keep-tables``). Each policy's missions
+then run in seed order, one after another in one worker (the policies side by side), and
+each policy's figures add ``learning_curve``: the same figures for each tenth of its
+missions, in order (:func:`learning_curve`).
 """
 
 from __future__ import annotations
@@ -44,6 +51,8 @@ import numpy as np
 
 CHUNK = 25
 """Missions per worker task."""
+CURVE_PARTS = 10
+"""Parts of a policy's missions in its learning curve (``--keep-tables``)."""
 
 _PREPARED: dict[str, TeamPolicy] = {}
 """Prepared policies, set before the workers fork (they share the tables)."""
@@ -121,25 +130,56 @@ def summarise(results: list[MissionResult], prepare_s: float) -> dict[str, objec
     }
 
 
+def learning_curve(results: list[MissionResult], parts: int = CURVE_PARTS
+                   ) -> list[dict[str, object]]:
+    """
+    Return the figures of each of ``parts`` consecutive runs of missions (in seed order).
+
+    Each entry: ``seeds`` (first and last), ``missions``, ``all_found_rate`` with its
+    Wilson ``all_found_ci95``, ``robots_lost_mean`` with ``robots_lost_ci95``. Fewer
+    missions than parts give one entry per mission.
+    """
+    ordered = sorted(results, key=lambda r: r.seed)
+    bounds = np.linspace(0, len(ordered), min(parts, len(ordered)) + 1).round().astype(int)
+    curve: list[dict[str, object]] = []
+    for start, stop in zip(bounds[:-1], bounds[1:]):
+        part = ordered[start:stop]
+        found = sum(r.all_found for r in part)
+        low, high = wilson(found, len(part))
+        lost, half = _mean_ci([r.robots_lost for r in part])
+        curve.append({
+            'seeds': [part[0].seed, part[-1].seed], 'missions': len(part),
+            'all_found_rate': round(found / len(part), 4),
+            'all_found_ci95': [round(low, 4), round(high, 4)],
+            'robots_lost_mean': round(lost, 4),
+            'robots_lost_ci95': [round(lost - half, 4), round(lost + half, 4)]})
+    return curve
+
+
 def _run_chunk(task: tuple[str, list[int]]) -> tuple[str, list[MissionResult]]:
     name, seeds = task
     assert _JOB is not None
     building, sensor, config = _JOB
+    policy = _PREPARED[name]
     results = []
-    for seed in seeds:
-        result = run_mission(building, seed, _PREPARED[name], sensor, config)
+    for done, seed in enumerate(seeds, 1):
+        result = run_mission(building, seed, policy, sensor, config)
         result.events = []  # not needed here; keeps what the workers send back small
         results.append(result)
+        if policy.keeps_tables and done % (4 * CHUNK) == 0 and done < len(seeds):
+            print(f'{name}: {done}/{len(seeds)} missions', file=sys.stderr, flush=True)
     return name, results
 
 
 def run(building: Building, names: list[str], seeds: range, config: MissionConfig,
-        jobs: int, cache_dir: Path | None, member_epsilon: float = MEMBER_EPSILON
-        ) -> dict[str, dict[str, object]]:
+        jobs: int, cache_dir: Path | None, member_epsilon: float = MEMBER_EPSILON,
+        keep_tables: bool = False) -> dict[str, dict[str, object]]:
     """
     Prepare every policy, run its missions on ``jobs`` processes, return the figures.
 
     :param member_epsilon: the learning members' exploration (``team_policies.prepare``).
+    :param keep_tables: learning over missions (module docstring): each policy's missions
+        in seed order in one worker, and a ``learning_curve`` in its figures.
     """
     global _JOB
     tables = Tables(building, cache_dir)
@@ -148,7 +188,8 @@ def run(building: Building, names: list[str], seeds: range, config: MissionConfi
     for name in names:
         start = time.perf_counter()
         try:
-            _PREPARED[name] = prepare(name, tables, member_epsilon=member_epsilon)
+            _PREPARED[name] = prepare(name, tables, member_epsilon=member_epsilon,
+                                      keep_tables=keep_tables)
         except ModelTooLarge as error:
             why = str(error)
             if isinstance(error, LeaderModelTooLarge):
@@ -163,8 +204,9 @@ def run(building: Building, names: list[str], seeds: range, config: MissionConfi
         print(f'{name}: prepared in {prepare_s[name]:.1f} s', file=sys.stderr, flush=True)
     runnable = [name for name in names if name not in refused]
     _JOB = (building, SensorModel.load(), config)
-    tasks = [(name, list(seeds[i:i + CHUNK])) for name in runnable
-             for i in range(0, len(seeds), CHUNK)]
+    chunk = len(seeds) if keep_tables else CHUNK  # a kept table's missions run in order
+    tasks = [(name, list(seeds[i:i + chunk])) for name in runnable
+             for i in range(0, len(seeds), chunk)]
     done: dict[str, list[MissionResult]] = {name: [] for name in runnable}
     start = time.perf_counter()
     context = multiprocessing.get_context('fork')  # workers share the prepared tables
@@ -174,8 +216,16 @@ def run(building: Building, names: list[str], seeds: range, config: MissionConfi
             count = sum(map(len, done.values()))
             print(f'{count}/{len(seeds) * len(runnable)} missions '
                   f'({time.perf_counter() - start:.0f} s)', file=sys.stderr, flush=True)
-    return {name: refused[name] if name in refused else summarise(
-        sorted(done[name], key=lambda r: r.seed), prepare_s[name]) for name in names}
+    figures: dict[str, dict[str, object]] = {}
+    for name in names:
+        if name in refused:
+            figures[name] = refused[name]
+            continue
+        results = sorted(done[name], key=lambda r: r.seed)
+        figures[name] = summarise(results, prepare_s[name])
+        if keep_tables:
+            figures[name]['learning_curve'] = learning_curve(results)
+    return figures
 
 
 def table(figures: dict[str, dict[str, object]]) -> str:
@@ -235,6 +285,10 @@ def main(args: list[str] | None = None) -> int:
                         help='exploration of the learning members (q_learning, proposed) '
                              f"per move (default {MEMBER_EPSILON}, the member node's "
                              'epsilon); 0 keeps their online updates without exploring')
+    parser.add_argument('--keep-tables', action='store_true',
+                        help="keep each learning robot's table from one mission to the next "
+                             '(learning over missions, as the live cache); missions then run '
+                             'in seed order and each policy reports its learning curve')
     parser.add_argument('--cache-dir', default='', metavar='DIR',
                         help='policy cache (default: $XDG_CACHE_HOME/hrl_search)')
     options = parser.parse_args(sys.argv[1:] if args is None else args)
@@ -249,13 +303,14 @@ def main(args: list[str] | None = None) -> int:
     start = time.perf_counter()
     figures = run(building, names, seeds, config, options.jobs,
                   Path(options.cache_dir) if options.cache_dir else default_cache_dir(),
-                  options.member_epsilon)
+                  options.member_epsilon, options.keep_tables)
     print(table(figures))
     print(json.dumps({
         'bench': 'mission', 'building': building.name, 'missions': options.missions,
         'seeds': [seeds.start, seeds.stop - 1],
         'truth': 'drawn per seed' if options.draw else 'building file',
         'time_limit_s': options.time_limit, 'member_epsilon': options.member_epsilon,
+        'keep_tables': options.keep_tables,
         'jobs': options.jobs,
         'wall_s': round(time.perf_counter() - start, 1), 'policies': figures}))
     return 0

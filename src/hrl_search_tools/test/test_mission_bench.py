@@ -1,10 +1,10 @@
-"""The bench's policies: mixed teams by name; a team too large for a model is reported, not run."""
+"""The bench's policies: mixed teams, too large teams reported, tables kept over missions."""
 
 import json
 from pathlib import Path
 
 from hrl_search_core.building import load_building
-from hrl_search_core.mission.runner import MissionConfig
+from hrl_search_core.mission.runner import MissionConfig, MissionResult
 from hrl_search_tools import mission_bench, mission_run
 from hrl_search_tools.mission import Interrupts
 import pytest
@@ -89,3 +89,54 @@ def test_the_bench_sets_the_learning_members_exploration_and_reports_it(
     with pytest.raises(SystemExit) as stop:
         mission_bench.main([*common, '--member-epsilon', '-0.1'])
     assert stop.value.code == 2 and '--member-epsilon' in capsys.readouterr().err
+
+
+HOT = """
+name: hot
+grid: |
+  1.1 1.2 1.3
+  1.4 1.5 1.6
+hazards: [[1, 2]]
+survivors: [[1, 6]]
+robots:
+  - {name: member_1, start: [1, 1]}
+fire_spread_per_step: 0.0
+"""
+
+
+def test_with_kept_tables_the_learning_team_learns_over_missions_and_reports_its_curve(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    # One robot beside a fixed fire: the proposed member's first move from 1.1 is into it.
+    hot = tmp_path / 'hot.yaml'
+    hot.write_text(HOT)
+    common = ['--missions', '20', '--jobs', '2', '--cache-dir', str(tmp_path),
+              '--building', str(hot), '--policy', 'greedy/proposed', 'greedy']
+    runs = {}
+    for keep in ([], ['--keep-tables']):
+        assert mission_bench.main([*common, *keep]) == 0
+        line = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+        assert line['keep_tables'] is bool(keep)
+        runs[bool(keep)] = line['policies']
+    fresh, kept = runs[False], runs[True]
+    assert 'learning_curve' not in fresh['greedy/proposed']
+    curve = kept['greedy/proposed']['learning_curve']
+    assert [part['seeds'] for part in curve] == [[2 * k, 2 * k + 1] for k in range(10)]
+    assert sum(part['robots_lost_mean'] * part['missions'] for part in curve) == pytest.approx(
+        20 * kept['greedy/proposed']['robots_lost_mean'])
+    # A member destroyed in the fire teaches its kept table; a fresh table forgets it.
+    assert kept['greedy/proposed']['robots_lost_mean'] < fresh['greedy/proposed'][
+        'robots_lost_mean']
+    # The frontier members learn nothing: the same missions either way.
+    outcomes = ('all_found_rate', 'survivors_found_mean', 'time_to_all_s_median',
+                'robots_lost_mean', 'energy_used_mean', 'orders_by_source')
+    assert [kept['greedy'][k] for k in outcomes] == [fresh['greedy'][k] for k in outcomes]
+
+
+def test_a_learning_curve_splits_the_missions_in_seed_order() -> None:
+    results = [MissionResult('p', seed, 1, survivors_found=seed % 2, robots_lost=seed // 5)
+               for seed in (4, 0, 3, 1, 2, 5, 6)]
+    curve = mission_bench.learning_curve(results, parts=3)
+    assert [part['seeds'] for part in curve] == [[0, 1], [2, 4], [5, 6]]
+    assert [part['missions'] for part in curve] == [2, 3, 2]
+    assert [part['robots_lost_mean'] for part in curve] == [0.0, 0.0, 1.0]
+    assert [len(mission_bench.learning_curve(results[:n])) for n in (1, 7)] == [1, 7]

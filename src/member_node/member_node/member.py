@@ -86,7 +86,9 @@ class MemberNode(Node):
     pose reports another block (or ``move_timeout``); a Stay lasts ``stay_period``.
     A robot waits in its start block for the leader's first order; a robot on standby stays
     put and keeps its heartbeat; a robot told it is destroyed (``destroyed``, a
-    ``std_msgs/Bool``, true) falls silent; its battery's ``present`` flag is not read. It
+    ``std_msgs/Bool``, true) makes its table's last update (destruction, in
+    ``hrl_search_core.member_agent``) and falls silent; its battery's ``present`` flag is
+    not read. It
     hears its companions' block reports (``<robot>/block_status`` beside its namespace, at
     ``min_confidence`` or above): fire one robot saw, every robot avoids. Orders, team
     states, companions' reports and battery readings are used by their stamps
@@ -371,6 +373,7 @@ class MemberNode(Node):
     def _on_destroyed(self, message: Bool) -> None:
         if message.data and not self._destroyed:
             self._destroyed = True
+            self._agent.destroyed()  # the table learns it (saved with the rest)
             self.get_logger().error(f'{self._name} is destroyed: no more heartbeats or moves')
 
     def _on_assignment(self, message: Assignment) -> None:

@@ -12,7 +12,8 @@ graph's order within a tick is the executor's; this one is fixed):
 
 1. robots whose move has taken ``move_duration_s`` arrive (the world moves them);
 2. every ``world_step_period_s``: a world step (fire, destruction); a destroyed robot's
-   member learns it from its battery and falls silent (no frames, no heartbeats);
+   member learns it from its battery (``MemberAgent.destroyed``: the last update of its
+   table) and falls silent (no frames, no heartbeats);
 3. every ``frame_period_s``: each robot that sees (alive, not hung) and is not on its way
    gets a frame; its agent steps if a step is due (``MemberAgent.due``, as in the live
    member: a Stay lasts ``stay_period_s``, 0.3 s, so under the 0.5 s frames every frame
@@ -300,6 +301,7 @@ class Mission:
         for name in changed.destroyed:
             self.result.events.append((now, 'destroyed', name))
             self.silent.add(name)
+            self.agents[name].destroyed()
 
     def _frames(self, tick: int, now: float) -> None:
         world, result = self.world, self.result

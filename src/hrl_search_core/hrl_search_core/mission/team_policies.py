@@ -43,10 +43,13 @@ so ``greedy/proposed`` runs the proposed members on a team too large for the lea
 (the frontier leader reads none), and ``proposed/greedy`` a building too large for the
 member model.
 
-Members learn within a mission only: every mission starts from the same tables (a
-mission is a pure function of building, seed and policy); the online updates go to a
+Members learn within a mission only by default: every mission starts from the same tables
+(a mission is a pure function of building, seed and policy); the online updates go to a
 copy-on-write view of the shared table (:class:`OverlayLearner`), as the tables of the
-paper's building have millions of rows.
+paper's building have millions of rows. With ``prepare(..., keep_tables=True)`` each robot
+keeps its learner over the missions the policy makes, in the order they run (the live
+team's tables kept in its cache, ``scripts/bench.sh live --keep-tables``): a mission then
+depends on the ones before it.
 """
 
 from __future__ import annotations
@@ -120,6 +123,9 @@ class TeamPolicy:
     """Member agent of one robot of one mission, from its exploration stream."""
     prepare_s: float
     """Wall time spent preparing (solving, training, loading caches) [s]."""
+    keeps_tables: bool = False
+    """True when each robot's learner is kept from mission to mission (:func:`prepare`):
+    the missions must then run one after another, in order."""
 
 
 class FrozenLearner:
@@ -335,7 +341,7 @@ def split_policy(name: str) -> tuple[str, str]:
 
 def prepare(name: str, tables: Tables, knowledge_ttl_s: float = DEFAULT_KNOWLEDGE_TTL_S,
             stay_period_s: float = DEFAULT_STAY_PERIOD_S,
-            member_epsilon: float = MEMBER_EPSILON) -> TeamPolicy:
+            member_epsilon: float = MEMBER_EPSILON, keep_tables: bool = False) -> TeamPolicy:
     """
     Solve or load what a team policy needs; return its mission factories.
 
@@ -352,6 +358,10 @@ def prepare(name: str, tables: Tables, knowledge_ttl_s: float = DEFAULT_KNOWLEDG
     :param member_epsilon: the learning members' exploration (``q_learning``,
         ``proposed``; member.yaml ``epsilon``); the planned and baseline members do not
         explore. 0 keeps the online updates and takes the table's move every step.
+    :param keep_tables: each robot of a learning team (``q_learning``, ``proposed``)
+        keeps its learner from one mission the policy makes to the next, so later
+        missions start from the rows earlier ones wrote (learning over missions, as the
+        live team's cache); the others learn nothing, so it changes nothing for them.
     :raises ValueError: for an unknown name, or ``member_epsilon`` outside [0, 1].
     :raises LeaderModelTooLarge: for a leader with tables (``mdp``, ``q_learning``,
         ``proposed``) of a team too large for the leader MDP even lumped.
@@ -364,8 +374,9 @@ def prepare(name: str, tables: Tables, knowledge_ttl_s: float = DEFAULT_KNOWLEDG
     start = time.perf_counter()
     tables.check_sizes(leader not in BASELINES, members not in BASELINES)
     make_leader = _leader_part(leader, tables)
-    make_member = _member_part(members, tables, knowledge_ttl_s, stay_period_s, member_epsilon)
-    return TeamPolicy(name, make_leader, make_member, time.perf_counter() - start)
+    make_member = _member_part(members, tables, knowledge_ttl_s, stay_period_s, member_epsilon,
+                               keep_tables)
+    return TeamPolicy(name, make_leader, make_member, time.perf_counter() - start, keep_tables)
 
 
 def _leader_part(name: str, tables: Tables) -> MakeLeader:
@@ -397,7 +408,7 @@ def _leader_part(name: str, tables: Tables) -> MakeLeader:
 
 
 def _member_part(name: str, tables: Tables, knowledge_ttl_s: float,
-                 stay_period_s: float, epsilon: float) -> MakeMember:
+                 stay_period_s: float, epsilon: float, keep: bool) -> MakeMember:
     """Return the member factory of policy ``name`` (:func:`prepare`)."""
     mdp = tables.member_mdp
     kind = {'random': RandomMember, 'greedy': GreedyMember}.get(name, MemberAgent)
@@ -405,21 +416,27 @@ def _member_part(name: str, tables: Tables, knowledge_ttl_s: float,
         frozen = FrozenLearner(np.zeros((1, len(Move))) if kind is not MemberAgent
                                else tables.member()[0])
 
-        def learner() -> FrozenLearner | OverlayLearner:
+        def learner(robot: str) -> FrozenLearner | OverlayLearner:
             return frozen
     else:
         q, values = tables.member()
         rule = 'eq7' if name == 'q_learning' else 'eq8'
         config = LearnerConfig(alpha=MEMBER_ALPHA, gamma=DEFAULT_GAMMA, rule=rule,
                                epsilon=EpsilonSchedule(start=0.0, decay_steps=0, end=epsilon))
+        kept: dict[str, OverlayLearner] = {}  # robot -> its learner over missions (keep)
 
-        def learner() -> FrozenLearner | OverlayLearner:
-            return OverlayLearner(q, config, values if rule == 'eq8' else None)
+        def learner(robot: str) -> FrozenLearner | OverlayLearner:
+            if keep and robot in kept:
+                return kept[robot]
+            made = OverlayLearner(q, config, values if rule == 'eq8' else None)
+            if keep:
+                kept[robot] = made
+            return made
 
     def make_member(robot: Robot, rng: np.random.Generator) -> MemberAgent:
         # The baselines keep the paper's member knowledge (their own frames of the current
         # partition); the planned and learned teams remember and share fire (member_agent).
-        return kind(mdp, robot.start, learner(), HealthMonitor(HealthConfig()),
+        return kind(mdp, robot.start, learner(robot.name), HealthMonitor(HealthConfig()),
                     rng, knowledge_ttl_s=knowledge_ttl_s, stay_period_s=stay_period_s,
                     shares_reports=kind is MemberAgent)
     return make_member
