@@ -7,23 +7,28 @@ goal (the target block's centre in ``map``), and sends nothing more while no arr
 reported; a pose at the goal is the arrival, and the next frame is a step again. The sim
 reports each robot's pose in ``map`` at its block's centre, and a pose at the new block
 after an executed move; told to wait for its clock's subscribers, it holds sim time at 0
-until they are there.
+until they are there. A member told its robot is destroyed after a move teaches that move
+its fate and saves it with its table.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
 from pathlib import Path
+import subprocess
 import time
 
 from geometry_msgs.msg import Point, Pose, PoseStamped
 from harness import executable, Processes
-from hrl_search_core.building import load_building
+from hrl_search_core.building import BlockId, Building, load_building
 from hrl_search_core.map_frame import block_centre
+from hrl_search_core.qtable_io import load_qtable_delta, read_header
 from hrl_search_core.vocabulary import Move
 from hrl_search_msgs.msg import Assignment, Heartbeat, MoveCommand
 from hrl_search_sim.conversions import image_to_msg
 from hrl_search_sim.world import BurningBuildingWorld, WorldParams
+import numpy as np
+from numpy.typing import NDArray
 import pytest
 import rclpy
 from rclpy.context import Context
@@ -31,7 +36,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Image
-from std_msgs.msg import Header
+from std_msgs.msg import Bool, Header
 
 pytestmark = pytest.mark.system
 DEFAULT_QOS = 10
@@ -78,10 +83,10 @@ def pose_at(probe: Probe, xy: tuple[float, float]) -> PoseStamped:
     return PoseStamped(header=probe.header(), pose=Pose(position=Point(x=xy[0], y=xy[1])))
 
 
-def test_a_30_hz_camera_gives_one_move_per_block(
-        processes: Processes, tmp_path: Path) -> None:
+def start_member(processes: Processes, tmp_path: Path
+                 ) -> tuple[Building, BlockId, NDArray[np.uint8], subprocess.Popen[bytes]]:
+    """Start the paper building's member_1, not exploring; return what its camera shows."""
     building = load_building()
-    start = building.robot('member_1').start
     world = BurningBuildingWorld(building, WorldParams())
     try:
         rgb = world.render('member_1')  # what the robot's camera shows in its start block
@@ -90,6 +95,12 @@ def test_a_30_hz_camera_gives_one_move_per_block(
     member = processes.start('member', [
         executable('member_node', 'member'), '--ros-args', '-r', '__ns:=/member_1',
         '-p', f'qtable_dir:={tmp_path}', '-p', 'epsilon:=0.0'])
+    return building, building.robot('member_1').start, rgb, member
+
+
+def test_a_30_hz_camera_gives_one_move_per_block(
+        processes: Processes, tmp_path: Path) -> None:
+    building, start, rgb, member = start_member(processes, tmp_path)
     probe = Probe()
     try:
         node = probe.node
@@ -147,6 +158,48 @@ def test_a_30_hz_camera_gives_one_move_per_block(
         probe.close()
     assert processes.stop(member, timeout_s=60.0) == 0, processes.log(member)
     assert 'Traceback' not in processes.log(member)
+
+
+def test_a_destroyed_member_teaches_its_last_move_its_fate_and_saves_it(
+        processes: Processes, tmp_path: Path) -> None:
+    building, start, rgb, member = start_member(processes, tmp_path)
+    probe = Probe()
+    try:
+        node = probe.node
+        camera = node.create_publisher(Image, '/member_1/camera/image_raw', DEFAULT_QOS)
+        poses = node.create_publisher(PoseStamped, '/member_1/pose', DEFAULT_QOS)
+        orders = node.create_publisher(Assignment, '/member_1/assignment', DEFAULT_QOS)
+        destroyed = node.create_publisher(Bool, '/member_1/destroyed', DEFAULT_QOS)
+        moves: list[MoveCommand] = []
+        node.create_subscription(MoveCommand, '/member_1/cmd_move', moves.append, DEFAULT_QOS)
+        assert probe.wait_for(lambda: camera.get_subscription_count() > 0
+                              and destroyed.get_subscription_count() > 0
+                              and orders.get_subscription_count() > 0), processes.log(member)
+        orders.publish(Assignment(header=probe.header(), robot_name='member_1',
+                                  partition=start[0], mode=Assignment.MODE_ACTIVE))
+        probe.spin_for(1.0)  # the order is used by its stamp
+
+        deadline = time.monotonic() + DEADLINE_S
+        while not any(m.action != Move.STAY for m in moves):  # frames at its start block
+            assert time.monotonic() < deadline and member.poll() is None, processes.log(member)
+            poses.publish(pose_at(probe, block_centre(building, start)))
+            camera.publish(image_to_msg(rgb, probe.header().stamp, 'member_1/camera'))
+            probe.spin_for(0.1)
+        target = building.move(start, Move(next(m.action for m in moves if m.action != Move.STAY)))
+        # It arrives, and the fire destroys it before its first frame there.
+        poses.publish(pose_at(probe, block_centre(building, target)))
+        probe.spin_for(1.0)
+        destroyed.publish(Bool(data=True))
+        assert probe.wait_for(lambda: 'is destroyed' in processes.log(member), 30.0)
+    finally:
+        probe.close()
+    log = processes.log(member)
+    assert 'its last action in this block learns it (TD error -' in log, log
+    assert processes.stop(member, timeout_s=60.0) == 0, log
+    header = read_header(tmp_path / 'member_1.npz')
+    saved = load_qtable_delta(tmp_path / 'member_1.npz', 'member', header['base'],
+                              header['sizes'])
+    assert len(saved.rows) >= 1, 'the learnt row is saved with the table'
 
 
 def test_the_sim_reports_each_pose_in_map_at_its_block_centre(processes: Processes) -> None:

@@ -356,7 +356,7 @@ class MemberAgent:
         self._look = self.shares_reports
         return ended
 
-    def destroyed(self) -> None:
+    def destroyed(self) -> float | None:
         """
         Record the robot's destruction, once (module docstring: destruction).
 
@@ -365,11 +365,14 @@ class MemberAgent:
         the next (its row, or V, for the value after). A move underway out of the block
         learns nothing (it did not leave the robot there), nor does a robot that has not
         acted in its start block. The agent makes no step after this.
+
+        :return: the update's TD error, None when there was nothing to learn.
         """
         entry, self._entry, self._previous = self._entry, None, None
         faulted = self.observe(MemberObservation(fault=True))
-        if entry is not None and self.learner is not None:
-            self.learner.update(*entry, self.mdp.state_reward(self.state), faulted)
+        if entry is None or self.learner is None:
+            return None
+        return self.learner.update(*entry, self.mdp.state_reward(self.state), faulted)
 
     # -- the step --------------------------------------------------------------------------
 

@@ -288,12 +288,11 @@ def test_a_destroyed_robot_learns_the_fault_by_the_move_that_brought_it_there(
     agent.located((1, 3))
     assert agent.step(Frame(2, False, 0.9), 8.0).move is Move.BACK, 'leaving the fire'
     learned = len(learner.updates)
-    agent.destroyed()  # in 1.3, on the way out
+    assert agent.destroyed() is not None  # in 1.3, on the way out
     assert agent.state.fault == 1 and agent.state.block == 3
     assert learner.updates[learned:] == [
         (*into, mdp.state_reward(agent.state), agent.index)], 'the move in, not the move out'
-    agent.destroyed()
-    assert len(learner.updates) == learned + 1, 'learned once'
+    assert agent.destroyed() is None and len(learner.updates) == learned + 1, 'learned once'
 
 
 def test_a_destroyed_robot_learns_the_fault_by_its_last_stay(mdp: MemberMDP) -> None:
@@ -310,7 +309,7 @@ def test_a_destroyed_robot_learns_the_fault_by_its_last_stay(mdp: MemberMDP) -> 
 def test_a_robot_destroyed_before_it_acts_learns_nothing(mdp: MemberMDP) -> None:
     agent, learner = _agent(mdp, (1, 3), int(Move.RIGHT) - 1)
     agent.step(Frame(2, False, 0.9), 0.0)  # waiting for its first order
-    agent.destroyed()
+    assert agent.destroyed() is None
     assert learner.updates == [] and agent.state.fault == 1
 
 

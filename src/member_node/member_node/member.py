@@ -373,8 +373,11 @@ class MemberNode(Node):
     def _on_destroyed(self, message: Bool) -> None:
         if message.data and not self._destroyed:
             self._destroyed = True
-            self._agent.destroyed()  # the table learns it (saved with the rest)
-            self.get_logger().error(f'{self._name} is destroyed: no more heartbeats or moves')
+            td = self._agent.destroyed()  # the table learns it (saved with the rest)
+            learnt = ('nothing to learn: it had not acted in this block' if td is None else
+                      f'its last action in this block learns it (TD error {td:.1f})')
+            self.get_logger().error(
+                f'{self._name} is destroyed: no more heartbeats or moves; {learnt}')
 
     def _on_assignment(self, message: Assignment) -> None:
         sent = (message.sequence, time_to_seconds(message.header.stamp))
