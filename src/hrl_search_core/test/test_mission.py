@@ -198,6 +198,24 @@ def test_the_learning_members_explore_with_the_epsilon_given() -> None:
         prepare('proposed', tables, member_epsilon=1.5)
 
 
+def test_the_learning_members_learn_at_the_rate_given() -> None:
+    pair = parse_building(PAIR, 'pair.yaml')
+    tables = Tables(pair, None)
+    robot, rng = pair.robots[0], np.random.default_rng(0)
+    for rate in (0.1, 0.5):
+        member = prepare('greedy/proposed', tables, member_learning_rate=rate).make_member(
+            robot, rng)
+        assert isinstance(member.learner, OverlayLearner)
+        assert member.learner.config.alpha == rate and member.learner.config.rule == 'eq8'
+        s, s_next = member.index, member.index + 1
+        before = member.learner[s][0]
+        td = member.learner.update(s, 0, 100.0, s_next)
+        assert member.learner[s][0] == pytest.approx(before + rate * td)
+    for rate in (0.0, 1.5):
+        with pytest.raises(ValueError, match='member_learning_rate'):
+            prepare('proposed', tables, member_learning_rate=rate)
+
+
 def test_each_part_of_a_mixed_team_reads_only_its_own_tables() -> None:
     # crowd.yaml: six robots, too many for the leader MDP even with robots alike; its
     # member model is small. The frontier leader reads no leader table, so it leads the

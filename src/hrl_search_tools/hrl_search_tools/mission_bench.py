@@ -2,7 +2,7 @@
 The mission benchmark: team policies on many headless missions, paired by seed.
 
     scripts/bench.sh mission [--missions N] [--building FILE] [--policy NAME ...] [--draw]
-                              [--member-epsilon E] [--keep-tables]
+                              [--member-epsilon E] [--member-learning-rate A] [--keep-tables]
 
 A NAME is a team policy (``random``, ``greedy``, ``mdp``, ``q_learning``, ``proposed``) or
 ``LEADER/MEMBERS``, one policy's leader with another's members (``proposed/greedy``), to
@@ -45,7 +45,7 @@ from hrl_search_core.mission.runner import (
     bin_us, LATENCY_BINS, MissionConfig, MissionResult, run_mission)
 from hrl_search_core.mission.sensor_model import SensorModel
 from hrl_search_core.mission.team_policies import (
-    MEMBER_EPSILON, MIXED, POLICIES, prepare, split_policy, Tables, TeamPolicy)
+    MEMBER_ALPHA, MEMBER_EPSILON, MIXED, POLICIES, prepare, split_policy, Tables, TeamPolicy)
 from hrl_search_core.policy_cache import default_cache_dir
 import numpy as np
 
@@ -173,13 +173,15 @@ def _run_chunk(task: tuple[str, list[int]]) -> tuple[str, list[MissionResult]]:
 
 def run(building: Building, names: list[str], seeds: range, config: MissionConfig,
         jobs: int, cache_dir: Path | None, member_epsilon: float = MEMBER_EPSILON,
-        keep_tables: bool = False) -> dict[str, dict[str, object]]:
+        keep_tables: bool = False, member_learning_rate: float = MEMBER_ALPHA
+        ) -> dict[str, dict[str, object]]:
     """
     Prepare every policy, run its missions on ``jobs`` processes, return the figures.
 
     :param member_epsilon: the learning members' exploration (``team_policies.prepare``).
     :param keep_tables: learning over missions (module docstring): each policy's missions
         in seed order in one worker, and a ``learning_curve`` in its figures.
+    :param member_learning_rate: the learning members' alpha (``team_policies.prepare``).
     """
     global _JOB
     tables = Tables(building, cache_dir)
@@ -189,7 +191,8 @@ def run(building: Building, names: list[str], seeds: range, config: MissionConfi
         start = time.perf_counter()
         try:
             _PREPARED[name] = prepare(name, tables, member_epsilon=member_epsilon,
-                                      keep_tables=keep_tables)
+                                      keep_tables=keep_tables,
+                                      member_learning_rate=member_learning_rate)
         except ModelTooLarge as error:
             why = str(error)
             if isinstance(error, LeaderModelTooLarge):
@@ -285,6 +288,10 @@ def main(args: list[str] | None = None) -> int:
                         help='exploration of the learning members (q_learning, proposed) '
                              f"per move (default {MEMBER_EPSILON}, the member node's "
                              'epsilon); 0 keeps their online updates without exploring')
+    parser.add_argument('--member-learning-rate', type=float, default=MEMBER_ALPHA,
+                        metavar='A', help='learning rate (alpha) of the learning members '
+                                          f"(default {MEMBER_ALPHA}, the member node's "
+                                          'learning_rate)')
     parser.add_argument('--keep-tables', action='store_true',
                         help="keep each learning robot's table from one mission to the next "
                              '(learning over missions, as the live cache); missions then run '
@@ -296,6 +303,9 @@ def main(args: list[str] | None = None) -> int:
         parser.error('--missions and --jobs must be at least 1')
     if not 0.0 <= options.member_epsilon <= 1.0:
         parser.error(f'--member-epsilon must be in [0, 1], got {options.member_epsilon}')
+    if not 0.0 < options.member_learning_rate <= 1.0:
+        parser.error('--member-learning-rate must be in (0, 1], got '
+                     f'{options.member_learning_rate}')
     building = load_building(options.building or None)
     names = options.policy or list(POLICIES)
     seeds = range(options.first_seed, options.first_seed + options.missions)
@@ -303,13 +313,14 @@ def main(args: list[str] | None = None) -> int:
     start = time.perf_counter()
     figures = run(building, names, seeds, config, options.jobs,
                   Path(options.cache_dir) if options.cache_dir else default_cache_dir(),
-                  options.member_epsilon, options.keep_tables)
+                  options.member_epsilon, options.keep_tables, options.member_learning_rate)
     print(table(figures))
     print(json.dumps({
         'bench': 'mission', 'building': building.name, 'missions': options.missions,
         'seeds': [seeds.start, seeds.stop - 1],
         'truth': 'drawn per seed' if options.draw else 'building file',
         'time_limit_s': options.time_limit, 'member_epsilon': options.member_epsilon,
+        'member_learning_rate': options.member_learning_rate,
         'keep_tables': options.keep_tables,
         'jobs': options.jobs,
         'wall_s': round(time.perf_counter() - start, 1), 'policies': figures}))

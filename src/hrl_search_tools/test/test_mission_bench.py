@@ -5,8 +5,10 @@ from pathlib import Path
 
 from hrl_search_core.building import load_building
 from hrl_search_core.mission.runner import MissionConfig, MissionResult
+from hrl_search_core.mission.team_policies import OverlayLearner
 from hrl_search_tools import mission_bench, mission_run
 from hrl_search_tools.mission import Interrupts
+import numpy as np
 import pytest
 
 BUILDINGS = Path(__file__).parents[2] / 'hrl_search_core' / 'test' / 'buildings'
@@ -89,6 +91,26 @@ def test_the_bench_sets_the_learning_members_exploration_and_reports_it(
     with pytest.raises(SystemExit) as stop:
         mission_bench.main([*common, '--member-epsilon', '-0.1'])
     assert stop.value.code == 2 and '--member-epsilon' in capsys.readouterr().err
+
+
+def test_the_bench_sets_the_learning_members_learning_rate_and_reports_it(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    hot = tmp_path / 'hot.yaml'
+    hot.write_text(HOT)
+    common = ['--missions', '20', '--jobs', '1', '--cache-dir', str(tmp_path),
+              '--building', str(hot), '--policy', 'greedy/proposed', '--keep-tables']
+    robot = load_building(hot).robots[0]
+    for rate in ('0.1', '0.5'):
+        assert mission_bench.main([*common, '--member-learning-rate', rate]) == 0
+        line = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+        assert line['member_learning_rate'] == float(rate)
+        member = mission_bench._PREPARED['greedy/proposed'].make_member(
+            robot, np.random.default_rng(0))
+        assert isinstance(member.learner, OverlayLearner)
+        assert member.learner.config.alpha == float(rate), 'the rate reaches the members'
+    with pytest.raises(SystemExit) as stop:
+        mission_bench.main([*common, '--member-learning-rate', '0'])
+    assert stop.value.code == 2 and '--member-learning-rate' in capsys.readouterr().err
 
 
 HOT = """

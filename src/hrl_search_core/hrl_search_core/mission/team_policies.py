@@ -24,8 +24,9 @@ A :class:`TeamPolicy` makes, per mission, one leader (anything with the
 - ``q_learning``: eq. (7) everywhere: the leader's Q trained with eq. (7) on the leader
   MDP from its solution (the live ``q_learning`` leader's settings with the rule
   changed), members learning online with eq. (7) from the member MDP's Q, exploring
-  with the live epsilon (``prepare``'s ``member_epsilon``, the bench's
-  ``--member-epsilon``, sets another for both learned teams).
+  with the live epsilon and learning rate (``prepare``'s ``member_epsilon`` and
+  ``member_learning_rate``, the bench's ``--member-epsilon`` and
+  ``--member-learning-rate``, set others for both learned teams).
 - ``proposed``: eq. (8): the live default (``q_learning`` leader, trained with eq. (8),
   giving no order whose learned advantage is within its training's measured noise,
   ``leader_policy``; members learning online with eq. (8)).
@@ -56,7 +57,7 @@ from __future__ import annotations
 
 from collections import deque
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 import hashlib
 from pathlib import Path
 import time
@@ -341,7 +342,8 @@ def split_policy(name: str) -> tuple[str, str]:
 
 def prepare(name: str, tables: Tables, knowledge_ttl_s: float = DEFAULT_KNOWLEDGE_TTL_S,
             stay_period_s: float = DEFAULT_STAY_PERIOD_S,
-            member_epsilon: float = MEMBER_EPSILON, keep_tables: bool = False) -> TeamPolicy:
+            member_epsilon: float = MEMBER_EPSILON, keep_tables: bool = False,
+            member_learning_rate: float = MEMBER_ALPHA) -> TeamPolicy:
     """
     Solve or load what a team policy needs; return its mission factories.
 
@@ -362,7 +364,10 @@ def prepare(name: str, tables: Tables, knowledge_ttl_s: float = DEFAULT_KNOWLEDG
         keeps its learner from one mission the policy makes to the next, so later
         missions start from the rows earlier ones wrote (learning over missions, as the
         live team's cache); the others learn nothing, so it changes nothing for them.
-    :raises ValueError: for an unknown name, or ``member_epsilon`` outside [0, 1].
+    :param member_learning_rate: the learning members' alpha of eq. (7) and (8) (member.yaml
+        ``learning_rate``).
+    :raises ValueError: for an unknown name, ``member_epsilon`` outside [0, 1], or
+        ``member_learning_rate`` outside (0, 1].
     :raises LeaderModelTooLarge: for a leader with tables (``mdp``, ``q_learning``,
         ``proposed``) of a team too large for the leader MDP even lumped.
     :raises MemberModelTooLarge: for members with tables (``mdp``, ``q_learning``,
@@ -371,10 +376,15 @@ def prepare(name: str, tables: Tables, knowledge_ttl_s: float = DEFAULT_KNOWLEDG
     leader, members = split_policy(name)
     if not 0.0 <= member_epsilon <= 1.0:
         raise ValueError(f'member_epsilon must be in [0, 1], got {member_epsilon!r}')
+    if not 0.0 < member_learning_rate <= 1.0:
+        raise ValueError(f'member_learning_rate must be in (0, 1], got {member_learning_rate!r}')
     start = time.perf_counter()
     tables.check_sizes(leader not in BASELINES, members not in BASELINES)
     make_leader = _leader_part(leader, tables)
-    make_member = _member_part(members, tables, knowledge_ttl_s, stay_period_s, member_epsilon,
+    make_member = _member_part(members, tables, knowledge_ttl_s, stay_period_s,
+                               LearnerConfig(alpha=member_learning_rate, gamma=DEFAULT_GAMMA,
+                                             epsilon=EpsilonSchedule(start=0.0, decay_steps=0,
+                                                                     end=member_epsilon)),
                                keep_tables)
     return TeamPolicy(name, make_leader, make_member, time.perf_counter() - start, keep_tables)
 
@@ -408,8 +418,13 @@ def _leader_part(name: str, tables: Tables) -> MakeLeader:
 
 
 def _member_part(name: str, tables: Tables, knowledge_ttl_s: float,
-                 stay_period_s: float, epsilon: float, keep: bool) -> MakeMember:
-    """Return the member factory of policy ``name`` (:func:`prepare`)."""
+                 stay_period_s: float, learning: LearnerConfig, keep: bool) -> MakeMember:
+    """
+    Return the member factory of policy ``name`` (:func:`prepare`).
+
+    ``learning`` holds the learning members' alpha, gamma and exploration; the rule is the
+    policy's.
+    """
     mdp = tables.member_mdp
     kind = {'random': RandomMember, 'greedy': GreedyMember}.get(name, MemberAgent)
     if kind is not MemberAgent or name == 'mdp':
@@ -421,8 +436,7 @@ def _member_part(name: str, tables: Tables, knowledge_ttl_s: float,
     else:
         q, values = tables.member()
         rule = 'eq7' if name == 'q_learning' else 'eq8'
-        config = LearnerConfig(alpha=MEMBER_ALPHA, gamma=DEFAULT_GAMMA, rule=rule,
-                               epsilon=EpsilonSchedule(start=0.0, decay_steps=0, end=epsilon))
+        config = replace(learning, rule=rule)
         kept: dict[str, OverlayLearner] = {}  # robot -> its learner over missions (keep)
 
         def learner(robot: str) -> FrozenLearner | OverlayLearner:
