@@ -4,6 +4,10 @@
 #   scripts/bench.sh mission [--missions N] [--building FILE] [--policy NAME ...] [--draw]
 #                                       headless missions of each team policy, paired by
 #                                       seed: a table, then one JSON line (--help)
+#   scripts/bench.sh buildings [--buildings N] [--seed S] [--missions M] [--draw] [--policy NAME ...]
+#                                       the mission benchmark on N buildings drawn at
+#                                       random (never seen): each one's figures and
+#                                       verdict against the baseline, then one JSON line (--help)
 #   scripts/bench.sh live [--missions N] [--building FILE] [--keep-tables] [--first-seed S]
 #                                       missions of the real node graph (the demo), one
 #                                       per seed: a table, then one JSON line (--help)
@@ -27,6 +31,9 @@ case "$command" in
   mission)
     shift
     exec python -m hrl_search_tools.mission_bench "$@" ;;
+  buildings)
+    shift
+    exec python -m hrl_search_tools.building_bench "$@" ;;
   live)
     shift
     export ROS_AUTOMATIC_DISCOVERY_RANGE=${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}
@@ -40,6 +47,6 @@ case "$command" in
     export ROS_AUTOMATIC_DISCOVERY_RANGE=${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}
     exec python -m hrl_search_tools.fault_bench "$@" ;;
   *)
-    sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//' >&2
+    sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//' >&2
     exit 2 ;;
 esac

@@ -83,12 +83,12 @@ def save_qtable(path: str | Path, q: NDArray[np.float64], model: str,
     all_sizes.update(n_states=int(table.shape[0]), n_actions=int(table.shape[1]))
     header = json.dumps({'format': FORMAT_VERSION, 'model': model, 'sizes': all_sizes,
                          'params': params or {}, 'sha256': _checksum(table)}, sort_keys=True)
-    _write_atomically(target, lambda handle: np.savez_compressed(
+    write_atomically(target, lambda handle: np.savez_compressed(
         handle, q=table, header=np.array(header)))
     _LOG.debug('saved Q-table %s %s to %s', model, table.shape, target)
 
 
-def _write_atomically(target: Path, write: Callable[[BinaryIO], None]) -> None:
+def write_atomically(target: Path, write: Callable[[BinaryIO], object]) -> None:
     """Write a file with ``write``: temp file, fsync, rename over ``target``, fsync dir."""
     fd, tmp_name = tempfile.mkstemp(prefix=f'.{target.name}.', suffix='.tmp',
                                     dir=target.parent)
@@ -208,7 +208,7 @@ def save_qtable_delta(path: str | Path, rows: NDArray[np.int64], q_rows: NDArray
                          'params': params or {}, 'base': base,
                          'sha256': _delta_checksum(index, table)}, sort_keys=True)
     target = Path(path)
-    _write_atomically(target, lambda handle: np.savez(
+    write_atomically(target, lambda handle: np.savez(
         handle, rows=index, q_rows=table, header=np.array(header)))
     _LOG.debug('saved %d Q-table rows of %s to %s', index.size, model, target)
 

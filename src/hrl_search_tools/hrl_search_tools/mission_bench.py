@@ -252,7 +252,7 @@ def table(figures: dict[str, dict[str, object]]) -> str:
     return '\n'.join(lines)
 
 
-def _policy_name(name: str) -> str:
+def policy_name(name: str) -> str:
     """Return ``name`` if it names a team (:func:`split_policy`); else an argparse error."""
     try:
         split_policy(name)
@@ -270,7 +270,7 @@ def main(args: list[str] | None = None) -> int:
                         help='missions per policy (default 1000)')
     parser.add_argument('--building', default='', metavar='FILE',
                         help='building YAML (default: the embedded paper building)')
-    parser.add_argument('--policy', action='extend', nargs='+', type=_policy_name,
+    parser.add_argument('--policy', action='extend', nargs='+', type=policy_name,
                         metavar='NAME', help=f'team policies (default all: '
                                              f'{", ".join(POLICIES)}); LEADER/MEMBERS runs '
                                              "one policy's leader with another's members, "

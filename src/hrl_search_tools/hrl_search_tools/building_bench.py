@@ -1,0 +1,212 @@
+"""
+The benchmark of buildings never seen: the mission benchmark on generated buildings.
+
+    scripts/bench.sh buildings [--buildings N] [--seed S] [--missions M] [--draw]
+                               [--policy NAME ...] [--baseline NAME] [--out DIR]
+
+Draws N buildings from seed S (:mod:`.building_gen`: 3-4 partitions of 3-6 blocks, four
+robots, two survivors, uniform goal priors), writes each to DIR (so any one can be run
+again with ``scripts/bench.sh mission --building DIR/NAME.yaml``), and runs the mission
+benchmark on each (:func:`hrl_search_tools.mission_bench.run`: M missions a policy,
+paired by seed). Per building it prints each policy's robots lost and all-found rate and
+the verdict against the baseline; its last line is one JSON object: per building its file,
+shape and figures (those of ``bench.sh mission``), per policy the verdicts counted over
+the buildings, and the figures pooled over them (:func:`pooled`, each building counted
+once) with their verdict.
+
+A verdict compares the 95% intervals of a policy and the baseline on one building:
+``better`` or ``worse`` when they do not overlap, else ``level``; for robots lost (a
+mean) and for all found (a rate). A policy refused on a building (its model too large)
+has no verdict there.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from pathlib import Path
+import random
+import sys
+import time
+
+from hrl_search_core.building import parse_building
+from hrl_search_core.mission.runner import MissionConfig
+from hrl_search_core.mission.team_policies import POLICIES
+from hrl_search_core.policy_cache import default_cache_dir
+from hrl_search_core.qtable_io import write_atomically
+from hrl_search_tools.building_gen import generate
+from hrl_search_tools.mission_bench import policy_name, run
+
+DEFAULT_POLICIES = ('greedy', 'proposed')
+"""The baseline and the default team; ``--policy`` runs others (each solves its tables)."""
+VERDICTS = ('better', 'level', 'worse')
+
+
+def verdict(figures: dict[str, object], baseline: dict[str, object], key: str,
+            higher_is_better: bool) -> str:
+    """
+    Return ``better``, ``level`` or ``worse``: ``figures`` against ``baseline`` on ``key``.
+
+    :param key: ``robots_lost`` or ``all_found``: the figures' ``<key>_ci95`` intervals.
+    :param higher_is_better: True for all found, False for robots lost.
+    """
+    low, high = _interval(figures, key)
+    base_low, base_high = _interval(baseline, key)
+    if high < base_low:
+        return 'worse' if higher_is_better else 'better'
+    if low > base_high:
+        return 'better' if higher_is_better else 'worse'
+    return 'level'
+
+
+def _interval(figures: dict[str, object], key: str) -> tuple[float, float]:
+    interval = figures[f'{key}_ci95']
+    assert isinstance(interval, list) and len(interval) == 2
+    return float(interval[0]), float(interval[1])
+
+
+def _number(figures: dict[str, object], key: str) -> float:
+    value = figures[key]
+    assert isinstance(value, (int, float))
+    return float(value)
+
+
+def verdicts(figures: dict[str, dict[str, object]], baseline: str
+             ) -> dict[str, dict[str, str]]:
+    """Return each policy's verdicts against ``baseline`` on one building (none if refused)."""
+    base = figures.get(baseline)
+    if base is None or 'refused' in base:
+        return {}
+    return {name: {'robots_lost': verdict(f, base, 'robots_lost', False),
+                   'all_found': verdict(f, base, 'all_found', True)}
+            for name, f in figures.items() if name != baseline and 'refused' not in f}
+
+
+def tally(per_building: list[dict[str, dict[str, str]]]) -> dict[str, dict[str, dict[str, int]]]:
+    """Count each policy's verdicts over the buildings: policy -> figure -> verdict -> n."""
+    counts: dict[str, dict[str, dict[str, int]]] = {}
+    for building in per_building:
+        for name, figures in building.items():
+            for key, value in figures.items():
+                row = counts.setdefault(name, {}).setdefault(key, dict.fromkeys(VERDICTS, 0))
+                row[value] += 1
+    return counts
+
+
+def pooled(per_building: list[dict[str, dict[str, object]]]) -> dict[str, dict[str, object]]:
+    """
+    Return each policy's figures averaged over the buildings where every policy ran.
+
+    Each building counts once, whatever its figures' spread: ``robots_lost_mean`` and
+    ``all_found_rate`` are the means of the buildings' own, and their ``_ci95`` the
+    interval of a mean of independent estimates (half width ``sqrt(sum h_b^2) / n`` from
+    each building's half width ``h_b``; a rate's Wilson interval taken as symmetric).
+    """
+    ran = [figures for figures in per_building
+           if all('refused' not in f for f in figures.values())]
+    if not ran:
+        return {}
+    out: dict[str, dict[str, object]] = {}
+    for name in ran[0]:
+        entry: dict[str, object] = {'buildings': len(ran)}
+        for key, ci_key in (('robots_lost_mean', 'robots_lost'), ('all_found_rate', 'all_found')):
+            mean = sum(_number(figures[name], key) for figures in ran) / len(ran)
+            half = math.sqrt(sum(((high - low) / 2) ** 2 for low, high in (
+                _interval(figures[name], ci_key) for figures in ran))) / len(ran)
+            entry[key] = round(mean, 4)
+            entry[f'{ci_key}_ci95'] = [round(mean - half, 4), round(mean + half, 4)]
+        out[name] = entry
+    return out
+
+
+def main(args: list[str] | None = None) -> int:
+    """Run the benchmark; print a line per building and the JSON line."""
+    parser = argparse.ArgumentParser(
+        prog='bench.sh buildings', description='Draw buildings never seen and run the '
+        'mission benchmark on each: how the team compares with the baseline there.')
+    parser.add_argument('--buildings', type=int, default=12, metavar='N',
+                        help='buildings to draw (default 12)')
+    parser.add_argument('--seed', type=int, default=0, metavar='S',
+                        help='seed the buildings are drawn from (default 0)')
+    parser.add_argument('--missions', type=int, default=300, metavar='M',
+                        help='missions per policy and building (default 300)')
+    parser.add_argument('--draw', action='store_true',
+                        help='draw the initial fire and survivors per mission instead of '
+                             'taking those of the generated file')
+    parser.add_argument('--policy', action='extend', nargs='+', type=policy_name,
+                        metavar='NAME', help='team policies (default: '
+                                             f'{" ".join(DEFAULT_POLICIES)}; any of '
+                                             f'{", ".join(POLICIES)} or LEADER/MEMBERS)')
+    parser.add_argument('--baseline', default='greedy', type=policy_name, metavar='NAME',
+                        help='the policy the others are compared with (default greedy)')
+    parser.add_argument('--out', default='', metavar='DIR',
+                        help='where the building files are written (default: '
+                             '$XDG_CACHE_HOME/hrl_search/buildings)')
+    parser.add_argument('--jobs', type=int, default=2, metavar='J',
+                        help='worker processes (default 2)')
+    parser.add_argument('--cache-dir', default='', metavar='DIR',
+                        help='policy cache (default: $XDG_CACHE_HOME/hrl_search)')
+    options = parser.parse_args(sys.argv[1:] if args is None else args)
+    if options.buildings < 1 or options.missions < 1 or options.jobs < 1:
+        parser.error('--buildings, --missions and --jobs must be at least 1')
+    names = list(dict.fromkeys([options.baseline, *(options.policy or DEFAULT_POLICIES)]))
+    cache_dir = Path(options.cache_dir) if options.cache_dir else default_cache_dir()
+    out = Path(options.out) if options.out else default_cache_dir() / 'buildings'
+    out.mkdir(parents=True, exist_ok=True)
+    config = MissionConfig(draw_truth=options.draw)
+    seeds = range(options.missions)
+    rng = random.Random(options.seed)
+    start = time.perf_counter()
+    buildings: list[dict[str, object]] = []
+    judged: list[dict[str, dict[str, str]]] = []
+    per_building: list[dict[str, dict[str, object]]] = []
+    for k in range(options.buildings):
+        name = f'gen{options.seed}_{k:02d}'
+        text = generate(rng, name)
+        path = out / f'{name}.yaml'
+        write_atomically(path, lambda handle: handle.write(text.encode()))
+        building = parse_building(text, str(path))
+        print(f'{name}: {building.n_partitions} partitions, {len(building.cells)} blocks '
+              f'({path})', file=sys.stderr, flush=True)
+        figures = run(building, names, seeds, config, options.jobs, cache_dir)
+        judged.append(verdicts(figures, options.baseline))
+        buildings.append({'name': name, 'file': str(path),
+                          'partitions': building.n_partitions, 'blocks': len(building.cells),
+                          'policies': figures, 'verdicts': judged[-1]})
+        print(_line(name, figures, judged[-1]), flush=True)
+        per_building.append(figures)
+    over_all = pooled(per_building)
+    pooled_verdicts = verdicts(over_all, options.baseline)
+    if over_all:
+        count = next(iter(over_all.values()))['buildings']
+        print(_line(f'pooled over {count} buildings', over_all, pooled_verdicts), flush=True)
+    print(json.dumps({
+        'bench': 'buildings', 'seed': options.seed, 'buildings': options.buildings,
+        'missions': options.missions, 'seeds': [0, options.missions - 1],
+        'truth': 'drawn per seed' if options.draw else 'building file',
+        'baseline': options.baseline, 'jobs': options.jobs,
+        'wall_s': round(time.perf_counter() - start, 1),
+        'verdicts': tally(judged), 'pooled': over_all,
+        'pooled_verdicts': pooled_verdicts,
+        'per_building': buildings}))
+    return 0
+
+
+def _line(label: str, figures: dict[str, dict[str, object]],
+          judged: dict[str, dict[str, str]]) -> str:
+    """Return one line: each policy's robots lost and all found, and its verdicts."""
+    parts = [label]
+    for policy, f in figures.items():
+        if 'refused' in f:
+            parts.append(f'{policy} refused')
+            continue
+        text = f'{policy} lost {f["robots_lost_mean"]:.3f} found {f["all_found_rate"]:.3f}'
+        if policy in judged:
+            text += f' ({judged[policy]["robots_lost"]}, {judged[policy]["all_found"]})'
+        parts.append(text)
+    return ' | '.join(parts)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,146 @@
+"""Generated buildings: valid files of the shape asked, repeatable; the bench's verdicts."""
+
+import json
+from pathlib import Path
+import random
+
+from hrl_search_core.building import load_building, parse_building, shortest_paths
+from hrl_search_tools import building_bench, mission_bench
+from hrl_search_tools.building_gen import generate, Shape
+import pytest
+
+
+def test_a_generated_building_is_a_valid_file_of_the_shape_drawn_from() -> None:
+    rng = random.Random(3)
+    shape = Shape()
+    partitions, sizes = set(), set()
+    for k in range(40):
+        building = parse_building(generate(rng, f'g{k}', shape))
+        assert building.name == f'g{k}'
+        partitions.add(building.n_partitions)
+        for j in range(1, building.n_partitions + 1):
+            sizes.add(building.partition_size(j))
+        starts = [robot.start for robot in building.robots]
+        assert len(building.robots) == shape.robots and len(set(starts)) == shape.robots
+        assert not set(starts) & set(building.hazards), 'no robot starts in fire'
+        assert not set(building.survivors) & (set(building.hazards) | set(starts)), (
+            'a survivor neither burns nor is found at a start')
+        assert len(building.survivors) == building.n_goals == shape.survivors
+        assert shape.fires[0] <= len(building.hazards) <= shape.fires[1]
+        uniform = 1.0 / len(building.cells)
+        assert all(p == pytest.approx(uniform) for prior in building.goal_priors
+                   for p in prior), 'the team knows how many survivors, not where'
+        for start in starts:  # every block reached from every start
+            reached = {start} | {block for block, _, _ in shortest_paths(building, start)}
+            assert reached == set(building.cells)
+    assert partitions == {3, 4}
+    assert sizes == {3, 4, 5, 6}
+
+
+def test_the_same_seed_draws_the_same_buildings_and_another_seed_others() -> None:
+    def draw(seed: int) -> list[str]:
+        rng = random.Random(seed)
+        return [generate(rng, f'g{k}') for k in range(5)]
+
+    assert draw(1) == draw(1)
+    assert not set(draw(1)) & set(draw(2))
+
+
+@pytest.mark.parametrize('fields, message', [
+    ({'rows': (3, 2)}, 'rows'),
+    ({'partitions': (1, 2)}, 'at least 2 partitions'),
+    ({'robots': 3, 'partitions': (2, 2), 'blocks_per_partition': (3, 3)}, 'do not fit'),
+    ({'extra_door_chance': 1.5}, 'probability'),
+])
+def test_a_shape_that_cannot_give_a_building_is_refused(fields: dict[str, object],
+                                                        message: str) -> None:
+    with pytest.raises(ValueError, match=message):
+        Shape(**fields)  # type: ignore[arg-type]
+
+
+def _figures(lost: tuple[float, float], found: tuple[float, float]) -> dict[str, object]:
+    return {'robots_lost_ci95': list(lost), 'all_found_ci95': list(found)}
+
+
+def test_a_verdict_needs_intervals_apart() -> None:
+    base = _figures((0.20, 0.30), (0.95, 0.99))
+    figures = {'greedy': base,
+               'fewer_lost': _figures((0.10, 0.19), (0.90, 0.96)),
+               'more_lost_fewer_found': _figures((0.31, 0.40), (0.80, 0.94)),
+               'overlapping': _figures((0.25, 0.35), (0.96, 1.0)),
+               'refused': {'missions': 0, 'refused': 'too large'}}
+    judged = building_bench.verdicts(figures, 'greedy')
+    assert judged == {
+        'fewer_lost': {'robots_lost': 'better', 'all_found': 'level'},
+        'more_lost_fewer_found': {'robots_lost': 'worse', 'all_found': 'worse'},
+        'overlapping': {'robots_lost': 'level', 'all_found': 'level'}}
+    assert building_bench.verdicts({'greedy': {'missions': 0, 'refused': 'x'}}, 'greedy') == {}
+    counts = building_bench.tally([judged, {'fewer_lost': {'robots_lost': 'level',
+                                                           'all_found': 'better'}}])
+    assert counts['fewer_lost'] == {'robots_lost': {'better': 1, 'level': 1, 'worse': 0},
+                                    'all_found': {'better': 1, 'level': 1, 'worse': 0}}
+
+
+def _run(lost: float, lost_half: float, found: float, found_half: float
+         ) -> dict[str, object]:
+    return {'robots_lost_mean': lost, 'robots_lost_ci95': [lost - lost_half, lost + lost_half],
+            'all_found_rate': found, 'all_found_ci95': [found - found_half, found + found_half]}
+
+
+def test_pooled_figures_count_each_building_once_over_the_buildings_every_policy_ran() -> None:
+    per_building = [
+        {'greedy': _run(0.4, 0.06, 0.98, 0.02), 'proposed': _run(0.2, 0.08, 1.0, 0.0)},
+        {'greedy': _run(0.2, 0.08, 1.0, 0.0), 'proposed': _run(0.1, 0.06, 0.96, 0.02)},
+        {'greedy': _run(9.0, 0.1, 0.0, 0.0), 'proposed': {'missions': 0, 'refused': 'x'}},
+    ]
+    over_all = building_bench.pooled(per_building)
+    assert over_all['greedy']['buildings'] == over_all['proposed']['buildings'] == 2
+    assert over_all['greedy']['robots_lost_mean'] == pytest.approx(0.3)
+    assert over_all['proposed']['robots_lost_mean'] == pytest.approx(0.15)
+    assert over_all['proposed']['all_found_rate'] == pytest.approx(0.98)
+    low, high = over_all['proposed']['robots_lost_ci95']  # type: ignore[misc]
+    assert (high - low) / 2 == pytest.approx(0.05)  # sqrt(0.08^2 + 0.06^2) / 2
+    assert building_bench.verdicts(over_all, 'greedy') == {
+        'proposed': {'robots_lost': 'better', 'all_found': 'level'}}
+    assert building_bench.pooled(per_building[2:]) == {}
+
+
+def test_the_bench_writes_each_building_runs_it_and_judges_against_the_baseline(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / 'buildings'
+    code = building_bench.main(['--buildings', '2', '--seed', '5', '--missions', '30',
+                                '--policy', 'random', '--out', str(out),
+                                '--cache-dir', str(tmp_path / 'cache')])
+    assert code == 0
+    lines = capsys.readouterr().out.strip().splitlines()
+    report = json.loads(lines[-1])
+    assert report['bench'] == 'buildings' and report['baseline'] == 'greedy'
+    assert [b['name'] for b in report['per_building']] == ['gen5_00', 'gen5_01']
+    for entry, line in zip(report['per_building'], lines):
+        assert line.startswith(entry['name'])
+        building = load_building(entry['file'])  # written whole, and valid
+        assert building.name == entry['name']
+        assert entry['partitions'] == building.n_partitions
+        figures = entry['policies']
+        assert list(figures) == ['greedy', 'random']
+        assert figures['greedy']['missions'] == figures['random']['missions'] == 30
+        assert entry['verdicts'] == building_bench.verdicts(figures, 'greedy')
+        # Random moves into fire: never fewer robots lost than the frontier team.
+        assert entry['verdicts']['random']['robots_lost'] in ('level', 'worse')
+    assert lines[-2].startswith('pooled over 2 buildings')
+    pooled = report['pooled']
+    assert pooled['random']['robots_lost_mean'] == pytest.approx(sum(
+        b['policies']['random']['robots_lost_mean'] for b in report['per_building']) / 2, abs=1e-4)
+    assert report['pooled_verdicts'] == building_bench.verdicts(pooled, 'greedy')
+    tally = report['verdicts']['random']['robots_lost']
+    assert sum(tally.values()) == 2
+    assert tally['worse'] >= 1, 'random loses more robots than greedy somewhere'
+    # Each building can be run again on its own, with the same figures.
+    first = report['per_building'][0]
+    assert mission_bench.main(['--building', first['file'], '--missions', '30',
+                               '--policy', 'greedy', 'random',
+                               '--cache-dir', str(tmp_path / 'cache')]) == 0
+    again = json.loads(capsys.readouterr().out.strip().splitlines()[-1])['policies']
+    for policy in ('greedy', 'random'):
+        for key in ('robots_lost_mean', 'all_found_rate', 'energy_used_mean'):
+            assert again[policy][key] == first['policies'][policy][key]
