@@ -4,10 +4,11 @@
 #   scripts/bench.sh mission [--missions N] [--building FILE] [--policy NAME ...] [--draw]
 #                                       headless missions of each team policy, paired by
 #                                       seed: a table, then one JSON line (--help)
-#   scripts/bench.sh buildings [--buildings N] [--seed S] [--missions M] [--draw] [--policy NAME ...]
+#   scripts/bench.sh buildings [--buildings N] [--seed S] [--missions M] [--draw] [--robots R]
 #                                       the mission benchmark on N buildings drawn at
-#                                       random (never seen): each one's figures and
-#                                       verdict against the baseline, then one JSON line (--help)
+#                                       random (never seen; shape options in --help): each
+#                                       one's figures and verdict against the baseline,
+#                                       pooled figures, then one JSON line (--help)
 #   scripts/bench.sh live [--missions N] [--building FILE] [--keep-tables] [--first-seed S]
 #                                       missions of the real node graph (the demo), one
 #                                       per seed: a table, then one JSON line (--help)
@@ -47,6 +48,6 @@ case "$command" in
     export ROS_AUTOMATIC_DISCOVERY_RANGE=${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}
     exec python -m hrl_search_tools.fault_bench "$@" ;;
   *)
-    sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//' >&2
+    sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//' >&2
     exit 2 ;;
 esac

@@ -3,16 +3,19 @@ The benchmark of buildings never seen: the mission benchmark on generated buildi
 
     scripts/bench.sh buildings [--buildings N] [--seed S] [--missions M] [--draw]
                                [--policy NAME ...] [--baseline NAME] [--out DIR]
+                               [--rows L H] [--columns L H] [--partitions L H]
+                               [--blocks L H] [--robots R] [--survivors K]
 
-Draws N buildings from seed S (:mod:`.building_gen`: 3-4 partitions of 3-6 blocks, four
-robots, two survivors, uniform goal priors), writes each to DIR (so any one can be run
+Draws N buildings from seed S (:mod:`.building_gen`; by default 3-4 partitions of 3-6 blocks
+on a grid of 2-4 rows and 4-7 columns, four robots, two survivors, uniform goal priors; the
+shape options draw larger teams and buildings), writes each to DIR (so any one can be run
 again with ``scripts/bench.sh mission --building DIR/NAME.yaml``), and runs the mission
-benchmark on each (:func:`hrl_search_tools.mission_bench.run`: M missions a policy,
-paired by seed). Per building it prints each policy's robots lost and all-found rate and
-the verdict against the baseline; its last line is one JSON object: per building its file,
-shape and figures (those of ``bench.sh mission``), per policy the verdicts counted over
-the buildings, and the figures pooled over them (:func:`pooled`, each building counted
-once) with their verdict.
+benchmark on each (:func:`hrl_search_tools.mission_bench.run`: M missions a policy, paired
+by seed). Per building it prints each policy's robots lost and all-found rate and the
+verdict against the baseline; its last line is one JSON object: per building its file, shape
+and figures (those of ``bench.sh mission``), per policy the verdicts counted over the
+buildings, and the figures pooled over them (:func:`pooled`, each building counted once)
+with their verdict.
 
 A verdict compares the 95% intervals of a policy and the baseline on one building:
 ``better`` or ``worse`` when they do not overlap, else ``level``; for robots lost (a
@@ -23,6 +26,7 @@ has no verdict there.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
 from pathlib import Path
@@ -35,7 +39,7 @@ from hrl_search_core.mission.runner import MissionConfig
 from hrl_search_core.mission.team_policies import POLICIES
 from hrl_search_core.policy_cache import default_cache_dir
 from hrl_search_core.qtable_io import write_atomically
-from hrl_search_tools.building_gen import generate
+from hrl_search_tools.building_gen import generate, Shape
 from hrl_search_tools.mission_bench import policy_name, run
 
 DEFAULT_POLICIES = ('greedy', 'proposed')
@@ -140,6 +144,24 @@ def main(args: list[str] | None = None) -> int:
                                              f'{", ".join(POLICIES)} or LEADER/MEMBERS)')
     parser.add_argument('--baseline', default='greedy', type=policy_name, metavar='NAME',
                         help='the policy the others are compared with (default greedy)')
+    default = Shape()
+    parser.add_argument('--rows', type=int, nargs=2, default=default.rows,
+                        metavar=('LOW', 'HIGH'),
+                        help=f'grid rows (default {default.rows[0]} {default.rows[1]})')
+    parser.add_argument('--columns', type=int, nargs=2, default=default.columns,
+                        metavar=('LOW', 'HIGH'),
+                        help=f'grid columns (default {default.columns[0]} {default.columns[1]})')
+    parser.add_argument('--partitions', type=int, nargs=2, default=default.partitions,
+                        metavar=('LOW', 'HIGH'), help='partitions of a building (default '
+                        f'{default.partitions[0]} {default.partitions[1]})')
+    parser.add_argument('--blocks', type=int, nargs=2, default=default.blocks_per_partition,
+                        metavar=('LOW', 'HIGH'), help='blocks of a partition (default '
+                        f'{default.blocks_per_partition[0]} {default.blocks_per_partition[1]}; '
+                        'above 6, member models of tens of millions of states)')
+    parser.add_argument('--robots', type=int, default=default.robots, metavar='R',
+                        help=f'robots of a building (default {default.robots})')
+    parser.add_argument('--survivors', type=int, default=default.survivors, metavar='K',
+                        help=f'survivors (goals) of a building (default {default.survivors})')
     parser.add_argument('--out', default='', metavar='DIR',
                         help='where the building files are written (default: '
                              '$XDG_CACHE_HOME/hrl_search/buildings)')
@@ -150,6 +172,13 @@ def main(args: list[str] | None = None) -> int:
     options = parser.parse_args(sys.argv[1:] if args is None else args)
     if options.buildings < 1 or options.missions < 1 or options.jobs < 1:
         parser.error('--buildings, --missions and --jobs must be at least 1')
+    try:
+        shape = Shape(rows=tuple(options.rows), columns=tuple(options.columns),
+                      partitions=tuple(options.partitions),
+                      blocks_per_partition=tuple(options.blocks), robots=options.robots,
+                      survivors=options.survivors)
+    except ValueError as error:
+        parser.error(str(error))
     names = list(dict.fromkeys([options.baseline, *(options.policy or DEFAULT_POLICIES)]))
     cache_dir = Path(options.cache_dir) if options.cache_dir else default_cache_dir()
     out = Path(options.out) if options.out else default_cache_dir() / 'buildings'
@@ -163,7 +192,7 @@ def main(args: list[str] | None = None) -> int:
     per_building: list[dict[str, dict[str, object]]] = []
     for k in range(options.buildings):
         name = f'gen{options.seed}_{k:02d}'
-        text = generate(rng, name)
+        text = generate(rng, name, shape)
         path = out / f'{name}.yaml'
         write_atomically(path, lambda handle: handle.write(text.encode()))
         building = parse_building(text, str(path))
@@ -186,6 +215,7 @@ def main(args: list[str] | None = None) -> int:
         'missions': options.missions, 'seeds': [0, options.missions - 1],
         'truth': 'drawn per seed' if options.draw else 'building file',
         'baseline': options.baseline, 'jobs': options.jobs,
+        'shape': dataclasses.asdict(shape),
         'wall_s': round(time.perf_counter() - start, 1),
         'verdicts': tally(judged), 'pooled': over_all,
         'pooled_verdicts': pooled_verdicts,

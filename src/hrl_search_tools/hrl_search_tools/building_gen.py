@@ -57,6 +57,10 @@ class Shape:
             raise ValueError('a generated building needs at least 2 partitions (doors)')
         if self.robots < 1 or self.survivors < 1:
             raise ValueError('a generated building needs at least one robot and one survivor')
+        if self.partitions[0] * self.blocks_per_partition[0] > self.rows[1] * self.columns[1]:
+            raise ValueError(f'{self.partitions[0]} partitions of {self.blocks_per_partition[0]} '
+                             f'blocks do not fit on a grid of {self.rows[1]} x '
+                             f'{self.columns[1]} cells')
         smallest = self.partitions[0] * self.blocks_per_partition[0]
         if self.robots + self.survivors + self.fires[1] > smallest:
             raise ValueError(f'{self.robots} robots, {self.survivors} survivors and up to '

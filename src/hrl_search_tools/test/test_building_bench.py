@@ -144,3 +144,30 @@ def test_the_bench_writes_each_building_runs_it_and_judges_against_the_baseline(
     for policy in ('greedy', 'random'):
         for key in ('robots_lost_mean', 'all_found_rate', 'energy_used_mean'):
             assert again[policy][key] == first['policies'][policy][key]
+
+
+def test_the_bench_draws_the_shape_asked_and_refuses_one_that_cannot_be(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / 'buildings'
+    assert building_bench.main(['--buildings', '2', '--missions', '5', '--policy', 'random',
+                                '--partitions', '2', '2', '--blocks', '4', '5',
+                                '--robots', '2', '--survivors', '1', '--out', str(out),
+                                '--cache-dir', str(tmp_path / 'cache')]) == 0
+    report = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    assert report['shape']['robots'] == 2 and report['shape']['partitions'] == [2, 2]
+    for entry in report['per_building']:
+        building = load_building(entry['file'])
+        assert building.n_partitions == 2 and len(building.robots) == 2
+        assert building.n_goals == len(building.survivors) == 1
+        assert all(4 <= building.partition_size(j) <= 5 for j in (1, 2))
+    with pytest.raises(SystemExit) as refused:
+        building_bench.main(['--partitions', '5', '6', '--rows', '2', '2', '--columns', '4',
+                             '4', '--out', str(out)])
+    assert refused.value.code == 2
+    assert 'do not fit on a grid of 2 x 4 cells' in capsys.readouterr().err
+
+
+def test_a_larger_team_on_a_larger_grid_can_be_drawn() -> None:
+    shape = Shape(rows=(4, 5), columns=(5, 7), partitions=(4, 5), robots=6)
+    building = parse_building(generate(random.Random(0), 'big', shape))
+    assert len(building.robots) == 6 and building.n_partitions in (4, 5)
