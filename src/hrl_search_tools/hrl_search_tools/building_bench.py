@@ -14,8 +14,8 @@ benchmark on each (:func:`hrl_search_tools.mission_bench.run`: M missions a poli
 by seed). Per building it prints each policy's robots lost and all-found rate and the
 verdict against the baseline; its last line is one JSON object: per building its file, shape
 and figures (those of ``bench.sh mission``), per policy the verdicts counted over the
-buildings, and the figures pooled over them (:func:`pooled`, each building counted once)
-with their verdict.
+buildings, and the figures pooled over them (:func:`pooled`, each building counted once;
+a policy refused anywhere is left out) with their verdict.
 
 A verdict compares the 95% intervals of a policy and the baseline on one building:
 ``better`` or ``worse`` when they do not overlap, else ``level``; for robots lost (a
@@ -100,26 +100,31 @@ def tally(per_building: list[dict[str, dict[str, str]]]) -> dict[str, dict[str, 
 
 def pooled(per_building: list[dict[str, dict[str, object]]]) -> dict[str, dict[str, object]]:
     """
-    Return each policy's figures averaged over the buildings where every policy ran.
+    Return each policy's figures averaged over the buildings, each building counted once.
 
-    Each building counts once, whatever its figures' spread: ``robots_lost_mean`` and
-    ``all_found_rate`` are the means of the buildings' own, and their ``_ci95`` the
-    interval of a mean of independent estimates (half width ``sqrt(sum h_b^2) / n`` from
-    each building's half width ``h_b``; a rate's Wilson interval taken as symmetric).
+    ``robots_lost_mean`` and ``all_found_rate`` are the means of the buildings' own, and
+    their ``_ci95`` the interval of a mean of independent estimates (half width
+    ``sqrt(sum h_b^2) / n`` from each building's half width ``h_b``; a rate's Wilson
+    interval taken as symmetric, the pooled one kept in [0, 1]). A policy refused on any
+    building is left out, so every policy pooled is pooled over the same buildings.
     """
-    ran = [figures for figures in per_building
-           if all('refused' not in f for f in figures.values())]
-    if not ran:
+    if not per_building:
         return {}
+    names = [name for name in per_building[0]
+             if all('refused' not in figures[name] for figures in per_building)]
+    n = len(per_building)
     out: dict[str, dict[str, object]] = {}
-    for name in ran[0]:
-        entry: dict[str, object] = {'buildings': len(ran)}
+    for name in names:
+        entry: dict[str, object] = {'buildings': n}
         for key, ci_key in (('robots_lost_mean', 'robots_lost'), ('all_found_rate', 'all_found')):
-            mean = sum(_number(figures[name], key) for figures in ran) / len(ran)
+            mean = sum(_number(figures[name], key) for figures in per_building) / n
             half = math.sqrt(sum(((high - low) / 2) ** 2 for low, high in (
-                _interval(figures[name], ci_key) for figures in ran))) / len(ran)
+                _interval(figures[name], ci_key) for figures in per_building))) / n
+            low, high = mean - half, mean + half
+            if ci_key == 'all_found':  # a rate's interval stays in [0, 1]
+                low, high = max(low, 0.0), min(high, 1.0)
             entry[key] = round(mean, 4)
-            entry[f'{ci_key}_ci95'] = [round(mean - half, 4), round(mean + half, 4)]
+            entry[f'{ci_key}_ci95'] = [round(low, 4), round(high, 4)]
         out[name] = entry
     return out
 

@@ -87,13 +87,14 @@ def _run(lost: float, lost_half: float, found: float, found_half: float
             'all_found_rate': found, 'all_found_ci95': [found - found_half, found + found_half]}
 
 
-def test_pooled_figures_count_each_building_once_over_the_buildings_every_policy_ran() -> None:
+def test_pooled_figures_count_each_building_once_and_leave_out_a_policy_refused_anywhere(
+) -> None:
     per_building = [
         {'greedy': _run(0.4, 0.06, 0.98, 0.02), 'proposed': _run(0.2, 0.08, 1.0, 0.0)},
         {'greedy': _run(0.2, 0.08, 1.0, 0.0), 'proposed': _run(0.1, 0.06, 0.96, 0.02)},
-        {'greedy': _run(9.0, 0.1, 0.0, 0.0), 'proposed': {'missions': 0, 'refused': 'x'}},
+        {'greedy': _run(0.6, 0.1, 0.9, 0.04), 'proposed': {'missions': 0, 'refused': 'x'}},
     ]
-    over_all = building_bench.pooled(per_building)
+    over_all = building_bench.pooled(per_building[:2])
     assert over_all['greedy']['buildings'] == over_all['proposed']['buildings'] == 2
     assert over_all['greedy']['robots_lost_mean'] == pytest.approx(0.3)
     assert over_all['proposed']['robots_lost_mean'] == pytest.approx(0.15)
@@ -102,7 +103,13 @@ def test_pooled_figures_count_each_building_once_over_the_buildings_every_policy
     assert (high - low) / 2 == pytest.approx(0.05)  # sqrt(0.08^2 + 0.06^2) / 2
     assert building_bench.verdicts(over_all, 'greedy') == {
         'proposed': {'robots_lost': 'better', 'all_found': 'level'}}
-    assert building_bench.pooled(per_building[2:]) == {}
+    with_refusal = building_bench.pooled(per_building)
+    assert list(with_refusal) == ['greedy'], 'refused on one building: out of the pool'
+    assert with_refusal['greedy']['buildings'] == 3
+    assert with_refusal['greedy']['robots_lost_mean'] == pytest.approx(0.4)
+    assert building_bench.pooled([]) == {}
+    certain = building_bench.pooled([{'greedy': _run(0.0, 0.0, 1.0, 0.01)}])
+    assert certain['greedy']['all_found_ci95'] == [0.99, 1.0], 'a rate stays in [0, 1]'
 
 
 def test_the_bench_writes_each_building_runs_it_and_judges_against_the_baseline(
