@@ -8,12 +8,14 @@ reported; a pose at the goal is the arrival, and the next frame is a step again.
 reports each robot's pose in ``map`` at its block's centre, and a pose at the new block
 after an executed move; told to wait for its clock's subscribers, it holds sim time at 0
 until they are there. A member told its robot is destroyed after a move teaches that move
-its fate and saves it with its table.
+its fate and saves it with its table. A member reports with each frame the block it drives
+into next (its claim), and does not drive into blocks its companions claimed.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass, field
 from pathlib import Path
 import subprocess
 import time
@@ -24,7 +26,8 @@ from hrl_search_core.building import BlockId, Building, load_building
 from hrl_search_core.map_frame import block_centre
 from hrl_search_core.qtable_io import load_qtable_delta, read_header
 from hrl_search_core.vocabulary import Move
-from hrl_search_msgs.msg import Assignment, Heartbeat, MoveCommand
+from hrl_search_msgs.msg import Assignment, BlockStatus, Heartbeat, MoveCommand
+from hrl_search_ros.qos import REPORTS
 from hrl_search_sim.conversions import image_to_msg
 from hrl_search_sim.world import BurningBuildingWorld, WorldParams
 import numpy as np
@@ -34,6 +37,7 @@ import rclpy
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
+from rclpy.publisher import Publisher
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Image
 from std_msgs.msg import Bool, Header
@@ -98,21 +102,44 @@ def start_member(processes: Processes, tmp_path: Path
     return building, building.robot('member_1').start, rgb, member
 
 
+@dataclass
+class MemberWires:
+    """The probe's side of member_1: publishers of its inputs, what it sent so far."""
+
+    camera: Publisher
+    poses: Publisher
+    orders: Publisher
+    beats: list[Heartbeat] = field(default_factory=list)
+    moves: list[MoveCommand] = field(default_factory=list)
+
+
+def wire_member(node: Node) -> MemberWires:
+    """Publish member_1's camera, pose and orders; hear its heartbeats and moves."""
+    wires = MemberWires(
+        node.create_publisher(Image, '/member_1/camera/image_raw', DEFAULT_QOS),
+        node.create_publisher(PoseStamped, '/member_1/pose', DEFAULT_QOS),
+        node.create_publisher(Assignment, '/member_1/assignment', DEFAULT_QOS))
+    node.create_subscription(Heartbeat, '/member_1/heartbeat', wires.beats.append,
+                             DEFAULT_QOS)
+    node.create_subscription(MoveCommand, '/member_1/cmd_move', wires.moves.append,
+                             DEFAULT_QOS)
+    return wires
+
+
 def test_a_30_hz_camera_gives_one_move_per_block(
         processes: Processes, tmp_path: Path) -> None:
     building, start, rgb, member = start_member(processes, tmp_path)
     probe = Probe()
     try:
         node = probe.node
-        camera = node.create_publisher(Image, '/member_1/camera/image_raw', DEFAULT_QOS)
-        poses = node.create_publisher(PoseStamped, '/member_1/pose', DEFAULT_QOS)
-        orders = node.create_publisher(Assignment, '/member_1/assignment', DEFAULT_QOS)
-        beats: list[Heartbeat] = []
-        moves: list[MoveCommand] = []
+        wires = wire_member(node)
+        camera, poses, orders, beats, moves = (wires.camera, wires.poses, wires.orders,
+                                               wires.beats, wires.moves)
         goals: list[PoseStamped] = []
-        node.create_subscription(Heartbeat, '/member_1/heartbeat', beats.append, DEFAULT_QOS)
-        node.create_subscription(MoveCommand, '/member_1/cmd_move', moves.append, DEFAULT_QOS)
+        reports: list[BlockStatus] = []
         node.create_subscription(PoseStamped, '/member_1/goal_pose', goals.append, DEFAULT_QOS)
+        node.create_subscription(BlockStatus, '/member_1/block_status', reports.append,
+                                 REPORTS)
         assert probe.wait_for(lambda: camera.get_subscription_count() > 0
                               and orders.get_subscription_count() > 0 and bool(beats)), \
             processes.log(member)
@@ -146,6 +173,10 @@ def test_a_30_hz_camera_gives_one_move_per_block(
         assert len(goals) == 1 and goals[0].header.frame_id == 'map'
         assert (goals[0].pose.position.x, goals[0].pose.position.y) == block_centre(
             building, target)
+        # Its reports claim that block: at the order's look, as meant; then as underway.
+        claims = [(r.claim_partition, r.claim_block, r.claim_underway) for r in reports]
+        assert claims[-1] == (*target, True), claims
+        assert (*target, False) in claims[:-1], claims
 
         # The robot arrives (its pose at the goal): the next frame is a step again.
         node.destroy_timer(pose_timer)
@@ -166,12 +197,9 @@ def test_a_destroyed_member_teaches_its_last_move_its_fate_and_saves_it(
     probe = Probe()
     try:
         node = probe.node
-        camera = node.create_publisher(Image, '/member_1/camera/image_raw', DEFAULT_QOS)
-        poses = node.create_publisher(PoseStamped, '/member_1/pose', DEFAULT_QOS)
-        orders = node.create_publisher(Assignment, '/member_1/assignment', DEFAULT_QOS)
+        wires = wire_member(node)
+        camera, poses, orders, moves = wires.camera, wires.poses, wires.orders, wires.moves
         destroyed = node.create_publisher(Bool, '/member_1/destroyed', DEFAULT_QOS)
-        moves: list[MoveCommand] = []
-        node.create_subscription(MoveCommand, '/member_1/cmd_move', moves.append, DEFAULT_QOS)
         assert probe.wait_for(lambda: camera.get_subscription_count() > 0
                               and destroyed.get_subscription_count() > 0
                               and orders.get_subscription_count() > 0), processes.log(member)
@@ -299,3 +327,63 @@ def test_a_move_starts_command_delay_after_its_stamp_however_soon_it_comes(
     finally:
         probe.close()
     assert processes.stop(sim, timeout_s=30.0) == 0, processes.log(sim)
+
+
+def test_a_member_leaves_the_blocks_its_companions_claimed_to_them(
+        processes: Processes, tmp_path: Path) -> None:
+    building, start, rgb, member = start_member(processes, tmp_path)
+    probe = Probe()
+    try:
+        node = probe.node
+        wires = wire_member(node)
+        companions = {name: node.create_publisher(BlockStatus, f'/{name}/block_status',
+                                                  REPORTS)
+                      for name in ('member_2', 'member_3')}
+        assert probe.wait_for(lambda: wires.camera.get_subscription_count() > 0
+                              and bool(wires.beats)
+                              and all(p.get_subscription_count() > 0
+                                      for p in companions.values())), processes.log(member)
+        # Every block next to member_1's start is claimed, by a move underway, by another
+        # robot, each reporting from a block of its own.
+        around = sorted({building.move(start, move) for move in Move} - {start})
+        assert len(around) == len(companions), around
+        sequence = 0
+
+        def claim(name: str, there: BlockId, claimed: BlockId | None) -> None:
+            nonlocal sequence
+            companions[name].publish(BlockStatus(
+                header=probe.header(), robot_name=name, partition=there[0], block=there[1],
+                status=BlockStatus.STATUS_FRIENDLY, confidence=0.9,
+                claim_partition=claimed[0] if claimed else 0,
+                claim_block=claimed[1] if claimed else 0, claim_underway=claimed is not None,
+                sequence=sequence))
+            sequence += 1
+
+        for name, block, there in zip(companions, around, [(2, 1), (2, 2)]):
+            claim(name, there, block)
+        wires.orders.publish(Assignment(header=probe.header(), robot_name='member_1',
+                                        partition=start[0], mode=Assignment.MODE_ACTIVE))
+        assert probe.wait_for(lambda: wires.beats[-1].assigned_partition == start[0])
+        here = pose_at(probe, block_centre(building, start))
+
+        def frame() -> None:
+            wires.camera.publish(image_to_msg(rgb, probe.header().stamp, 'member_1/camera'))
+            here.header = probe.header()
+            wires.poses.publish(here)
+
+        node.create_timer(1.0 / 10.0, frame)
+        assert probe.wait_for(lambda: len(wires.moves) >= 10, 30.0), processes.log(member)
+
+        def leaves(m: MoveCommand) -> bool:
+            return building.move(start, Move(m.action)) != start
+
+        assert not any(leaves(m) for m in wires.moves), 'it waits while both are claimed'
+        # The companions arrive elsewhere and claim nothing more: member_1 moves.
+        for name, there in zip(companions, [(2, 3), (2, 4)]):
+            claim(name, there, None)
+        assert probe.wait_for(lambda: any(leaves(m) for m in wires.moves), 30.0), \
+            processes.log(member)
+        assert member.poll() is None, processes.log(member)
+    finally:
+        probe.close()
+    assert processes.stop(member, timeout_s=60.0) == 0, processes.log(member)

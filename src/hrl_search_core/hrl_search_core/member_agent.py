@@ -48,6 +48,24 @@ the move out at once (up to one world step less in the fire). Why: in the headle
 paper building most robots were lost in a block a companion had just seen burning, or
 driving to an assignment through fire (``docs/results.md``).
 
+A new order (one that changes the assignment or standby) is looked at too: the next frame
+is reported with Stay, so that an order the leader's next decision replaces half a second
+later (its first orders: the rule-initial order, then the policy's) does not start an 8 s
+move the wrong way, and so that members ordered at one decision hear each other's claims.
+
+Claims (with shared reports; :class:`Claim`, :meth:`MemberAgent.claimed`): each report
+names the block the robot drives into next: the move sent with the frame (underway), or at
+a look the move it means to take at its next step. A member does not enter a block a
+companion claimed with precedence over it (a move underway always; else the earlier
+claim; claims of one instant, which neither made knowing the other's, go to the first
+robot name), unless it knows the block friendly: the table chooses among its other
+moves; the route to an assignment goes round it by a way clear of known fire, else waits;
+a robot leaving fire takes an exit nobody claimed if it can. A claim ends with the
+claimer's next report, or ``move_timeout_s`` after it (a claimer destroyed on its way).
+Why: members of a partition decide at the same instants (their looks end together) and
+often drove into the same unknown block, the second learning nothing the first would not
+have told it (``docs/team.md``).
+
 Fire in the way (with shared reports; :meth:`MemberAgent.allowed_moves`): the route to an
 assigned partition avoids blocks known to burn where another route exists, and an
 exploring (epsilon) move never enters one. The table's own move does not either while an
@@ -157,6 +175,16 @@ class Frame:
 
 
 @dataclass(frozen=True)
+class Claim:
+    """The block a robot will drive into next, as it reports it (module docstring: claims)."""
+
+    block: BlockId
+    """(partition, block) it drives into."""
+    underway: bool
+    """True: the move was sent with the frame reported; False: meant for its next step."""
+
+
+@dataclass(frozen=True)
 class StepOutcome:
     """What one :meth:`MemberAgent.step` decided."""
 
@@ -166,6 +194,9 @@ class StepOutcome:
     """True when the frame was acted on: the caller reports it as the block's status."""
     block: BlockId
     """The block the frame showed (the robot's block before the move)."""
+    claim: Claim | None = None
+    """The block the robot will drive into next, reported with the frame (module docstring:
+    claims): the move's, or at a look the one it means to take; None when it stays."""
 
 
 class Table(Protocol):
@@ -213,6 +244,7 @@ class MemberAgent:
         remembered and kept out of the way, and a new block is looked at before moving on
         (module docstring: shared reports); False: the paper's member, whose ``Bc`` holds
         only its own frames of the current partition (the benchmark's baselines).
+    :param name: the robot's name: claims of one instant go to the first name (claims).
     """
 
     def __init__(self, mdp: MemberMDP, start: BlockId, learner: Learner | None = None,
@@ -221,13 +253,13 @@ class MemberAgent:
                  knowledge_ttl_s: float = DEFAULT_KNOWLEDGE_TTL_S,
                  stay_period_s: float = DEFAULT_STAY_PERIOD_S,
                  move_timeout_s: float = DEFAULT_MOVE_TIMEOUT_S,
-                 shares_reports: bool = True) -> None:
+                 shares_reports: bool = True, name: str = '') -> None:
         """Start with nothing known, full energy, no companion (``MemberMDP.initial_state``)."""
-        for name, value in (('knowledge_ttl_s', knowledge_ttl_s),
-                            ('stay_period_s', stay_period_s),
-                            ('move_timeout_s', move_timeout_s)):
+        for setting, value in (('knowledge_ttl_s', knowledge_ttl_s),
+                               ('stay_period_s', stay_period_s),
+                               ('move_timeout_s', move_timeout_s)):
             if not value > 0.0:
-                raise ValueError(f'{name} must be > 0, got {value}')
+                raise ValueError(f'{setting} must be > 0, got {value}')
         self.mdp = mdp
         self.state: MemberState = mdp.initial_state(start)
         self.assignment = 0
@@ -242,6 +274,13 @@ class MemberAgent:
         self.stay_period_s = stay_period_s
         self.move_timeout_s = move_timeout_s
         self.shares_reports = shares_reports
+        self.name = name
+        self._claims: dict[str, tuple[Claim, float]] = {}
+        """Companion -> (its claim, sim time of the frame it came with) (claims)."""
+        self._intent_s: float | None = None
+        """Sim time of the look whose intent this robot claimed, until its next step."""
+        self._rank_s = math.inf
+        """Sim time this step's claim ranks at (the look's intent, else the step's)."""
         self.target: BlockId | None = None
         """The block of the move underway, until the robot reports another block; else None."""
         self._stepped_s = -math.inf
@@ -285,7 +324,9 @@ class MemberAgent:
         before = (self.standby, self.assignment)
         self.standby = standby
         self.observe(MemberObservation(assignment=0 if standby else partition))
-        self._news |= (self.standby, self.assignment) != before
+        changed = (self.standby, self.assignment) != before
+        self._news |= changed
+        self._look |= changed and self.shares_reports
 
     def team(self, companion_partitions: tuple[int, ...]) -> None:
         """Record the partitions (1-based) of the other working members."""
@@ -294,21 +335,30 @@ class MemberAgent:
         self.observe(MemberObservation(companion_partitions=self._companions))
         self._news |= self.state.companion != before
 
-    def heard(self, block: BlockId, status: BlockStatus, now_s: float) -> None:
+    def heard(self, block: BlockId, status: BlockStatus, now_s: float, robot: str = '',
+              claim: Claim | None = None) -> None:
         """
-        Record a companion's classification of a block (module docstring: shared reports).
+        Record a companion's report of a block (module docstring: shared reports, claims).
 
         Ignored without ``shares_reports``.
 
         :param block: (partition, block) the companion classified.
         :param status: its class; unknown is ignored.
         :param now_s: sim time of the companion's frame [s].
+        :param robot: the companion's name; its claim replaces its last one ('' = no claim
+            is kept).
+        :param claim: the block the companion drives into next, None for none.
         :raises KeyError: if the building has no such block.
         """
         if block not in self.mdp.building.cells:
             raise KeyError(f'no block {block} in building {self.mdp.building.name!r}')
         if not self.shares_reports:
             return
+        if robot:
+            if claim is None:
+                self._claims.pop(robot, None)
+            else:
+                self._claims[robot] = (claim, now_s)
         if status == BlockStatus.HAZARDOUS:
             self.hazards.add(block)
         if block[0] != self.state.partition or status == BlockStatus.UNKNOWN:
@@ -424,10 +474,16 @@ class MemberAgent:
             self.learner.update(*self._previous, self.mdp.state_reward(self.state), state)
         self._previous = None
         look, self._look = self._look, False
+        intent_s, self._intent_s = self._intent_s, None
+        self._rank_s = now_s if intent_s is None else intent_s
         if look and frame.status != BlockStatus.HAZARDOUS:
             # Reported; the companions hear it before anyone moves on. In fire, no wait:
             # every world step there may destroy the robot.
-            return StepOutcome(Move.STAY, True, block)
+            intent = self._intent()
+            if intent is not None:
+                self._intent_s = now_s
+            return StepOutcome(Move.STAY, True, block,
+                               None if intent is None else Claim(intent, False))
         if self.health.faulty or (self.standby and not (self.shares_reports
                                                         and block in self.hazards)):
             return StepOutcome(Move.STAY, True, block)
@@ -437,7 +493,28 @@ class MemberAgent:
         self._previous = (state, int(move) - 1)
         if self.target is None:
             self._entry = self._previous
-        return StepOutcome(move, True, block)
+        return StepOutcome(move, True, block,
+                           None if self.target is None else Claim(self.target, True))
+
+    def _intent(self) -> BlockId | None:
+        """Return the block the robot would drive into next, as things stand (no exploring)."""
+        if self.health is None or self.health.faulty or self.standby or self.learner is None:
+            return None
+        detour = self.detour  # the step that moves sets the detour, not this look
+        dest = self.mdp.building.move(self.position, self.select_move(self.learner.q))
+        self.detour = detour
+        return None if dest == self.position else dest
+
+    def claimed(self, now_s: float) -> set[BlockId]:
+        """
+        Return the blocks companions claimed with precedence over this step (claims).
+
+        :param now_s: sim time now [s]: claims older than ``move_timeout_s`` have lapsed.
+        """
+        mine = self._rank_s
+        return {claim.block for robot, (claim, at) in self._claims.items()
+                if now_s - at <= self.move_timeout_s
+                and (claim.underway or at < mine or (at == mine and robot < self.name))}
 
     def choose_move(self) -> Move:
         """Return the next move of a working robot (the learner's Q-table, epsilon-greedy)."""
@@ -549,6 +626,26 @@ class MemberAgent:
         route = route_into(self.mdp.building, self.position, partition, avoid)
         return None if route is None else route[0]
 
+    def _route_clear_of_claims(self) -> Move | None:
+        """
+        Return the first move towards the assignment, round companions' claimed blocks.
+
+        The shortest route clear of known fire and claimed blocks; else, when the route
+        clear of fire starts into a claimed block, Stay (out of fire: the claimer reports
+        that block within a move); else the route of :meth:`route_to`.
+        """
+        claimed = self.claimed(self._stepped_s) - {self.position}
+        if claimed:
+            keep_out = self.hazards | claimed
+            route = route_into(self.mdp.building, self.position, self.assignment, keep_out)
+            if route is not None and not set(route[1]) & keep_out:
+                return route[0]
+            route = route_into(self.mdp.building, self.position, self.assignment, self.hazards)
+            if (route is not None and route[1][0] in claimed
+                    and self.position not in self.hazards):
+                return Move.STAY
+        return self.route_to(self.assignment, self.hazards)
+
     def select_move(self, q_table: Table, epsilon: float = 0.0,
                     rng: np.random.Generator | None = None) -> Move:
         """
@@ -568,7 +665,7 @@ class MemberAgent:
         if self.assignment:
             toward = self._detour_move() if self.shares_reports else None
             if toward is None:
-                toward = self.route_to(self.assignment, self.hazards)
+                toward = self._route_clear_of_claims()
             if toward is not None:
                 return toward
         here = self.position
@@ -597,29 +694,35 @@ class MemberAgent:
         leaves it for a block not known to burn, of its partition if it can, else through
         a door if the partition can be reached again without fire; elsewhere no move
         enters a block known to burn while an unsearched block of the partition can be
-        reached without fire (else the table may cross it).
+        reached without fire (else the table may cross it), nor one a companion claimed with
+        precedence unless it is known friendly (module docstring: claims).
         """
         building, here = self.mdp.building, self.position
         dest = {move: building.move(here, move) for move in Move}
         allowed = [move for move in Move
                    if not self.assignment or dest[move][0] == here[0]]
-        if self.shares_reports and here in self.hazards:
+        if not self.shares_reports:
+            return allowed
+        claimed = self.claimed(self._stepped_s)
+        if here in self.hazards:
             out = [move for move in Move if dest[move] != here
                    and dest[move] not in self.hazards]
             kept = [move for move in out if move in allowed]
             if kept:
-                return kept
+                return [move for move in kept if dest[move] not in claimed] or kept
             # A door out only if the way back avoids fire (else the route to the
             # assignment brings the robot straight back through it).
             if out and any(block[0] == here[0] for block, _ in self.paths(self.hazards)):
-                return out
-        if not self.shares_reports:
-            return allowed
+                return [move for move in out if dest[move] not in claimed] or out
         safe = [move for move in allowed
                 if dest[move] == here or dest[move] not in self.hazards]
         if len(safe) < len(allowed) and self._nearest_unknown(within=False) is None:
-            return allowed
-        return safe
+            safe = allowed
+        status = self.state.block_status
+        free = [move for move in safe if dest[move] == here or dest[move] not in claimed
+                or (dest[move][0] == here[0]
+                    and status[dest[move][1] - 1] == BlockStatus.FRIENDLY)]
+        return free
 
     def _nearest_unknown(self, within: bool) -> BlockId | None:
         """

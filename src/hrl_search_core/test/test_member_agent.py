@@ -8,6 +8,7 @@ from hrl_search_core.building import load_building
 from hrl_search_core.building import parse_building
 from hrl_search_core.member import MemberMDP
 from hrl_search_core.member import MemberState
+from hrl_search_core.member_agent import Claim
 from hrl_search_core.member_agent import Frame
 from hrl_search_core.member_agent import MemberAgent
 from hrl_search_core.member_agent import MemberObservation
@@ -158,6 +159,13 @@ def _agent(mdp: MemberMDP, start: tuple[int, int], action: int,
                        knowledge_ttl_s=ttl), learner
 
 
+def _ordered(agent: MemberAgent, partition: int, now_s: float) -> None:
+    """Give an order and answer the look it brings (the next frame is one)."""
+    agent.order(partition, standby=False)
+    look = agent.step(Frame(1, False, 0.9), now_s)
+    assert (look.move, look.report) == (Move.STAY, True), 'a new order is looked at first'
+
+
 def test_step_waits_for_an_order_then_moves_and_learns(mdp: MemberMDP) -> None:
     agent, learner = _agent(mdp, (1, 1), int(Move.RIGHT) - 1)
     agent.battery(1.0)
@@ -167,8 +175,12 @@ def test_step_waits_for_an_order_then_moves_and_learns(mdp: MemberMDP) -> None:
     assert (first.move, first.report, first.block) == (Move.STAY, True, (1, 1))
     assert agent.state.block_status[0] == 1 and learner.updates == []
     agent.order(1, standby=False)
-    second = agent.step(Frame(1, False, 0.9), 0.5)
+    look = agent.step(Frame(1, False, 0.9), 0.5)
+    assert (look.move, look.report) == (Move.STAY, True), 'a new order: first a look'
+    assert look.claim == Claim((1, 2), underway=False), 'with the move it means to take'
+    second = agent.step(Frame(1, False, 0.9), 1.0)
     assert second.move is Move.RIGHT and agent.target == (1, 2)
+    assert second.claim == Claim((1, 2), underway=True)
     assert agent.position == (1, 1), 'the robot has not reported arriving yet'
     before = agent.index
     assert agent.located((1, 2)) and agent.target is None
@@ -215,7 +227,8 @@ def test_knowledge_ttl_is_checked(mdp: MemberMDP) -> None:
 def test_one_step_per_block_however_fast_frames_come(mdp: MemberMDP) -> None:
     agent, _ = _agent(mdp, (1, 1), int(Move.RIGHT) - 1)
     agent.order(1, standby=False)
-    assert agent.due(0.0)
+    assert agent.due(-0.5)
+    agent.step(Frame(1, False, 0.9), -0.5)  # the order's look
     assert agent.step(Frame(1, False, 0.9), 0.0).move is Move.RIGHT
     frames = [t / 30.0 for t in range(1, 30 * 29)]  # 29 s of a 30 Hz camera, no arrival
     assert not any(agent.due(t) for t in frames if t < 30.0)
@@ -244,7 +257,7 @@ def test_a_stay_lasts_its_period_and_news_ends_it(mdp: MemberMDP) -> None:
 
 def test_the_first_frame_in_a_new_block_is_a_look(mdp: MemberMDP) -> None:
     agent, learner = _agent(mdp, (1, 1), int(Move.BACK) - 1)
-    agent.order(1, standby=False)
+    _ordered(agent, 1, -0.5)
     assert agent.step(Frame(1, False, 0.9), 0.0).move is Move.BACK
     agent.located((1, 3))
     look = agent.step(Frame(1, False, 0.9), 8.0)
@@ -271,7 +284,7 @@ def test_a_robot_on_standby_leaves_a_block_it_knows_to_burn(mdp: MemberMDP) -> N
 
 def test_a_robot_that_arrives_in_fire_does_not_stop_to_look(mdp: MemberMDP) -> None:
     agent, learner = _agent(mdp, (1, 1), int(Move.BACK) - 1)
-    agent.order(1, standby=False)
+    _ordered(agent, 1, -0.5)
     agent.step(Frame(1, False, 0.9), 0.0)
     agent.located((1, 3))
     outcome = agent.step(Frame(2, False, 0.9), 8.0)
@@ -282,7 +295,7 @@ def test_a_robot_that_arrives_in_fire_does_not_stop_to_look(mdp: MemberMDP) -> N
 def test_a_destroyed_robot_learns_the_fault_by_the_move_that_brought_it_there(
         mdp: MemberMDP) -> None:
     agent, learner = _agent(mdp, (1, 1), int(Move.BACK) - 1)
-    agent.order(1, standby=False)
+    _ordered(agent, 1, -0.5)
     agent.step(Frame(1, False, 0.9), 0.0)
     into = agent.index, int(Move.BACK) - 1
     agent.located((1, 3))
@@ -331,6 +344,85 @@ def test_a_companions_report_is_heard_before_moving_on(mdp: MemberMDP) -> None:
     assert agent.hazards == {(1, 3), (2, 2)}
     with pytest.raises(KeyError):
         agent.heard((3, 1), BlockStatus.HAZARDOUS, 8.0)
+
+
+def _named(mdp: MemberMDP, name: str, start: tuple[int, int], move: Move) -> MemberAgent:
+    return MemberAgent(mdp, start, _Recorder(int(move) - 1), HealthMonitor(HealthConfig()),
+                       name=name)
+
+
+def test_a_block_a_companion_drives_into_is_left_to_it(mdp: MemberMDP) -> None:
+    agent = _named(mdp, 'member_2', (1, 1), Move.BACK)  # its table: Back, into 1.3
+    _ordered(agent, 1, -0.5)
+    agent.heard((1, 4), BlockStatus.FRIENDLY, -0.5, 'member_1', Claim((1, 3), underway=True))
+    waits = agent.step(Frame(1, False, 0.9), 0.0)
+    assert waits.move is Move.STAY and waits.claim is None, 'not after member_1 into 1.3'
+    agent.heard((1, 3), BlockStatus.FRIENDLY, 8.0, 'member_1', None)  # there: no claim
+    assert agent.step(Frame(1, False, 0.9), 8.5).move is Move.BACK, 'then 1.3 is free'
+
+
+def test_a_claim_lapses_after_the_move_timeout_and_spares_known_blocks(
+        mdp: MemberMDP) -> None:
+    agent = _named(mdp, 'member_2', (1, 1), Move.BACK)
+    _ordered(agent, 1, -0.5)
+    agent.heard((1, 4), BlockStatus.FRIENDLY, 0.0, 'member_1', Claim((1, 3), underway=True))
+    assert agent.step(Frame(1, False, 0.9), 0.5).move is Move.STAY
+    assert agent.step(Frame(1, False, 0.9), 30.0).move is Move.STAY, 'still underway'
+    assert agent.step(Frame(1, False, 0.9), 30.5).move is Move.BACK, 'a silent claimer'
+    known = _named(mdp, 'member_2', (1, 1), Move.BACK)
+    _ordered(known, 1, -0.5)
+    known.heard((1, 3), BlockStatus.FRIENDLY, -0.5, 'member_3', None)
+    known.heard((1, 4), BlockStatus.FRIENDLY, -0.5, 'member_1', Claim((1, 3), underway=True))
+    assert known.step(Frame(1, False, 0.9), 0.0).move is Move.BACK, 'friendly: passing'
+
+
+def test_claims_of_one_instant_go_to_the_first_name_and_a_move_underway_wins(
+        mdp: MemberMDP) -> None:
+    first = _named(mdp, 'member_1', (1, 1), Move.BACK)  # into 1.3
+    second = _named(mdp, 'member_2', (1, 4), Move.LEFT)  # into 1.3 too
+    first.order(1, standby=False)
+    second.order(1, standby=False)
+    looks = [agent.step(Frame(1, False, 0.9), 0.0) for agent in (first, second)]
+    assert [look.claim for look in looks] == [Claim((1, 3), underway=False)] * 2
+    first.heard((1, 4), BlockStatus.FRIENDLY, 0.0, 'member_2', looks[1].claim)
+    second.heard((1, 1), BlockStatus.FRIENDLY, 0.0, 'member_1', looks[0].claim)
+    assert first.step(Frame(1, False, 0.9), 0.5).move is Move.BACK
+    assert second.step(Frame(1, False, 0.9), 0.5).move is Move.STAY
+    # member_1 means to go into 1.3 when member_2, with no look, is already driving there.
+    late = _named(mdp, 'member_1', (1, 1), Move.BACK)
+    late.order(1, standby=False)
+    late.step(Frame(1, False, 0.9), 0.0)
+    late.heard((1, 4), BlockStatus.FRIENDLY, 0.0, 'member_2', Claim((1, 3), underway=True))
+    assert late.step(Frame(1, False, 0.9), 0.5).move is Move.STAY
+
+
+def test_the_route_to_an_assignment_goes_round_a_claimed_block_or_waits(
+        mdp: MemberMDP) -> None:
+    agent = _named(mdp, 'member_2', (1, 1), Move.STAY)
+    agent.order(2, standby=False)
+    assert agent.step(Frame(1, False, 0.9), 0.0).claim == Claim((1, 3), underway=False)
+    agent.heard((1, 4), BlockStatus.FRIENDLY, 0.0, 'member_1', Claim((1, 3), underway=True))
+    assert agent.step(Frame(1, False, 0.9), 0.5).move is Move.RIGHT, 'round by 1.2'
+    hemmed = _named(mdp, 'member_2', (1, 1), Move.STAY)
+    hemmed.order(2, standby=False)
+    hemmed.step(Frame(1, False, 0.9), 0.0)
+    hemmed.heard((1, 2), BlockStatus.HAZARDOUS, 0.0, 'member_3', None)
+    hemmed.heard((1, 4), BlockStatus.FRIENDLY, 0.0, 'member_1', Claim((1, 3), underway=True))
+    assert hemmed.step(Frame(1, False, 0.9), 0.5).move is Move.STAY, 'no way round: waits'
+    hemmed.heard((1, 3), BlockStatus.FRIENDLY, 8.0, 'member_1', Claim((1, 5), underway=False))
+    assert hemmed.step(Frame(1, False, 0.9), 8.5).move is Move.BACK
+
+
+def test_a_robot_leaving_fire_takes_an_exit_no_companion_claimed(mdp: MemberMDP) -> None:
+    agent = _named(mdp, 'member_2', (1, 3), Move.RIGHT)  # its table: Right, into 1.4
+    _ordered(agent, 1, -0.5)
+    agent.heard((1, 6), BlockStatus.FRIENDLY, -0.5, 'member_1', Claim((1, 4), underway=True))
+    out = agent.step(Frame(2, False, 0.9), 0.0)
+    assert out.move is not Move.STAY and agent.target not in (None, (1, 4), (1, 3))
+    alone = _named(mdp, 'member_2', (1, 3), Move.RIGHT)
+    _ordered(alone, 1, -0.5)
+    alone.heard((1, 6), BlockStatus.FRIENDLY, -0.5, 'member_1', None)
+    assert alone.step(Frame(2, False, 0.9), 0.0).move is Move.RIGHT
 
 
 def test_fire_is_remembered_across_partitions_and_friendly_knowledge_is_not(

@@ -257,7 +257,7 @@ def test_a_destroyed_member_learns_it_and_a_kept_table_carries_it_to_the_next_mi
         tiny: Building) -> None:
     fire = parse_building(TINY.replace('hazards: []', 'hazards: [[1, 2]]'), 'fire.yaml')
     config = MissionConfig(dynamics=DynamicsParams(destroy_probability=1.0),
-                           time_limit_s=30.0)
+                           time_limit_s=30.0, world_step_period_s=0.5)
     tables = Tables(fire, None)
     q, _ = tables.member()
     fresh, kept = (prepare('greedy/proposed', tables, keep_tables=keep) for keep in (False, True))
@@ -266,13 +266,14 @@ def test_a_destroyed_member_learns_it_and_a_kept_table_carries_it_to_the_next_mi
     agent = mission.agents['member_1']
     while agent.target is None:
         mission.advance()
-    # 1.0 s: the first move, Right into the burning 1.2; it arrives at 9.0 s and the
-    # world step of that tick destroys it, before any frame there: only destruction
-    # teaches that move its outcome (the fault state's reward and value).
-    assert (mission.now_s, agent.target) == (1.0, (1, 2))
+    # 1.5 s (seen at the next decision): the first move (after the order's look at 1.0 s),
+    # Right into the burning 1.2; it arrives at 9.5 s and the world step of that tick
+    # destroys it, before any frame there: only destruction teaches that move its outcome
+    # (the fault state's reward and value).
+    assert (mission.now_s, agent.target) == (2.0, (1, 2))
     moved, right = agent.index, int(Move.RIGHT) - 1
     first = mission.run()
-    assert first.events[-1] == (9.0, 'destroyed', 'member_1')
+    assert first.events[-1] == (9.5, 'destroyed', 'member_1')
     assert agent.state.fault == 1 and isinstance(agent.learner, OverlayLearner)
     assert agent.learner[moved][right] < q[moved][right] - 100.0
     # A kept table starts the next mission where this one left it; after a death or two
@@ -287,3 +288,30 @@ def test_a_destroyed_member_learns_it_and_a_kept_table_carries_it_to_the_next_mi
     assert fresh_runs == [first.events] * 3
     assert Mission(fire, 0, fresh, perfect_sensor(), config).agents[
         'member_1'].learner[moved][right] == q[moved][right]
+
+
+TWINS = """
+name: twins
+grid: |
+  1.1 1.2 1.3
+hazards: []
+survivors: [[1, 1], [1, 3]]
+goals: 2
+robots:
+  - {name: member_1, start: [1, 2]}
+  - {name: member_2, start: [1, 2]}
+fire_spread_per_step: 0.0
+"""
+
+
+def test_two_members_in_one_block_claim_different_ways() -> None:
+    # Both start in 1.2 with the same table, whose best first move is Left (ties go to the
+    # lowest action). member_1's look claims 1.1 first (its name): member_2 goes Right.
+    twins = parse_building(TWINS, 'twins.yaml')
+    result = run_mission(twins, 0, prepare('mdp', Tables(twins, None)), perfect_sensor())
+    assert result.events[-2:] == [(9.5, 'found', '1.1 by member_1'),
+                                  (9.5, 'found', '1.3 by member_2')]
+    # The frontier members share nothing: both drive into 1.1, and one goes on to 1.3.
+    alone = run_mission(twins, 0, prepare('greedy', Tables(twins, None)), perfect_sensor())
+    assert [event[2] for event in alone.events if event[1] == 'found'] == [
+        '1.1 by member_1', '1.3 by member_1']

@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 
 from hrl_search_core.building import BlockId, Building
+from hrl_search_core.member_agent import Claim
 from hrl_search_core.vocabulary import BlockStatus
 from hrl_search_msgs.msg import BlockStatus as BlockStatusMsg
 from hrl_search_ros.validation import check_stamp, MalformedMessage
@@ -42,7 +43,8 @@ def parse_block_status(message: BlockStatusMsg, building: Building, topic_robot:
     Check a block report and return (block, status, confidence, survivor_seen).
 
     A report may be old (a restarted leader receives the reports kept for it), never from
-    the future.
+    the future. Its claim is checked too (:func:`parse_claim`), so that leader and members
+    drop the same reports.
     """
     check_robot(message.robot_name, topic_robot)
     block = check_position(building, message.partition, message.block)
@@ -56,4 +58,19 @@ def parse_block_status(message: BlockStatusMsg, building: Building, topic_robot:
     if not 0.0 <= confidence <= 1.0:
         raise MalformedMessage('confidence', f'{confidence} is outside [0, 1]')
     check_stamp(message.header.stamp, now_s, math.inf)
+    parse_claim(message, building)
     return block, status, confidence, bool(message.survivor_seen)
+
+
+def parse_claim(message: BlockStatusMsg, building: Building) -> Claim | None:
+    """Return the block a report claims (``claim_*``), None for 0.0; refuse another block."""
+    partition, number = message.claim_partition, message.claim_block
+    if (partition, number) != (0, 0) and (partition, number) not in building.cells:
+        raise MalformedMessage('claim_partition, claim_block',
+                               f'{partition}.{number} is not a block of {building.name!r}')
+    block = None if (partition, number) == (0, 0) else (partition, number)
+    if block is None:
+        if message.claim_underway:
+            raise MalformedMessage('claim_underway', 'true with no block claimed')
+        return None
+    return Claim(block, bool(message.claim_underway))

@@ -82,7 +82,7 @@ def bad_heartbeat(rng: random.Random, robot: str, shape: Shape = PAPER) -> Heart
 
 
 def bad_block_status(rng: random.Random, robot: str, shape: Shape = PAPER) -> BlockStatus:
-    """Return a block report of ``robot`` that the leader must drop."""
+    """Return a block report of ``robot`` that the leader and members must drop."""
     return rng.choice([
         lambda: BlockStatus(),
         lambda: BlockStatus(robot_name=robot, partition=shape.beyond(rng, 99), block=1,
@@ -93,6 +93,11 @@ def bad_block_status(rng: random.Random, robot: str, shape: Shape = PAPER) -> Bl
                             confidence=rng.choice([math.nan, -1.0, 7.0])),
         lambda: BlockStatus(robot_name='intruder', partition=1, block=1, status=2,
                             confidence=1.0, survivor_seen=True),
+        lambda: BlockStatus(robot_name=robot, partition=1, block=1, status=1, confidence=0.9,
+                            claim_partition=shape.beyond(rng, 99), claim_block=1,
+                            claim_underway=True),
+        lambda: BlockStatus(robot_name=robot, partition=1, block=1, status=1, confidence=0.9,
+                            claim_underway=True),
     ])()
 
 

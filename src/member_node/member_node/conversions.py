@@ -15,6 +15,7 @@ from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Point, Pose, PoseStamped, Quaternion
 from hrl_search_core.building import BlockId, Building
 from hrl_search_core.map_frame import block_at, block_centre, MAP_FRAME
+from hrl_search_core.member_agent import Claim
 from hrl_search_core.vocabulary import Move
 from hrl_search_msgs.msg import Assignment, BlockStatus, MoveCommand, RobotState, TeamState
 from hrl_search_ros.validation import check_stamp, MalformedMessage
@@ -173,11 +174,14 @@ def goal_msg(building: Building, block: BlockId, stamp: Time) -> PoseStamped:
 
 
 def block_status_msg(robot: str, block: BlockId, result: Classification,
-                     stamp: Time) -> BlockStatus:
-    """Return the BlockStatus report of one classified frame."""
+                     stamp: Time, claim: Claim | None = None) -> BlockStatus:
+    """Return the BlockStatus report of one classified frame, with the robot's claim."""
+    claimed = (0, 0) if claim is None else claim.block
     return BlockStatus(header=Header(stamp=stamp), robot_name=robot, partition=block[0],
                        block=block[1], status=result.status, confidence=result.confidence,
-                       survivor_seen=result.survivor_seen)
+                       survivor_seen=result.survivor_seen, claim_partition=claimed[0],
+                       claim_block=claimed[1],
+                       claim_underway=claim is not None and claim.underway)
 
 
 def move_msg(robot: str, move: Move, sequence: int, stamp: Time) -> MoveCommand:

@@ -24,10 +24,11 @@ from hrl_search_core.member_agent import (
 from hrl_search_core.member_health import HealthConfig, HealthMonitor
 from hrl_search_core.policy_cache import default_cache_dir, member_values
 from hrl_search_core.qtable_io import QTableError
-from hrl_search_core.vocabulary import Health, Move
-from hrl_search_msgs.msg import Assignment, BlockStatus, Heartbeat, MoveCommand, TeamState
+from hrl_search_core.vocabulary import BlockStatus, Health, Move
+from hrl_search_msgs.msg import (
+    Assignment, BlockStatus as BlockStatusMsg, Heartbeat, MoveCommand, TeamState)
 from hrl_search_ros.auth import ReplayGuard
-from hrl_search_ros.block_reports import parse_block_status
+from hrl_search_ros.block_reports import parse_block_status, parse_claim
 from hrl_search_ros.diagnostics import (
     Diagnostics, drop_values, qtable_values, rate_value, RateMeter, status)
 from hrl_search_ros.heartbeat_thread import HeartbeatThread
@@ -54,7 +55,7 @@ from rclpy.time import Time as RosTime
 from sensor_msgs.msg import BatteryState, Image
 from std_msgs.msg import Bool, Header
 
-Signed = TypeVar('Signed', Heartbeat, BlockStatus)
+Signed = TypeVar('Signed', Heartbeat, BlockStatusMsg)
 
 WARN_THROTTLE_S = 5.0
 MODEL = 'member'
@@ -90,7 +91,9 @@ class MemberNode(Node):
     ``hrl_search_core.member_agent``) and falls silent; its battery's ``present`` flag is
     not read. It
     hears its companions' block reports (``<robot>/block_status`` beside its namespace, at
-    ``min_confidence`` or above): fire one robot saw, every robot avoids. Orders, team
+    ``min_confidence`` or above): fire one robot saw, every robot avoids; and their claims
+    (the block each drives into next, reported with its frame): a block a companion claimed
+    first this robot leaves to it. Orders, team
     states, companions' reports and battery readings are used by their stamps
     (``hrl_search_core.inbox``): a step on a frame uses those stamped at least 0.25 s before
     it, whenever they came, so a seed's mission repeats (its health, told in heartbeats,
@@ -192,7 +195,7 @@ class MemberNode(Node):
         self._agent = MemberAgent(
             self._mdp, start, self._learner, self._health,
             np.random.default_rng([seed, self._building.robot_names.index(self._name)]),
-            min_confidence, knowledge_ttl, stay_period, move_timeout)
+            min_confidence, knowledge_ttl, stay_period, move_timeout, name=self._name)
         self._order_partition = 0
         """The partition of the leader's last order (also of a standby order); 0 = none."""
         self._order_standby = True
@@ -209,7 +212,7 @@ class MemberNode(Node):
         self._frames = RateMeter()
         """Camera frames received, per second of the node's clock."""
 
-        self._status_pub = self.create_publisher(BlockStatus, 'block_status', REPORTS)
+        self._status_pub = self.create_publisher(BlockStatusMsg, 'block_status', REPORTS)
         self._move_pub = self.create_publisher(MoveCommand, 'cmd_move', COMMANDS)
         self._goal_pub = self.create_publisher(PoseStamped, 'goal_pose', LATCHED)
         # A frame of an arrival taken before its pose is held and stepped on when the pose
@@ -230,7 +233,7 @@ class MemberNode(Node):
         self._report_guard = ReplayGuard()
         for other in self._building.robot_names:
             if other != self._name:
-                self.create_subscription(BlockStatus, f'{team_ns}/{other}/block_status',
+                self.create_subscription(BlockStatusMsg, f'{team_ns}/{other}/block_status',
                                          partial(self._on_companion_report, other), EVENTS)
         # With history: a member that (re)starts after its robot was destroyed still learns it.
         subscribe_with_history(self, Bool, 'destroyed', self._on_destroyed, LATEST)
@@ -330,7 +333,7 @@ class MemberNode(Node):
             self.get_logger().info(f'going round known fire to block {goal[0]}.{goal[1]}, '
                                    f'unsearched, of partition {goal[0]}')
         if outcome.report:
-            report = block_status_msg(self._name, outcome.block, result, stamp)
+            report = block_status_msg(self._name, outcome.block, result, stamp, outcome.claim)
             report.sequence = self._report_sequence
             self._report_sequence += 1
             self._status_pub.publish(self._signed(report))
@@ -397,7 +400,7 @@ class MemberNode(Node):
                                f'partition {partition} ({message.detail}), '
                                f'sequence {message.sequence}')
 
-    def _on_companion_report(self, robot: str, message: BlockStatus) -> None:
+    def _on_companion_report(self, robot: str, message: BlockStatusMsg) -> None:
         sent = (message.sequence, time_to_seconds(message.header.stamp))
         try:
             if self._auth is not None:  # signed reports: also refuse replays
@@ -409,9 +412,11 @@ class MemberNode(Node):
             self.dropped.drop('block_status', error)
             return
         self._report_guard.accept(robot, *sent)
-        if confidence >= self._agent.min_confidence:
-            self._inputs.put(sent[1], (2, robot, sent[0]),
-                             partial(self._agent.heard, block, status, sent[1]))
+        if confidence < self._agent.min_confidence:
+            status = BlockStatus.UNKNOWN  # its class is not taken; its claim is
+        self._inputs.put(sent[1], (2, robot, sent[0]),
+                         partial(self._agent.heard, block, status, sent[1], robot,
+                                 parse_claim(message, self._building)))
 
     def _on_team_state(self, message: TeamState) -> None:
         try:

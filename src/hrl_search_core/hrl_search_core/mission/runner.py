@@ -22,8 +22,9 @@ graph's order within a tick is the executor's; this one is fixed):
    leader's inbox, :mod:`hrl_search_core.inbox`: not the decision of the same tick);
    Stay is executed at once, any other move takes ``move_duration_s``
    (the member learns its new block when the world has moved it, as from a pose); the
-   other members hear each report at the next frame tick (the live members' frames of one
-   stamp are stepped concurrently, so a report of the same stamp may come too late);
+   other members hear each report, with its claim, at the next frame tick (the live
+   members' frames of one stamp are stepped concurrently, so a report of the same stamp
+   may come too late);
 4. every ``battery_period_s``: battery readings to the members;
 5. every ``heartbeat_period_s`` (from the first period on): heartbeats of the live
    members to the team, then the leader's timeout check;
@@ -50,7 +51,7 @@ import time
 
 from hrl_search_core.building import BlockId, Building
 from hrl_search_core.inbox import Inbox
-from hrl_search_core.member_agent import MemberAgent
+from hrl_search_core.member_agent import Claim, MemberAgent
 from hrl_search_core.mission.sensor_model import NOISE_FRAME, SensorModel
 from hrl_search_core.mission.team_policies import Leader, TeamPolicy
 from hrl_search_core.team import Order, order_source, Team, TeamConfig
@@ -182,8 +183,8 @@ class Mission:
         self.in_transit: dict[str, tuple[int, Move]] = {}
         """Robot -> (tick it arrives, the move)."""
         self.found: set[BlockId] = set()
-        self.reports: list[tuple[str, BlockId, BlockStatus, float]] = []
-        """Block reports of the last frame tick (robot, block, class, time), not yet heard
+        self.reports: list[tuple[str, BlockId, BlockStatus, float, Claim | None]] = []
+        """Block reports of the last frame tick (robot, block, class, time, claim), not yet heard
         by the other members: they hear them at the next frame tick."""
         self.leader_reports: Inbox[tuple[BlockId, BlockStatus, float, bool]] = Inbox()
         """Block reports on their way to the leader's :attr:`team` (step 3)."""
@@ -306,10 +307,10 @@ class Mission:
     def _frames(self, tick: int, now: float) -> None:
         world, result = self.world, self.result
         reports, self.reports = self.reports, []
-        for sender, block, status, sent in reports:
+        for sender, block, status, sent, claim in reports:
             for name, agent in self.agents.items():
                 if name != sender and name not in self.silent:
-                    agent.heard(block, status, sent)
+                    agent.heard(block, status, sent, sender, claim)
         for name, agent in self.agents.items():
             if (name in self.silent or name in self.in_transit or not world.sees(name)
                     or not agent.due(now)):
@@ -324,7 +325,8 @@ class Mission:
             if outcome.report:
                 self.leader_reports.put(now, name, (outcome.block, BlockStatus(frame.status),
                                                     frame.confidence, frame.survivor_seen))
-                self.reports.append((name, outcome.block, BlockStatus(frame.status), now))
+                self.reports.append((name, outcome.block, BlockStatus(frame.status), now,
+                                     outcome.claim))
                 if (frame.survivor_seen and outcome.block in world.survivors
                         and outcome.block not in self.found):
                     self.found.add(outcome.block)

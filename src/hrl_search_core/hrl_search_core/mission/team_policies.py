@@ -452,5 +452,5 @@ def _member_part(name: str, tables: Tables, knowledge_ttl_s: float,
         # partition); the planned and learned teams remember and share fire (member_agent).
         return kind(mdp, robot.start, learner(robot.name), HealthMonitor(HealthConfig()),
                     rng, knowledge_ttl_s=knowledge_ttl_s, stay_period_s=stay_period_s,
-                    shares_reports=kind is MemberAgent)
+                    shares_reports=kind is MemberAgent, name=robot.name)
     return make_member
