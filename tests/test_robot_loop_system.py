@@ -14,7 +14,7 @@ into next (its claim), and does not drive into blocks its companions claimed.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 import subprocess
@@ -126,101 +126,117 @@ def wire_member(node: Node) -> MemberWires:
     return wires
 
 
-def test_a_30_hz_camera_gives_one_move_per_block(
-        processes: Processes, tmp_path: Path) -> None:
+@dataclass
+class WiredMember:
+    """member_1's process and a probe wired to it (:func:`wired`)."""
+
+    building: Building
+    start: BlockId
+    rgb: NDArray[np.uint8]
+    """What its camera shows in its start block."""
+    process: subprocess.Popen[bytes]
+    probe: Probe
+    wires: MemberWires
+
+
+@pytest.fixture
+def wired(processes: Processes, tmp_path: Path) -> Iterator[WiredMember]:
+    """Start member_1 (:func:`start_member`) and a probe wired to it; close the probe after."""
     building, start, rgb, member = start_member(processes, tmp_path)
     probe = Probe()
     try:
-        node = probe.node
-        wires = wire_member(node)
-        camera, poses, orders, beats, moves = (wires.camera, wires.poses, wires.orders,
-                                               wires.beats, wires.moves)
-        goals: list[PoseStamped] = []
-        reports: list[BlockStatus] = []
-        node.create_subscription(PoseStamped, '/member_1/goal_pose', goals.append, DEFAULT_QOS)
-        node.create_subscription(BlockStatus, '/member_1/block_status', reports.append,
-                                 REPORTS)
-        assert probe.wait_for(lambda: camera.get_subscription_count() > 0
-                              and orders.get_subscription_count() > 0 and bool(beats)), \
-            processes.log(member)
-        # Searching its partition (before the first order a robot stays), at its start block.
-        orders.publish(Assignment(header=probe.header(), robot_name='member_1',
-                                  partition=start[0], mode=Assignment.MODE_ACTIVE))
-        assert probe.wait_for(lambda: beats[-1].assigned_partition == start[0])
-        here = pose_at(probe, block_centre(building, start))
-        poses.publish(here)
-        sent = 0
-
-        def frame() -> None:
-            nonlocal sent
-            camera.publish(image_to_msg(rgb, probe.header().stamp, 'member_1/camera'))
-            sent += 1
-
-        def pose() -> None:  # the robot stays where it is: 10 Hz poses of its start block
-            here.header = probe.header()
-            poses.publish(here)
-
-        node.create_timer(1.0 / CAMERA_HZ, frame)
-        pose_timer = node.create_timer(0.1, pose)
-        assert probe.wait_for(lambda: any(m.action != Move.STAY for m in moves), 30.0), moves
-        first = len(moves)
-        probe.spin_for(5.0)  # 150 frames; no arrival reported
-        assert sent >= 5.0 * CAMERA_HZ * 0.8, sent
-        assert [m.action for m in moves[first - 1:]] == [moves[first - 1].action], \
-            'no step while the move is underway'
-        target = building.move(start, Move(moves[-1].action))
-        assert target != start
-        assert len(goals) == 1 and goals[0].header.frame_id == 'map'
-        assert (goals[0].pose.position.x, goals[0].pose.position.y) == block_centre(
-            building, target)
-        # Its reports claim that block: at the order's look, as meant; then as underway.
-        claims = [(r.claim_partition, r.claim_block, r.claim_underway) for r in reports]
-        assert claims[-1] == (*target, True), claims
-        assert (*target, False) in claims[:-1], claims
-
-        # The robot arrives (its pose at the goal): the next frame is a step again.
-        node.destroy_timer(pose_timer)
-        poses.publish(pose_at(probe, block_centre(building, target)))
-        assert probe.wait_for(lambda: len(moves) > first, 10.0), processes.log(member)
-        assert probe.wait_for(lambda: bool(beats) and (beats[-1].partition,
-                                                       beats[-1].block) == target)
-        assert member.poll() is None, processes.log(member)
+        yield WiredMember(building, start, rgb, member, probe, wire_member(probe.node))
     finally:
         probe.close()
+
+
+def test_a_30_hz_camera_gives_one_move_per_block(
+        processes: Processes, wired: WiredMember) -> None:
+    building, start, rgb, member, probe = (wired.building, wired.start, wired.rgb,
+                                           wired.process, wired.probe)
+    node, wires = probe.node, wired.wires
+    camera, poses, orders, beats, moves = (wires.camera, wires.poses, wires.orders,
+                                           wires.beats, wires.moves)
+    goals: list[PoseStamped] = []
+    reports: list[BlockStatus] = []
+    node.create_subscription(PoseStamped, '/member_1/goal_pose', goals.append, DEFAULT_QOS)
+    node.create_subscription(BlockStatus, '/member_1/block_status', reports.append,
+                             REPORTS)
+    assert probe.wait_for(lambda: camera.get_subscription_count() > 0
+                          and orders.get_subscription_count() > 0 and bool(beats)), \
+        processes.log(member)
+    # Searching its partition (before the first order a robot stays), at its start block.
+    orders.publish(Assignment(header=probe.header(), robot_name='member_1',
+                              partition=start[0], mode=Assignment.MODE_ACTIVE))
+    assert probe.wait_for(lambda: beats[-1].assigned_partition == start[0])
+    here = pose_at(probe, block_centre(building, start))
+    poses.publish(here)
+    sent = 0
+
+    def frame() -> None:
+        nonlocal sent
+        camera.publish(image_to_msg(rgb, probe.header().stamp, 'member_1/camera'))
+        sent += 1
+
+    def pose() -> None:  # the robot stays where it is: 10 Hz poses of its start block
+        here.header = probe.header()
+        poses.publish(here)
+
+    node.create_timer(1.0 / CAMERA_HZ, frame)
+    pose_timer = node.create_timer(0.1, pose)
+    assert probe.wait_for(lambda: any(m.action != Move.STAY for m in moves), 30.0), moves
+    first = len(moves)
+    probe.spin_for(5.0)  # 150 frames; no arrival reported
+    assert sent >= 5.0 * CAMERA_HZ * 0.8, sent
+    assert [m.action for m in moves[first - 1:]] == [moves[first - 1].action], \
+        'no step while the move is underway'
+    target = building.move(start, Move(moves[-1].action))
+    assert target != start
+    assert len(goals) == 1 and goals[0].header.frame_id == 'map'
+    assert (goals[0].pose.position.x, goals[0].pose.position.y) == block_centre(
+        building, target)
+    # Its reports claim that block: at the order's look, as meant; then as underway.
+    claims = [(r.claim_partition, r.claim_block, r.claim_underway) for r in reports]
+    assert claims[-1] == (*target, True), claims
+    assert (*target, False) in claims[:-1], claims
+
+    # The robot arrives (its pose at the goal): the next frame is a step again.
+    node.destroy_timer(pose_timer)
+    poses.publish(pose_at(probe, block_centre(building, target)))
+    assert probe.wait_for(lambda: len(moves) > first, 10.0), processes.log(member)
+    assert probe.wait_for(lambda: bool(beats) and (beats[-1].partition,
+                                                   beats[-1].block) == target)
+    assert member.poll() is None, processes.log(member)
     assert processes.stop(member, timeout_s=60.0) == 0, processes.log(member)
     assert 'Traceback' not in processes.log(member)
 
 
 def test_a_destroyed_member_teaches_its_last_move_its_fate_and_saves_it(
-        processes: Processes, tmp_path: Path) -> None:
-    building, start, rgb, member = start_member(processes, tmp_path)
-    probe = Probe()
-    try:
-        node = probe.node
-        wires = wire_member(node)
-        camera, poses, orders, moves = wires.camera, wires.poses, wires.orders, wires.moves
-        destroyed = node.create_publisher(Bool, '/member_1/destroyed', DEFAULT_QOS)
-        assert probe.wait_for(lambda: camera.get_subscription_count() > 0
-                              and destroyed.get_subscription_count() > 0
-                              and orders.get_subscription_count() > 0), processes.log(member)
-        orders.publish(Assignment(header=probe.header(), robot_name='member_1',
-                                  partition=start[0], mode=Assignment.MODE_ACTIVE))
-        probe.spin_for(1.0)  # the order is used by its stamp
+        processes: Processes, wired: WiredMember, tmp_path: Path) -> None:
+    building, start, rgb, member, probe = (wired.building, wired.start, wired.rgb,
+                                           wired.process, wired.probe)
+    node, wires = probe.node, wired.wires
+    camera, poses, orders, moves = wires.camera, wires.poses, wires.orders, wires.moves
+    destroyed = node.create_publisher(Bool, '/member_1/destroyed', DEFAULT_QOS)
+    assert probe.wait_for(lambda: camera.get_subscription_count() > 0
+                          and destroyed.get_subscription_count() > 0
+                          and orders.get_subscription_count() > 0), processes.log(member)
+    orders.publish(Assignment(header=probe.header(), robot_name='member_1',
+                              partition=start[0], mode=Assignment.MODE_ACTIVE))
+    probe.spin_for(1.0)  # the order is used by its stamp
 
-        deadline = time.monotonic() + DEADLINE_S
-        while not any(m.action != Move.STAY for m in moves):  # frames at its start block
-            assert time.monotonic() < deadline and member.poll() is None, processes.log(member)
-            poses.publish(pose_at(probe, block_centre(building, start)))
-            camera.publish(image_to_msg(rgb, probe.header().stamp, 'member_1/camera'))
-            probe.spin_for(0.1)
-        target = building.move(start, Move(next(m.action for m in moves if m.action != Move.STAY)))
-        # It arrives, and the fire destroys it before its first frame there.
-        poses.publish(pose_at(probe, block_centre(building, target)))
-        probe.spin_for(1.0)
-        destroyed.publish(Bool(data=True))
-        assert probe.wait_for(lambda: 'is destroyed' in processes.log(member), 30.0)
-    finally:
-        probe.close()
+    deadline = time.monotonic() + DEADLINE_S
+    while not any(m.action != Move.STAY for m in moves):  # frames at its start block
+        assert time.monotonic() < deadline and member.poll() is None, processes.log(member)
+        poses.publish(pose_at(probe, block_centre(building, start)))
+        camera.publish(image_to_msg(rgb, probe.header().stamp, 'member_1/camera'))
+        probe.spin_for(0.1)
+    target = building.move(start, Move(next(m.action for m in moves if m.action != Move.STAY)))
+    # It arrives, and the fire destroys it before its first frame there.
+    poses.publish(pose_at(probe, block_centre(building, target)))
+    probe.spin_for(1.0)
+    destroyed.publish(Bool(data=True))
+    assert probe.wait_for(lambda: 'is destroyed' in processes.log(member), 30.0)
     log = processes.log(member)
     assert 'its last action in this block learns it (TD error -' in log, log
     assert processes.stop(member, timeout_s=60.0) == 0, log
@@ -330,60 +346,56 @@ def test_a_move_starts_command_delay_after_its_stamp_however_soon_it_comes(
 
 
 def test_a_member_leaves_the_blocks_its_companions_claimed_to_them(
-        processes: Processes, tmp_path: Path) -> None:
-    building, start, rgb, member = start_member(processes, tmp_path)
-    probe = Probe()
-    try:
-        node = probe.node
-        wires = wire_member(node)
-        companions = {name: node.create_publisher(BlockStatus, f'/{name}/block_status',
-                                                  REPORTS)
-                      for name in ('member_2', 'member_3')}
-        assert probe.wait_for(lambda: wires.camera.get_subscription_count() > 0
-                              and bool(wires.beats)
-                              and all(p.get_subscription_count() > 0
-                                      for p in companions.values())), processes.log(member)
-        # Every block next to member_1's start is claimed, by a move underway, by another
-        # robot, each reporting from a block of its own.
-        around = sorted({building.move(start, move) for move in Move} - {start})
-        assert len(around) == len(companions), around
-        sequence = 0
+        processes: Processes, wired: WiredMember) -> None:
+    building, start, rgb, member, probe = (wired.building, wired.start, wired.rgb,
+                                           wired.process, wired.probe)
+    node, wires = probe.node, wired.wires
+    companions = {name: node.create_publisher(BlockStatus, f'/{name}/block_status',
+                                              REPORTS)
+                  for name in ('member_2', 'member_3')}
+    assert probe.wait_for(lambda: wires.camera.get_subscription_count() > 0
+                          and bool(wires.beats)
+                          and all(p.get_subscription_count() > 0
+                                  for p in companions.values())), processes.log(member)
+    # Every block next to member_1's start is claimed, by a move underway, by another
+    # robot, each reporting from a block of its own.
+    around = sorted({building.move(start, move) for move in Move} - {start})
+    assert len(around) == len(companions), around
+    sequence = 0
 
-        def claim(name: str, there: BlockId, claimed: BlockId | None) -> None:
-            nonlocal sequence
-            companions[name].publish(BlockStatus(
-                header=probe.header(), robot_name=name, partition=there[0], block=there[1],
-                status=BlockStatus.STATUS_FRIENDLY, confidence=0.9,
-                claim_partition=claimed[0] if claimed else 0,
-                claim_block=claimed[1] if claimed else 0, claim_underway=claimed is not None,
-                sequence=sequence))
-            sequence += 1
+    def claim(name: str, there: BlockId, claimed: BlockId | None) -> None:
+        nonlocal sequence
+        companions[name].publish(BlockStatus(
+            header=probe.header(), robot_name=name, partition=there[0], block=there[1],
+            status=BlockStatus.STATUS_FRIENDLY, confidence=0.9,
+            claim_partition=claimed[0] if claimed else 0,
+            claim_block=claimed[1] if claimed else 0, claim_underway=claimed is not None,
+            sequence=sequence))
+        sequence += 1
 
-        for name, block, there in zip(companions, around, [(2, 1), (2, 2)]):
-            claim(name, there, block)
-        wires.orders.publish(Assignment(header=probe.header(), robot_name='member_1',
-                                        partition=start[0], mode=Assignment.MODE_ACTIVE))
-        assert probe.wait_for(lambda: wires.beats[-1].assigned_partition == start[0])
-        here = pose_at(probe, block_centre(building, start))
+    for name, block, there in zip(companions, around, [(2, 1), (2, 2)]):
+        claim(name, there, block)
+    wires.orders.publish(Assignment(header=probe.header(), robot_name='member_1',
+                                    partition=start[0], mode=Assignment.MODE_ACTIVE))
+    assert probe.wait_for(lambda: wires.beats[-1].assigned_partition == start[0])
+    here = pose_at(probe, block_centre(building, start))
 
-        def frame() -> None:
-            wires.camera.publish(image_to_msg(rgb, probe.header().stamp, 'member_1/camera'))
-            here.header = probe.header()
-            wires.poses.publish(here)
+    def frame() -> None:
+        wires.camera.publish(image_to_msg(rgb, probe.header().stamp, 'member_1/camera'))
+        here.header = probe.header()
+        wires.poses.publish(here)
 
-        node.create_timer(1.0 / 10.0, frame)
-        assert probe.wait_for(lambda: len(wires.moves) >= 10, 30.0), processes.log(member)
+    node.create_timer(1.0 / 10.0, frame)
+    assert probe.wait_for(lambda: len(wires.moves) >= 10, 30.0), processes.log(member)
 
-        def leaves(m: MoveCommand) -> bool:
-            return building.move(start, Move(m.action)) != start
+    def leaves(m: MoveCommand) -> bool:
+        return building.move(start, Move(m.action)) != start
 
-        assert not any(leaves(m) for m in wires.moves), 'it waits while both are claimed'
-        # The companions arrive elsewhere and claim nothing more: member_1 moves.
-        for name, there in zip(companions, [(2, 3), (2, 4)]):
-            claim(name, there, None)
-        assert probe.wait_for(lambda: any(leaves(m) for m in wires.moves), 30.0), \
-            processes.log(member)
-        assert member.poll() is None, processes.log(member)
-    finally:
-        probe.close()
+    assert not any(leaves(m) for m in wires.moves), 'it waits while both are claimed'
+    # The companions arrive elsewhere and claim nothing more: member_1 moves.
+    for name, there in zip(companions, [(2, 3), (2, 4)]):
+        claim(name, there, None)
+    assert probe.wait_for(lambda: any(leaves(m) for m in wires.moves), 30.0), \
+        processes.log(member)
+    assert member.poll() is None, processes.log(member)
     assert processes.stop(member, timeout_s=60.0) == 0, processes.log(member)

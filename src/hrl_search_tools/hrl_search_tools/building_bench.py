@@ -105,8 +105,9 @@ def pooled(per_building: list[dict[str, dict[str, object]]]) -> dict[str, dict[s
     ``robots_lost_mean`` and ``all_found_rate`` are the means of the buildings' own, and
     their ``_ci95`` the interval of a mean of independent estimates (half width
     ``sqrt(sum h_b^2) / n`` from each building's half width ``h_b``; a rate's Wilson
-    interval taken as symmetric, the pooled one kept in [0, 1]). A policy refused on any
-    building is left out, so every policy pooled is pooled over the same buildings.
+    interval taken as symmetric; both kept at or above 0, the rate's at or below 1). A
+    policy refused on any building is left out, so every policy pooled is pooled over the
+    same buildings.
     """
     if not per_building:
         return {}
@@ -120,9 +121,9 @@ def pooled(per_building: list[dict[str, dict[str, object]]]) -> dict[str, dict[s
             mean = sum(_number(figures[name], key) for figures in per_building) / n
             half = math.sqrt(sum(((high - low) / 2) ** 2 for low, high in (
                 _interval(figures[name], ci_key) for figures in per_building))) / n
-            low, high = mean - half, mean + half
+            low, high = max(mean - half, 0.0), mean + half
             if ci_key == 'all_found':  # a rate's interval stays in [0, 1]
-                low, high = max(low, 0.0), min(high, 1.0)
+                high = min(high, 1.0)
             entry[key] = round(mean, 4)
             entry[f'{ci_key}_ci95'] = [round(low, 4), round(high, 4)]
         out[name] = entry

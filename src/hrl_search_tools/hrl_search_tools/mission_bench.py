@@ -69,11 +69,18 @@ def wilson(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:
     return (max(0.0, centre - half), min(1.0, centre + half))
 
 
-def _mean_ci(values: list[int], z: float = 1.96) -> tuple[float, float]:
-    """Return the mean and the half width of its normal (95% by default) interval."""
+def _mean_ci(values: list[int], most: float = math.inf, z: float = 1.96
+             ) -> tuple[float, list[float]]:
+    """
+    Return the mean of counts and its normal (95% by default) interval, kept in [0, most].
+
+    The counts cannot go below 0 nor above ``most``, so neither can their mean: the normal
+    interval of a mean near a bound (few missions, rare losses) is cut there.
+    """
     mean = statistics.fmean(values)
     sd = statistics.stdev(values) if len(values) > 1 else 0.0
-    return mean, z * sd / math.sqrt(len(values))
+    half = z * sd / math.sqrt(len(values))
+    return mean, [round(max(mean - half, 0.0), 4), round(min(mean + half, most), 4)]
 
 
 def _percentile(histogram: np.ndarray, q: float) -> float | None:
@@ -89,7 +96,8 @@ def summarise(results: list[MissionResult], prepare_s: float) -> dict[str, objec
     Return one policy's figures.
 
     ``all_found_ci95`` is the Wilson interval; ``survivors_found_ci95`` and
-    ``robots_lost_ci95`` the normal intervals of the means; ``time_to_all_s_median``
+    ``robots_lost_ci95`` the normal intervals of the means, cut at 0 and at the survivors
+    (:func:`_mean_ci`); ``time_to_all_s_median``
     over the missions that found all (sim seconds, None if none did);
     ``orders_by_source`` the share of orders per source (reason); decision times (leader
     decisions and member steps together, and each alone) are from histograms with bins
@@ -98,8 +106,8 @@ def summarise(results: list[MissionResult], prepare_s: float) -> dict[str, objec
     n = len(results)
     found = [r.survivors_found for r in results]
     all_found = sum(r.all_found for r in results)
-    mean, half = _mean_ci(found)
-    lost_mean, lost_half = _mean_ci([r.robots_lost for r in results])
+    mean, found_ci = _mean_ci(found, max((r.survivors_total for r in results), default=0))
+    lost_mean, lost_ci = _mean_ci([r.robots_lost for r in results])
     times = [r.time_to_all_s for r in results if r.time_to_all_s is not None]
     orders: dict[str, int] = {}
     for r in results:
@@ -116,10 +124,10 @@ def summarise(results: list[MissionResult], prepare_s: float) -> dict[str, objec
         'all_found_rate': round(all_found / n, 4),
         'all_found_ci95': [round(low, 4), round(high, 4)],
         'survivors_found_mean': round(mean, 4),
-        'survivors_found_ci95': [round(mean - half, 4), round(mean + half, 4)],
+        'survivors_found_ci95': found_ci,
         'time_to_all_s_median': statistics.median(times) if times else None,
         'robots_lost_mean': round(lost_mean, 4),
-        'robots_lost_ci95': [round(lost_mean - lost_half, 4), round(lost_mean + lost_half, 4)],
+        'robots_lost_ci95': lost_ci,
         'energy_used_mean': round(statistics.fmean(r.energy_used for r in results), 4),
         'orders_by_source': {k: round(v / total_orders, 4) for k, v in sorted(orders.items())},
         'decision_us_p50': _percentile(leader + member, 0.5),
@@ -146,13 +154,13 @@ def learning_curve(results: list[MissionResult], parts: int = CURVE_PARTS
         part = ordered[start:stop]
         found = sum(r.all_found for r in part)
         low, high = wilson(found, len(part))
-        lost, half = _mean_ci([r.robots_lost for r in part])
+        lost, lost_ci = _mean_ci([r.robots_lost for r in part])
         curve.append({
             'seeds': [part[0].seed, part[-1].seed], 'missions': len(part),
             'all_found_rate': round(found / len(part), 4),
             'all_found_ci95': [round(low, 4), round(high, 4)],
             'robots_lost_mean': round(lost, 4),
-            'robots_lost_ci95': [round(lost - half, 4), round(lost + half, 4)]})
+            'robots_lost_ci95': lost_ci})
     return curve
 
 

@@ -108,6 +108,10 @@ def test_pooled_figures_count_each_building_once_and_leave_out_a_policy_refused_
     assert with_refusal['greedy']['buildings'] == 3
     assert with_refusal['greedy']['robots_lost_mean'] == pytest.approx(0.4)
     assert building_bench.pooled([]) == {}
+    rare = building_bench.pooled([{'greedy': _run(0.0, 0.0, 1.0, 0.0)},
+                                  {'greedy': _run(0.02, 0.04, 1.0, 0.0)}])
+    assert rare['greedy']['robots_lost_ci95'] == [0.0, 0.03], 'no fewer than none lost'
+    assert rare['greedy']['all_found_ci95'] == [1.0, 1.0]
     certain = building_bench.pooled([{'greedy': _run(0.0, 0.0, 1.0, 0.01)}])
     assert certain['greedy']['all_found_ci95'] == [0.99, 1.0], 'a rate stays in [0, 1]'
 

@@ -162,3 +162,21 @@ def test_a_learning_curve_splits_the_missions_in_seed_order() -> None:
     assert [part['missions'] for part in curve] == [2, 3, 2]
     assert [part['robots_lost_mean'] for part in curve] == [0.0, 0.0, 1.0]
     assert [len(mission_bench.learning_curve(results[:n])) for n in (1, 7)] == [1, 7]
+
+
+def test_the_intervals_of_counts_stay_between_their_bounds() -> None:
+    # One robot lost in 20 missions: the normal interval 0.05 +- 0.098 would reach below 0.
+    rare = [MissionResult('p', seed, 2, survivors_found=2, robots_lost=int(seed == 0))
+            for seed in range(20)]
+    rare[1].survivors_found = 1
+    figures = mission_bench.summarise(rare, 0.0)
+    low, high = figures['robots_lost_ci95']  # type: ignore[misc]
+    assert low == 0.0 and 0.1 < high < 0.2
+    low, high = figures['survivors_found_ci95']  # type: ignore[misc]
+    assert 1.8 < low < 1.95 and high == 2.0
+    # Away from the bounds the interval is the normal one.
+    even = [MissionResult('p', seed, 2, survivors_found=1 + seed % 2, robots_lost=1 + seed % 2)
+            for seed in range(20)]
+    low, high = mission_bench.summarise(even, 0.0)['robots_lost_ci95']  # type: ignore[misc]
+    half = 1.96 * np.std([1, 2] * 10, ddof=1) / np.sqrt(20)
+    assert (low, high) == (round(1.5 - half, 4), round(1.5 + half, 4))
