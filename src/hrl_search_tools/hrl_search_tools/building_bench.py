@@ -14,13 +14,19 @@ benchmark on each (:func:`hrl_search_tools.mission_bench.run`: M missions a poli
 by seed). Per building it prints each policy's robots lost and all-found rate and the
 verdict against the baseline; its last line is one JSON object: per building its file, shape
 and figures (those of ``bench.sh mission``), per policy the verdicts counted over the
-buildings, and the figures pooled over them (:func:`pooled`, each building counted once;
-a policy refused anywhere is left out) with their verdict.
+buildings, the figures pooled over them (:func:`pooled`, each building counted once;
+a policy refused anywhere is left out) with their verdict, and each policy's difference
+from the baseline across the buildings as a sample of buildings (:func:`across`: the
+paired differences' mean and Student t interval) with its verdict.
 
 A verdict compares the 95% intervals of a policy and the baseline on one building:
 ``better`` or ``worse`` when they do not overlap, else ``level``; for robots lost (a
 mean) and for all found (a rate). A policy refused on a building (its model too large)
-has no verdict there.
+has no verdict there. The pooled verdict is of the same kind, for these buildings' mean;
+the verdict across the buildings asks whether the difference's interval over the
+buildings excludes 0, and is the one that speaks of buildings not drawn (each building's
+fire is one scenario; with few buildings the pooled interval is narrow and the spread
+between buildings wide).
 """
 
 from __future__ import annotations
@@ -70,6 +76,19 @@ def _interval(figures: dict[str, object], key: str) -> tuple[float, float]:
     return float(interval[0]), float(interval[1])
 
 
+def _half_width(figures: dict[str, object], key: str, ci_key: str) -> float:
+    """
+    Return the half width of one building's interval.
+
+    A rate's Wilson interval taken as symmetric; a mean's normal interval is symmetric but
+    cut at 0 (``mission_bench.summarise``), so its half is the upper side's.
+    """
+    low, high = _interval(figures, ci_key)
+    if ci_key == 'all_found':
+        return (high - low) / 2
+    return high - _number(figures, key)
+
+
 def _number(figures: dict[str, object], key: str) -> float:
     value = figures[key]
     assert isinstance(value, (int, float))
@@ -104,8 +123,8 @@ def pooled(per_building: list[dict[str, dict[str, object]]]) -> dict[str, dict[s
 
     ``robots_lost_mean`` and ``all_found_rate`` are the means of the buildings' own, and
     their ``_ci95`` the interval of a mean of independent estimates (half width
-    ``sqrt(sum h_b^2) / n`` from each building's half width ``h_b``; a rate's Wilson
-    interval taken as symmetric; both kept at or above 0, the rate's at or below 1). A
+    ``sqrt(sum h_b^2) / n`` from each building's half width ``h_b``, :func:`_half_width`;
+    both kept at or above 0, the rate's at or below 1). A
     policy refused on any building is left out, so every policy pooled is pooled over the
     same buildings.
     """
@@ -119,8 +138,8 @@ def pooled(per_building: list[dict[str, dict[str, object]]]) -> dict[str, dict[s
         entry: dict[str, object] = {'buildings': n}
         for key, ci_key in (('robots_lost_mean', 'robots_lost'), ('all_found_rate', 'all_found')):
             mean = sum(_number(figures[name], key) for figures in per_building) / n
-            half = math.sqrt(sum(((high - low) / 2) ** 2 for low, high in (
-                _interval(figures[name], ci_key) for figures in per_building))) / n
+            half = math.sqrt(sum(_half_width(figures[name], key, ci_key) ** 2
+                                 for figures in per_building)) / n
             low, high = max(mean - half, 0.0), mean + half
             if ci_key == 'all_found':  # a rate's interval stays in [0, 1]
                 high = min(high, 1.0)
@@ -128,6 +147,85 @@ def pooled(per_building: list[dict[str, dict[str, object]]]) -> dict[str, dict[s
             entry[f'{ci_key}_ci95'] = [round(low, 4), round(high, 4)]
         out[name] = entry
     return out
+
+
+def t_quantile_975(df: int) -> float:
+    """
+    Return the 97.5% quantile of Student's t with ``df`` degrees of freedom.
+
+    Exact for 1 and 2; from 3 on the Cornish-Fisher expansion about the normal quantile,
+    to four terms (within 1% at 3, within 0.02% from 20 on).
+    """
+    if df < 1:
+        raise ValueError(f'degrees of freedom must be at least 1, got {df}')
+    if df == 1:
+        return math.tan(math.pi * 0.475)
+    if df == 2:
+        return 0.95 / math.sqrt(2 * 0.975 * 0.025)
+    z = 1.959963984540054
+    return (z + (z ** 3 + z) / (4 * df) + (5 * z ** 5 + 16 * z ** 3 + 3 * z) / (96 * df ** 2)
+            + (3 * z ** 7 + 19 * z ** 5 + 17 * z ** 3 - 15 * z) / (384 * df ** 3))
+
+
+def across(per_building: list[dict[str, dict[str, object]]], baseline: str
+           ) -> dict[str, dict[str, object]]:
+    """
+    Return each policy's difference from the baseline over the buildings, as a sample.
+
+    The pooled interval (:func:`pooled`) is that of these buildings' mean: more missions
+    narrow it however few the buildings. Whether a policy does better on buildings never
+    seen asks about buildings drawn: per building, the policy's figure less the
+    baseline's (paired: the same building and seeds), then the mean of those differences
+    with its Student t 95% interval over the buildings, and how many buildings the
+    difference goes each way. ``robots_lost`` and ``all_found`` entries: ``difference``,
+    ``ci95``, ``buildings_below`` and ``buildings_above`` (differences below and above
+    0). Policies refused anywhere are left out, as in :func:`pooled`; fewer than two
+    buildings give no interval (None).
+    """
+    if not per_building or baseline not in per_building[0]:
+        return {}
+    names = [name for name in per_building[0] if name != baseline
+             and all('refused' not in figures[name] and 'refused' not in figures[baseline]
+                     for figures in per_building)]
+    n = len(per_building)
+    out: dict[str, dict[str, object]] = {}
+    for name in names:
+        entry: dict[str, object] = {'buildings': n}
+        for key, label in (('robots_lost_mean', 'robots_lost'), ('all_found_rate', 'all_found')):
+            diffs = [_number(figures[name], key) - _number(figures[baseline], key)
+                     for figures in per_building]
+            mean = sum(diffs) / n
+            ci = None
+            if n > 1:
+                sd = math.sqrt(sum((d - mean) ** 2 for d in diffs) / (n - 1))
+                half = t_quantile_975(n - 1) * sd / math.sqrt(n)
+                ci = [round(mean - half, 4), round(mean + half, 4)]
+            entry[label] = {'difference': round(mean, 4), 'ci95': ci,
+                            'buildings_below': sum(d < 0 for d in diffs),
+                            'buildings_above': sum(d > 0 for d in diffs)}
+        out[name] = entry
+    return out
+
+
+def across_verdicts(differences: dict[str, dict[str, object]]) -> dict[str, dict[str, str]]:
+    """
+    Return ``better``, ``level`` or ``worse`` per policy and figure from :func:`across`.
+
+    ``better``/``worse`` when the interval of the difference excludes 0 (fewer robots lost,
+    all found more often, is better); ``level`` otherwise, and without an interval.
+    """
+    judged: dict[str, dict[str, str]] = {}
+    for name, entry in differences.items():
+        judged[name] = {}
+        for label, lower_is_better in (('robots_lost', True), ('all_found', False)):
+            figures = entry[label]
+            assert isinstance(figures, dict)
+            ci = figures['ci95']
+            if ci is None or ci[0] <= 0.0 <= ci[1]:
+                judged[name][label] = 'level'
+            else:
+                judged[name][label] = 'better' if (ci[1] < 0.0) == lower_is_better else 'worse'
+    return judged
 
 
 def main(args: list[str] | None = None) -> int:
@@ -216,6 +314,10 @@ def main(args: list[str] | None = None) -> int:
     if over_all:
         count = next(iter(over_all.values()))['buildings']
         print(_line(f'pooled over {count} buildings', over_all, pooled_verdicts), flush=True)
+    differences = across(per_building, options.baseline)
+    differences_judged = across_verdicts(differences)
+    if differences:
+        print(_across_line(options.baseline, differences, differences_judged), flush=True)
     print(json.dumps({
         'bench': 'buildings', 'seed': options.seed, 'buildings': options.buildings,
         'missions': options.missions, 'seeds': [0, options.missions - 1],
@@ -225,6 +327,7 @@ def main(args: list[str] | None = None) -> int:
         'wall_s': round(time.perf_counter() - start, 1),
         'verdicts': tally(judged), 'pooled': over_all,
         'pooled_verdicts': pooled_verdicts,
+        'across': differences, 'across_verdicts': differences_judged,
         'per_building': buildings}))
     return 0
 
@@ -241,6 +344,24 @@ def _line(label: str, figures: dict[str, dict[str, object]],
         if policy in judged:
             text += f' ({judged[policy]["robots_lost"]}, {judged[policy]["all_found"]})'
         parts.append(text)
+    return ' | '.join(parts)
+
+
+def _across_line(baseline: str, differences: dict[str, dict[str, object]],
+                 judged: dict[str, dict[str, str]]) -> str:
+    """Return one line: each policy's differences from the baseline across the buildings."""
+    count = next(iter(differences.values()))['buildings']
+    parts = [f'across {count} buildings, less {baseline} (t 95%)']
+    for policy, entry in differences.items():
+        texts = []
+        for label, word in (('robots_lost', 'lost'), ('all_found', 'found')):
+            figures = entry[label]
+            assert isinstance(figures, dict)
+            ci = figures['ci95']
+            interval = '' if ci is None else f' [{ci[0]:+.3f}, {ci[1]:+.3f}]'
+            texts.append(f'{word} {figures["difference"]:+.3f}{interval} '
+                         f'({judged[policy][label]})')
+        parts.append(f'{policy} ' + ' '.join(texts))
     return ' | '.join(parts)
 
 

@@ -1,6 +1,7 @@
 """Generated buildings: valid files of the shape asked, repeatable; the bench's verdicts."""
 
 import json
+import math
 from pathlib import Path
 import random
 
@@ -108,12 +109,56 @@ def test_pooled_figures_count_each_building_once_and_leave_out_a_policy_refused_
     assert with_refusal['greedy']['buildings'] == 3
     assert with_refusal['greedy']['robots_lost_mean'] == pytest.approx(0.4)
     assert building_bench.pooled([]) == {}
-    rare = building_bench.pooled([{'greedy': _run(0.0, 0.0, 1.0, 0.0)},
-                                  {'greedy': _run(0.02, 0.04, 1.0, 0.0)}])
-    assert rare['greedy']['robots_lost_ci95'] == [0.0, 0.03], 'no fewer than none lost'
+    cut = {'greedy': _run(0.02, 0.04, 1.0, 0.0)}
+    cut['greedy']['robots_lost_ci95'] = [0.0, 0.06]  # 0.02 +- 0.04 as summarise cuts it
+    rare = building_bench.pooled([{'greedy': _run(0.0, 0.0, 1.0, 0.0)}, cut])
+    assert rare['greedy']['robots_lost_ci95'] == [0.0, 0.03], 'the uncut half; none below 0'
     assert rare['greedy']['all_found_ci95'] == [1.0, 1.0]
     certain = building_bench.pooled([{'greedy': _run(0.0, 0.0, 1.0, 0.01)}])
     assert certain['greedy']['all_found_ci95'] == [0.99, 1.0], 'a rate stays in [0, 1]'
+
+
+def test_the_t_quantile_is_students() -> None:
+    # Tables of the 97.5% point: 12.706, 4.303, 3.182, 2.776, 2.069 (23), 2.010 (49).
+    for df, table, within in ((1, 12.706, 1e-3), (2, 4.303, 1e-3), (3, 3.182, 0.01),
+                              (4, 2.776, 0.005), (23, 2.069, 1e-3), (49, 2.010, 1e-3)):
+        assert building_bench.t_quantile_975(df) == pytest.approx(table, rel=within), df
+    assert building_bench.t_quantile_975(10 ** 6) == pytest.approx(1.96, abs=1e-3)
+    with pytest.raises(ValueError):
+        building_bench.t_quantile_975(0)
+
+
+def test_the_difference_across_buildings_is_judged_by_its_spread_over_them() -> None:
+    # Proposed loses 0.1 fewer on two buildings and 0.3 more on a third: pooled over many
+    # missions its mean is level or better, but over three buildings its sign is unknown.
+    per_building = [
+        {'greedy': _run(0.4, 0.01, 0.98, 0.01), 'proposed': _run(0.3, 0.01, 0.99, 0.01)},
+        {'greedy': _run(0.5, 0.01, 0.97, 0.01), 'proposed': _run(0.4, 0.01, 0.98, 0.01)},
+        {'greedy': _run(0.1, 0.01, 1.0, 0.0), 'proposed': _run(0.4, 0.01, 1.0, 0.0)},
+    ]
+    lost = building_bench.across(per_building, 'greedy')['proposed']['robots_lost']
+    assert isinstance(lost, dict)
+    assert lost['difference'] == pytest.approx(1 / 30, abs=1e-4)
+    assert (lost['buildings_below'], lost['buildings_above']) == (2, 1)
+    sd = math.sqrt(((-0.1 - 1 / 30) ** 2 * 2 + (0.3 - 1 / 30) ** 2) / 2)
+    half = building_bench.t_quantile_975(2) * sd / math.sqrt(3)
+    assert lost['ci95'] == [round(1 / 30 - half, 4), round(1 / 30 + half, 4)]
+    assert building_bench.across_verdicts(building_bench.across(per_building, 'greedy')) == {
+        'proposed': {'robots_lost': 'level', 'all_found': 'level'}}
+    # The same gain on every building: better on both, whatever the missions.
+    steady = [{'greedy': _run(0.4 + k / 10, 0.2, 0.9, 0.05),
+               'proposed': _run(0.3 + k / 10 + k / 1000, 0.2, 0.95 + k / 1000, 0.05)}
+              for k in range(4)]
+    assert building_bench.across_verdicts(building_bench.across(steady, 'greedy')) == {
+        'proposed': {'robots_lost': 'better', 'all_found': 'better'}}
+    worse = [{'greedy': b['proposed'], 'proposed': b['greedy']} for b in steady]
+    assert building_bench.across_verdicts(building_bench.across(worse, 'greedy')) == {
+        'proposed': {'robots_lost': 'worse', 'all_found': 'worse'}}
+    one = building_bench.across(per_building[:1], 'greedy')['proposed']['all_found']
+    assert isinstance(one, dict) and one['ci95'] is None
+    refused = [*per_building, {'greedy': _run(0.1, 0.01, 1.0, 0.0),
+                               'proposed': {'missions': 0, 'refused': 'x'}}]
+    assert building_bench.across(refused, 'greedy') == {}
 
 
 def test_the_bench_writes_each_building_runs_it_and_judges_against_the_baseline(
@@ -138,7 +183,13 @@ def test_the_bench_writes_each_building_runs_it_and_judges_against_the_baseline(
         assert entry['verdicts'] == building_bench.verdicts(figures, 'greedy')
         # Random moves into fire: never fewer robots lost than the frontier team.
         assert entry['verdicts']['random']['robots_lost'] in ('level', 'worse')
-    assert lines[-2].startswith('pooled over 2 buildings')
+    assert lines[-3].startswith('pooled over 2 buildings')
+    assert lines[-2].startswith('across 2 buildings, less greedy')
+    difference = report['across']['random']['robots_lost']
+    assert difference['difference'] == pytest.approx(sum(
+        b['policies']['random']['robots_lost_mean'] - b['policies']['greedy']['robots_lost_mean']
+        for b in report['per_building']) / 2, abs=1e-4)
+    assert report['across_verdicts'] == building_bench.across_verdicts(report['across'])
     pooled = report['pooled']
     assert pooled['random']['robots_lost_mean'] == pytest.approx(sum(
         b['policies']['random']['robots_lost_mean'] for b in report['per_building']) / 2, abs=1e-4)
