@@ -8,7 +8,8 @@
 #                                       the mission benchmark on N buildings drawn at
 #                                       random (never seen; shape options in --help): each
 #                                       one's figures and verdict against the baseline,
-#                                       pooled figures, then one JSON line (--help)
+#                                       pooled figures, the difference across the
+#                                       buildings, then one JSON line (--help)
 #   scripts/bench.sh live [--missions N] [--building FILE] [--keep-tables] [--first-seed S]
 #                                       missions of the real node graph (the demo), one
 #                                       per seed: a table, then one JSON line (--help)
