@@ -75,7 +75,7 @@ import tempfile
 import time
 from typing import Any
 
-from hrl_search_core.building import Building, default_building_path, load_building
+from hrl_search_core.building import Building, default_building_path
 from hrl_search_core.policy_cache import default_cache_dir
 from hrl_search_core.qtable_io import load_qtable, load_qtable_delta, QTableError, read_header
 from hrl_search_msgs.msg import Assignment, BlockStatus, Heartbeat, RobotState, TeamState
@@ -89,6 +89,7 @@ from hrl_search_tools.mission_run import (
     team_key, team_processes, TeamProcess)
 from hrl_search_tools.netns import (
     bridged_namespaces, in_namespace, set_link, space_name, unavailable)
+from hrl_search_tools.options import building_option
 import rclpy
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
@@ -725,8 +726,8 @@ def busy_processes() -> list[subprocess.Popen[bytes]]:
             for _ in range(os.cpu_count() or 1)]
 
 
-def parse_args(argv: list[str]) -> argparse.Namespace:
-    """Parse the bench's command line."""
+def parse_args(argv: list[str]) -> tuple[argparse.Namespace, Building]:
+    """Parse the bench's command line; return the options and the building (else exit 2)."""
     parser = argparse.ArgumentParser(
         prog='bench.sh faults', description='Inject every fault kind into a live team, '
         'several times; count false alarms beside busy processes; fuzz the inputs. '
@@ -764,18 +765,18 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
     parser.add_argument('--cache-dir', default='', metavar='DIR',
                         help='policy cache (default: $XDG_CACHE_HOME/hrl_search)')
     parser.add_argument('--netns-child', default='', help=argparse.SUPPRESS)
-    return parser.parse_args(argv)
+    options = parser.parse_args(argv)
+    return options, building_option(parser, options.building)
 
 
 def main(args: list[str] | None = None) -> int:
     """Run the benchmark; print the JSON line."""
     argv = sys.argv[1:] if args is None else args
-    options = parse_args(argv)
+    options, building = parse_args(argv)
     interrupts = Interrupts()
     interrupts.install()
     building_file = str(Path(options.building).resolve() if options.building
                         else default_building_path())
-    building = load_building(building_file)
     cache_dir = Path(options.cache_dir) if options.cache_dir else default_cache_dir()
     out = Path(options.out) if options.out else Path(tempfile.mkdtemp(prefix='faults-'))
     out.mkdir(parents=True, exist_ok=True)

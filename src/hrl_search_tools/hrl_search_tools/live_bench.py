@@ -48,7 +48,7 @@ import sys
 import time
 
 from ament_index_python.packages import get_package_prefix
-from hrl_search_core.building import BlockId, Building, default_building_path, load_building
+from hrl_search_core.building import BlockId, Building, default_building_path
 from hrl_search_core.mission.runner import MissionResult
 from hrl_search_core.policy_cache import LEADER_POLICIES
 from hrl_search_core.team import order_source
@@ -57,6 +57,7 @@ from hrl_search_core.world_model import dynamics_rngs, WorldModel
 from hrl_search_msgs.msg import Assignment, GroundTruth, MoveCommand
 from hrl_search_tools.domains import claim_domain
 from hrl_search_tools.mission_bench import summarise
+from hrl_search_tools.options import building_option
 from leader_node.leader import FRONTIER_POLICY
 import numpy as np
 import rclpy
@@ -462,7 +463,7 @@ def main(args: list[str] | None = None) -> int:
                      '--keep-tables')
     building_file = str(Path(options.building).resolve() if options.building
                         else default_building_path())
-    building = load_building(building_file)
+    building = building_option(parser, building_file)
     run_root = Path(options.run_dir or Path('runs') / f'live-{time.strftime("%Y%m%d-%H%M%S")}')
     run_root.mkdir(parents=True, exist_ok=True)
     shared = run_root / 'cache'

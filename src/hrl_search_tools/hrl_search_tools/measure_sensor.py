@@ -20,9 +20,10 @@ from pathlib import Path
 import sys
 import time
 
-from hrl_search_core.building import Building, embedded_building_path, load_building
+from hrl_search_core.building import Building, embedded_building_path
 from hrl_search_core.mission.sensor_model import CLASSES, CONFIDENCE_STEP
 from hrl_search_sim.world import BurningBuildingWorld, WorldParams
+from hrl_search_tools.options import building_option
 from member_node.classifier import classify
 
 Key = tuple[int, int, float]
@@ -84,7 +85,7 @@ def main(args: list[str] | None = None) -> int:
     paths = options.building or [str(embedded_building_path(n)) for n in ('paper', 'large')]
     start = time.perf_counter()
     seeds = range(options.first_seed, options.first_seed + options.seeds)
-    counts = measure([load_building(p) for p in paths], seeds)
+    counts = measure([building_option(parser, p) for p in paths], seeds)
     document = {
         'source': 'scripts/measure_sensor.sh ' + ' '.join(sys.argv[1:] if args is None else args),
         'buildings': [Path(p).name for p in paths], 'seeds': [seeds.start, seeds.stop],

@@ -38,7 +38,7 @@ import statistics
 import sys
 import time
 
-from hrl_search_core.building import Building, load_building
+from hrl_search_core.building import Building
 from hrl_search_core.leader import LeaderModelTooLarge
 from hrl_search_core.mdp import ModelTooLarge
 from hrl_search_core.mission.runner import (
@@ -47,6 +47,7 @@ from hrl_search_core.mission.sensor_model import SensorModel
 from hrl_search_core.mission.team_policies import (
     MEMBER_ALPHA, MEMBER_EPSILON, MIXED, POLICIES, prepare, split_policy, Tables, TeamPolicy)
 from hrl_search_core.policy_cache import default_cache_dir
+from hrl_search_tools.options import building_option
 import numpy as np
 
 CHUNK = 25
@@ -314,7 +315,7 @@ def main(args: list[str] | None = None) -> int:
     if not 0.0 < options.member_learning_rate <= 1.0:
         parser.error('--member-learning-rate must be in (0, 1], got '
                      f'{options.member_learning_rate}')
-    building = load_building(options.building or None)
+    building = building_option(parser, options.building)
     names = options.policy or list(POLICIES)
     seeds = range(options.first_seed, options.first_seed + options.missions)
     config = MissionConfig(time_limit_s=options.time_limit, draw_truth=options.draw)

@@ -24,11 +24,11 @@ import tempfile
 import threading
 import time
 
-from hrl_search_core.building import load_building
 from hrl_search_core.learners import LearnerConfig
 from hrl_search_core.member import MemberMDP
 from hrl_search_core.policy_cache import default_cache_dir, member_values
 from hrl_search_core.qtable_io import save_qtable
+from hrl_search_tools.options import building_option
 from member_node.qtable_store import JournaledQLearner, QTableStore
 import numpy as np
 from numpy.typing import NDArray
@@ -106,7 +106,7 @@ def main(args: list[str] | None = None) -> None:
     parser.add_argument('--no-full', action='store_true', help='skip the old full save')
     parser.add_argument('--building', default='', help='building file; default: the paper')
     options = parser.parse_args(args)
-    mdp = MemberMDP(load_building(options.building or None))
+    mdp = MemberMDP(building_option(parser, options.building))
     values, _ = member_values(mdp, GAMMA, cache_dir=default_cache_dir())
     q = np.ascontiguousarray(mdp.q_backup(values, GAMMA))
     rng = np.random.default_rng(0)
