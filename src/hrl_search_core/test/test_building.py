@@ -1,11 +1,16 @@
 """Building files: the move rules of Fig. 3, and refusal of malformed files with the line."""
 
+from pathlib import Path
+import random
+import re
+
 from hrl_search_core.building import (
     BuildingError, default_building_path, embedded_building_path, goal_found_at,
     likely_partition, load_building, Move, parse_building)
 import pytest
 
 PAPER = load_building()
+BUILDINGS = Path(__file__).parent / 'buildings'
 
 MINIMAL = """name: tiny
 grid: |
@@ -151,3 +156,43 @@ def test_likely_partitions_follow_the_priors_and_spread_ties() -> None:
     assert [likely_partition(PAPER, k) for k in range(2)] == [2, 1]
     uniform = parse_building(GOALS)
     assert [likely_partition(uniform, k) for k in range(2)] == [1, 2]
+
+
+def _mutants(texts: list[str], count: int, seed: int) -> list[str]:
+    """Files a few edits away from real ones: a token put in, a line cut, dropped, repeated."""
+    rng = random.Random(seed)
+    tokens = ['', '-1', '0', '99', '1.5', 'null', '[]', '{}', '"x"', '[1]', '[[1, 2]]', 'true',
+              '.nan', '1e400', ':', '- ', '[', '&a', '*a', '~', "'", '#', '\t', '2.9', '0.0']
+    mutants = []
+    for _ in range(count):
+        lines = rng.choice(texts).split('\n')
+        for _ in range(rng.randint(1, 3)):
+            j = rng.randrange(len(lines))
+            cut = rng.randrange(len(lines[j]) + 1)
+            edit = rng.randrange(4)
+            if edit == 0:
+                lines[j] = lines[j][:cut] + rng.choice(tokens) + lines[j][cut + 1:]
+            elif edit == 1:
+                lines[j] = lines[j][:cut]
+            elif edit == 2:
+                del lines[j]
+            else:
+                lines.insert(j, rng.choice(lines))
+        mutants.append('\n'.join(lines))
+    return mutants
+
+
+def test_mutated_files_parse_or_are_refused_with_a_line() -> None:
+    # Any other exception (a TypeError deep in the parser, a YAML error without a line)
+    # would reach a user as a traceback.
+    texts = [default_building_path().read_text(encoding='utf-8')] + [
+        path.read_text(encoding='utf-8') for path in sorted(BUILDINGS.glob('*.yaml'))]
+    parsed = refused = 0
+    for text in _mutants(texts, 2000, seed=7):
+        try:
+            parse_building(text, source='mutant.yaml')
+            parsed += 1
+        except BuildingError as error:
+            assert re.match(r'mutant\.yaml:\d+: ', str(error)), str(error)
+            refused += 1
+    assert parsed > 100 and refused > 1000  # both ways are exercised
