@@ -10,6 +10,9 @@
 #                                       one's figures and verdict against the baseline,
 #                                       pooled figures, the difference across the
 #                                       buildings, then one JSON line (--help)
+#   scripts/bench.sh buildings --combine RUN.txt ...
+#                                       the same judged over the buildings of earlier
+#                                       runs' saved outputs together (other seeds)
 #   scripts/bench.sh live [--missions N] [--building FILE] [--keep-tables] [--first-seed S]
 #                                       missions of the real node graph (the demo), one
 #                                       per seed: a table, then one JSON line (--help)

@@ -5,6 +5,7 @@ The benchmark of buildings never seen: the mission benchmark on generated buildi
                                [--policy NAME ...] [--baseline NAME] [--out DIR]
                                [--rows L H] [--columns L H] [--partitions L H]
                                [--blocks L H] [--robots R] [--survivors K]
+    scripts/bench.sh buildings --combine RUN.json ...
 
 Draws N buildings from seed S (:mod:`.building_gen`; by default 3-4 partitions of 3-6 blocks
 on a grid of 2-4 rows and 4-7 columns, four robots, two survivors, uniform goal priors; the
@@ -27,6 +28,13 @@ the verdict across the buildings asks whether the difference's interval over the
 buildings excludes 0, and is the one that speaks of buildings not drawn (each building's
 fire is one scenario; with few buildings the pooled interval is narrow and the spread
 between buildings wide).
+
+``--combine`` judges the buildings of several earlier runs as one sample: it reads each
+run's JSON line (its saved output), checks that the runs agree on the truth, the baseline
+and the policies and share no building, and prints the pooled and across lines and a JSON
+line of the same keys for all their buildings together. Runs of other seeds are other
+buildings, so a sample can grow run by run, each with a cache of its own buildings' tables
+only (a building's leader tables take about 0.9 GB).
 """
 
 from __future__ import annotations
@@ -39,6 +47,7 @@ from pathlib import Path
 import random
 import sys
 import time
+from typing import Any
 
 from hrl_search_core.building import parse_building
 from hrl_search_core.mission.runner import MissionConfig
@@ -228,6 +237,72 @@ def across_verdicts(differences: dict[str, dict[str, object]]) -> dict[str, dict
     return judged
 
 
+def judge(buildings: list[dict[str, Any]], baseline: str) -> dict[str, Any]:
+    """
+    Return what is said of a set of buildings: verdicts counted, pooled, across.
+
+    :param buildings: the JSON's ``per_building`` entries (``policies``, ``verdicts``).
+    :param baseline: the policy the others are compared with.
+    :return: the JSON's ``verdicts``, ``pooled``, ``pooled_verdicts``, ``across`` and
+        ``across_verdicts``.
+    """
+    per_building = [entry['policies'] for entry in buildings]
+    over_all = pooled(per_building)
+    differences = across(per_building, baseline)
+    return {'verdicts': tally([entry['verdicts'] for entry in buildings]),
+            'pooled': over_all, 'pooled_verdicts': verdicts(over_all, baseline),
+            'across': differences, 'across_verdicts': across_verdicts(differences)}
+
+
+def _summary_lines(judged: dict[str, Any], baseline: str) -> list[str]:
+    """Return the pooled line and the across line of :func:`judge`'s figures."""
+    lines = []
+    over_all, differences = judged['pooled'], judged['across']
+    if over_all:
+        count = next(iter(over_all.values()))['buildings']
+        lines.append(_line(f'pooled over {count} buildings', over_all,
+                           judged['pooled_verdicts']))
+    if differences:
+        lines.append(_across_line(baseline, differences, judged['across_verdicts']))
+    return lines
+
+
+def combine(parser: argparse.ArgumentParser, files: list[str]) -> int:
+    """Judge the buildings of earlier runs (their saved outputs) as one sample."""
+    runs = []
+    for path in files:
+        try:
+            run_json = json.loads(Path(path).read_text(encoding='utf-8').strip().splitlines()[-1])
+        except (OSError, IndexError, ValueError) as error:
+            parser.error(f'--combine: {path}: no JSON line of bench.sh buildings ({error})')
+        if not isinstance(run_json, dict) or run_json.get('bench') != 'buildings':
+            parser.error(f'--combine: {path}: its last line is not the JSON of bench.sh buildings')
+        runs.append(run_json)
+    for key in ('truth', 'baseline'):
+        values = sorted({str(run_json[key]) for run_json in runs})
+        if len(values) > 1:
+            parser.error(f'--combine: the runs differ in {key}: {values}')
+    buildings = [entry for run_json in runs for entry in run_json['per_building']]
+    policies = {tuple(entry['policies']) for entry in buildings}
+    if len(policies) > 1:
+        parser.error(f'--combine: the runs ran different policies: {sorted(policies)}')
+    names = [entry['name'] for entry in buildings]
+    twice = sorted({name for name in names if names.count(name) > 1})
+    if twice:
+        parser.error(f'--combine: buildings in more than one run: {", ".join(twice)}')
+    baseline = runs[0]['baseline']
+    judged = judge(buildings, baseline)
+    for line in _summary_lines(judged, baseline):
+        print(line)
+    print(json.dumps({
+        'bench': 'buildings', 'buildings': len(buildings),
+        'combined': [{'file': path, 'seed': run_json['seed'], 'buildings': run_json['buildings'],
+                      'missions': run_json['missions']} for path, run_json in zip(files, runs)],
+        'truth': runs[0]['truth'], 'baseline': baseline, **judged,
+        'per_building': buildings}))
+    return 0
+
+
 def main(args: list[str] | None = None) -> int:
     """Run the benchmark; print a line per building and the JSON line."""
     parser = argparse.ArgumentParser(
@@ -273,7 +348,12 @@ def main(args: list[str] | None = None) -> int:
                         help='worker processes (default 2)')
     parser.add_argument('--cache-dir', default='', metavar='DIR',
                         help='policy cache (default: $XDG_CACHE_HOME/hrl_search)')
+    parser.add_argument('--combine', nargs='+', default=[], metavar='RUN',
+                        help="judge the buildings of earlier runs' saved outputs as one "
+                             'sample (no run; the other options are not used)')
     options = parser.parse_args(sys.argv[1:] if args is None else args)
+    if options.combine:
+        return combine(parser, options.combine)
     if options.buildings < 1 or options.missions < 1 or options.jobs < 1:
         parser.error('--buildings, --missions and --jobs must be at least 1')
     try:
@@ -291,9 +371,7 @@ def main(args: list[str] | None = None) -> int:
     seeds = range(options.missions)
     rng = random.Random(options.seed)
     start = time.perf_counter()
-    buildings: list[dict[str, object]] = []
-    judged: list[dict[str, dict[str, str]]] = []
-    per_building: list[dict[str, dict[str, object]]] = []
+    buildings: list[dict[str, Any]] = []
     for k in range(options.buildings):
         name = f'gen{options.seed}_{k:02d}'
         text = generate(rng, name, shape)
@@ -303,31 +381,21 @@ def main(args: list[str] | None = None) -> int:
         print(f'{name}: {building.n_partitions} partitions, {len(building.cells)} blocks '
               f'({path})', file=sys.stderr, flush=True)
         figures = run(building, names, seeds, config, options.jobs, cache_dir)
-        judged.append(verdicts(figures, options.baseline))
+        judged = verdicts(figures, options.baseline)
         buildings.append({'name': name, 'file': str(path),
                           'partitions': building.n_partitions, 'blocks': len(building.cells),
-                          'policies': figures, 'verdicts': judged[-1]})
-        print(_line(name, figures, judged[-1]), flush=True)
-        per_building.append(figures)
-    over_all = pooled(per_building)
-    pooled_verdicts = verdicts(over_all, options.baseline)
-    if over_all:
-        count = next(iter(over_all.values()))['buildings']
-        print(_line(f'pooled over {count} buildings', over_all, pooled_verdicts), flush=True)
-    differences = across(per_building, options.baseline)
-    differences_judged = across_verdicts(differences)
-    if differences:
-        print(_across_line(options.baseline, differences, differences_judged), flush=True)
+                          'policies': figures, 'verdicts': judged})
+        print(_line(name, figures, judged), flush=True)
+    judged_all = judge(buildings, options.baseline)
+    for line in _summary_lines(judged_all, options.baseline):
+        print(line, flush=True)
     print(json.dumps({
         'bench': 'buildings', 'seed': options.seed, 'buildings': options.buildings,
         'missions': options.missions, 'seeds': [0, options.missions - 1],
         'truth': 'drawn per seed' if options.draw else 'building file',
         'baseline': options.baseline, 'jobs': options.jobs,
         'shape': dataclasses.asdict(shape),
-        'wall_s': round(time.perf_counter() - start, 1),
-        'verdicts': tally(judged), 'pooled': over_all,
-        'pooled_verdicts': pooled_verdicts,
-        'across': differences, 'across_verdicts': differences_judged,
+        'wall_s': round(time.perf_counter() - start, 1), **judged_all,
         'per_building': buildings}))
     return 0
 

@@ -233,3 +233,48 @@ def test_a_larger_team_on_a_larger_grid_can_be_drawn() -> None:
     shape = Shape(rows=(4, 5), columns=(5, 7), partitions=(4, 5), robots=6)
     building = parse_building(generate(random.Random(0), 'big', shape))
     assert len(building.robots) == 6 and building.n_partitions in (4, 5)
+
+
+def test_runs_of_other_seeds_are_judged_together_and_unlike_runs_refused(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    def bench(name: str, *extra: str) -> Path:
+        assert building_bench.main(['--buildings', '2', '--missions', '20', '--policy', 'random',
+                                    '--out', str(tmp_path / 'b'), *extra,
+                                    '--cache-dir', str(tmp_path / 'cache')]) == 0
+        saved = tmp_path / name
+        saved.write_text(capsys.readouterr().out)
+        return saved
+
+    five, six = bench('five.txt', '--seed', '5'), bench('six.txt', '--seed', '6')
+    drawn = bench('drawn.txt', '--seed', '7', '--draw')
+    assert building_bench.main(['--combine', str(five), str(six)]) == 0
+    lines = capsys.readouterr().out.strip().splitlines()
+    report = json.loads(lines[-1])
+    runs = [json.loads(path.read_text().strip().splitlines()[-1]) for path in (five, six)]
+    buildings = runs[0]['per_building'] + runs[1]['per_building']
+    assert [b['name'] for b in report['per_building']] == [
+        'gen5_00', 'gen5_01', 'gen6_00', 'gen6_01']
+    assert report['buildings'] == 4 and report['truth'] == 'building file'
+    assert [run['seed'] for run in report['combined']] == [5, 6]
+    per_building = [b['policies'] for b in buildings]
+    assert report['across'] == building_bench.across(per_building, 'greedy')
+    assert report['pooled'] == building_bench.pooled(per_building)
+    assert report['across_verdicts'] == building_bench.across_verdicts(report['across'])
+    assert sum(report['verdicts']['random']['robots_lost'].values()) == 4
+    assert lines[0].startswith('pooled over 4 buildings')
+    assert lines[1].startswith('across 4 buildings, less greedy')
+    # One run combined alone says what the run said.
+    assert building_bench.main(['--combine', str(five)]) == 0
+    alone = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    for key in ('verdicts', 'pooled', 'pooled_verdicts', 'across', 'across_verdicts'):
+        assert alone[key] == runs[0][key], key
+    garbled = tmp_path / 'garbled.txt'
+    garbled.write_text('gen5_00 | greedy lost 0.1\n')
+    for files, reason in (([five, drawn], 'differ in truth'),
+                          ([five, five], 'in more than one run: gen5_00, gen5_01'),
+                          ([five, garbled], 'garbled.txt: no JSON line'),
+                          ([tmp_path / 'none.txt'], 'none.txt: no JSON line')):
+        with pytest.raises(SystemExit) as refused:
+            building_bench.main(['--combine', *map(str, files)])
+        assert refused.value.code == 2
+        assert reason in capsys.readouterr().err
